@@ -1,0 +1,62 @@
+#pragma once
+// In-process wiring of the components, in the order the node set runs them:
+// plant truth(k) -> sensors -> noise (delay) -> EKF -> reference -> controller
+// -> plant step k -> k+1. The reference result and what fcs_sim runs.
+#include "fcs/core/dtibs_controller.hpp"
+#include "fcs/core/ekf.hpp"
+#include "fcs/core/plant.hpp"
+#include "fcs/core/scenario.hpp"
+#include "fcs/core/sensors.hpp"
+
+namespace fcs {
+
+/// Which state feeds the controller: the EKF estimate ("EKF in") or the raw
+/// measurement ("EKF out"; the EKF then only runs for monitoring).
+enum class ControllerFeed { kEkf, kRaw };
+
+struct ClosedLoopConfig {
+  PlantConfig plant;   ///< plant.airframe is also the nominal model of EKF and controller
+  NoiseConfig noise;
+  EkfConfig ekf;
+  DtibsConfig controller;
+  ScenarioConfig scenario = paperScenario();
+  ControllerFeed feed = ControllerFeed::kEkf;
+};
+
+/// Everything that happened at one sample k.
+struct ClosedLoopSample {
+  PlantTruth truth;          ///< state at t_k
+  SensorSample measured;     ///< what the consumers received at k
+  EkfOutput estimate;
+  Vec3 y_r = Vec3::Zero();
+  DtibsOutput control;       ///< control.delta_cmd is held over [t_k, t_k+1)
+};
+
+/// Controller input from a measurement and, for "EKF in", the estimate.
+DtibsInput controllerInput(const SensorSample& measured, const EkfOutput& estimate, ControllerFeed feed,
+                           const Vec3& y_r);
+
+class ClosedLoop {
+ public:
+  explicit ClosedLoop(const ClosedLoopConfig& config);
+
+  /// Runs sample k and advances the plant to k+1. Allocates nothing.
+  const ClosedLoopSample& step();
+  std::int64_t steps() const { return k_; }
+  std::int64_t totalSteps() const;
+  bool done() const { return k_ >= totalSteps(); }
+  const TrimResult& trim() const { return trim_; }
+  const ClosedLoopConfig& config() const { return config_; }
+
+ private:
+  ClosedLoopConfig config_;
+  TrimResult trim_;
+  Plant plant_;
+  NoiseInjector noise_;
+  Ekf ekf_;
+  DtibsController controller_;
+  std::int64_t k_ = 0;
+  ClosedLoopSample sample_;
+};
+
+}  // namespace fcs

@@ -1,0 +1,35 @@
+#pragma once
+// Second-order command filter with magnitude and rate limits (Farrell et al.,
+// "Command filtered backstepping"), per channel:
+//   x1_dot = x2
+//   x2_dot = 2 zeta wn ( S_R( wn / (2 zeta) (S_M(u) - x1) ) - x2 )
+// giving the filtered command x1 and its derivative x2. Integrated with RK4
+// over one sample, the input held.
+#include "fcs/core/types.hpp"
+
+namespace fcs {
+
+struct CommandFilterConfig {
+  double wn_radps = 8.0;
+  double zeta = 1.0;
+  Vec3 magnitude_limit = Vec3::Constant(1e9);  ///< |output| limit per channel (same unit as input)
+  Vec3 rate_limit = Vec3::Constant(1e9);       ///< |output rate| limit per channel (unit/s)
+};
+
+class CommandFilter {
+ public:
+  CommandFilter(const CommandFilterConfig& config, double Ts_s);
+
+  void reset(const Vec3& value);
+  /// Advances one sample with input u; returns the new filtered value.
+  void step(const Vec3& u);
+  const Vec3& value() const { return x_; }
+  const Vec3& rate() const { return xdot_; }
+
+ private:
+  CommandFilterConfig config_;
+  double Ts_;
+  Vec3 x_ = Vec3::Zero(), xdot_ = Vec3::Zero();
+};
+
+}  // namespace fcs

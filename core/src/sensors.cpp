@@ -1,0 +1,43 @@
+#include "fcs/core/sensors.hpp"
+
+#include <stdexcept>
+
+namespace fcs {
+
+SensorSample measureClean(const PlantTruth& truth) {
+  SensorSample s;
+  s.step = truth.step;
+  s.t_s = truth.t_s;
+  s.y[ch::kAlpha] = truth.alpha_rad;
+  s.y[ch::kBeta] = truth.beta_rad;
+  s.y.segment<3>(ch::kP) = truth.x.segment<3>(rb::kP);
+  s.y.segment<3>(ch::kPhi) = truth.x.segment<3>(rb::kPhi);
+  s.y[ch::kV] = truth.V_mps;
+  s.y[ch::kH] = -truth.x[rb::kPd];
+  s.y.segment<3>(ch::kServoA) = truth.servo_rad;
+  s.thrust_N = truth.thrust_N;
+  return s;
+}
+
+NoiseInjector::NoiseInjector(const NoiseConfig& config) : config_(config), rng_(config.seed) {
+  if (config.delay_samples < 0 || config.delay_samples > kMaxDelay)
+    throw std::invalid_argument("NoiseInjector: delay_samples out of range [0, 64]");
+}
+
+SensorSample NoiseInjector::step(const SensorSample& clean) {
+  const int n = static_cast<int>(line_.size());
+  line_[static_cast<std::size_t>(count_ % n)] = clean;
+  // Before the line has filled, the oldest sample available stands in.
+  const std::int64_t src = count_ >= config_.delay_samples ? count_ - config_.delay_samples : 0;
+  SensorSample out = line_[static_cast<std::size_t>(src % n)];
+  ++count_;
+
+  const bool on = clean.t_s >= config_.switch_on_s;
+  for (int i = 0; i < ch::kCount; ++i) {
+    const double w = rng_.normal();
+    if (on) out.y[i] += config_.bias[i] + config_.sigma[i] * w;
+  }
+  return out;
+}
+
+}  // namespace fcs

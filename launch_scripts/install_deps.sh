@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package fcs needs to build, test and run.
+# Idempotent: packages already present are skipped, so a second call is quick.
+# Usage: launch_scripts/install_deps.sh [--dds]   (--dds adds the Fast DDS stack)
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build pkg-config
+  libeigen3-dev libyaml-cpp-dev libcli11-dev libspdlog-dev
+  libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev
+  python3
+)
+dds_packages=(libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools libssl-dev openssl iproute2)
+
+for arg in "$@"; do
+  case "$arg" in
+    --dds) packages+=("${dds_packages[@]}") ;;
+    *) echo "install_deps.sh: unknown option '$arg' (allowed: --dds)" >&2; exit 2 ;;
+  esac
+done
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
+done
+if ((${#missing[@]} == 0)); then
+  echo "install_deps.sh: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+echo "install_deps.sh: installing ${missing[*]}"
+sudo_cmd=()
+if [[ $(id -u) -ne 0 ]]; then
+  command -v sudo >/dev/null || { echo "install_deps.sh: need root or sudo to apt-get install: ${missing[*]}" >&2; exit 1; }
+  sudo_cmd=(sudo)
+fi
+export DEBIAN_FRONTEND=noninteractive
+"${sudo_cmd[@]}" apt-get -o DPkg::Lock::Timeout=600 update -qq
+"${sudo_cmd[@]}" apt-get -o DPkg::Lock::Timeout=600 install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,1 @@
+# Executables and their edge glue (config loading, CLI).

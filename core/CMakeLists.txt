@@ -13,6 +13,7 @@ add_library(fcs_core
   src/dtibs_controller.cpp
   src/scenario.cpp
   src/closed_loop.cpp
+  src/metrics.cpp
 )
 add_library(fcs::core ALIAS fcs_core)
 target_include_directories(fcs_core PUBLIC

@@ -25,7 +25,7 @@ void CommandFilter::step(const Vec3& u) {
       const double rate_cmd = std::clamp(wn / (2.0 * zeta) * (u_sat[i] - z[i]), -config_.rate_limit[i],
                                          config_.rate_limit[i]);
       d[i] = z[3 + i];
-      d[3 + i] = 2.0 * zeta * wn * (rate_cmd - z[3 + i]);
+      d[3 + i] = std::clamp(2.0 * zeta * wn * (rate_cmd - z[3 + i]), -config_.accel_limit[i], config_.accel_limit[i]);
     }
     return d;
   });

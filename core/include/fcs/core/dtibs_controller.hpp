@@ -16,11 +16,15 @@ struct DtibsConfig {
   Vec3 lambda1 = Vec3::Constant(0.005);                     ///< robust-term gain, per sample (paper Eq. 32)
   Vec3 lambda2 = Vec3(10.0, 20.0, 0.01) * 0.005;            ///< diag(10, 20, 0.01) Ts, per sample
   Vec3 g2bar = Vec3(60.0, -30.0, -30.0);                    ///< TDC gain (rad/s^2 per rad), this airframe's signs
-  /// Filter 1 on y_r = [phi alpha beta]: wn 8, zeta 1, |.| <= (60, 15, 10) deg, rate <= (60, 30, 30) deg/s.
+  /// Filter 1 on y_r = [phi alpha beta]: wn 8, zeta 1, |.| <= (60, 15, 10) deg, rate <= (60, 30, 30) deg/s
+  /// (spec), and |accel| <= 240 deg/s^2 (ours, not the paper's): Farrell's filter alone asks
+  /// for ~17 rad/s^2 of roll acceleration at a 20 deg step, ~17 deg of aileron at once, which
+  /// the 120 deg/s servos deliver only by riding their rate limit for ~130 ms. Infinity
+  /// restores the paper's form.
   CommandFilterConfig filter1{8.0, 1.0, Vec3(deg2rad(60), deg2rad(15), deg2rad(10)),
-                              Vec3(deg2rad(60), deg2rad(30), deg2rad(30))};
+                              Vec3(deg2rad(60), deg2rad(30), deg2rad(30)), Vec3::Constant(deg2rad(240))};
   /// Filter 2 on the raw virtual rate command: wn 40, zeta 0.8, no limits.
-  CommandFilterConfig filter2{40.0, 0.8, Vec3::Constant(1e9), Vec3::Constant(1e9)};
+  CommandFilterConfig filter2{40.0, 0.8, Vec3::Constant(1e9), Vec3::Constant(1e9), Vec3::Constant(1e9)};
   /// Bounds on the robust terms (the paper has none; spec: they must not wind up).
   Vec3 zeta1_limit_rad = Vec3::Constant(0.01);    ///< = 2 rad/s of unmodelled x1_dot at Ts = 5 ms
   Vec3 zeta2_limit_radps = Vec3::Constant(0.05);  ///< = 10 rad/s^2 of unmodelled x2_dot

@@ -1,0 +1,10 @@
+# Extended Kalman filter on x_F = [alpha beta p q r], H = I. Loaded into fcs::EkfConfig;
+# its sample period is plant.yaml's sample_period_s (control-law.md "EKF").
+sigma_alpha_deg: 2.0        # measurement noise sigma of alpha: R = diag(sigma^2)
+sigma_beta_deg: 2.0         # measurement noise sigma of beta
+sigma_p_degps: 5.0          # measurement noise sigma of p
+sigma_q_degps: 5.0          # measurement noise sigma of q
+sigma_r_degps: 5.0          # measurement noise sigma of r
+qx_factor: 0.02             # process noise Qx = qx_factor * R
+qu_sigma_deg: 0.3           # servo position uncertainty: Qu = (qu_sigma)^2 I
+joseph_form: true           # covariance update in Joseph form ("Joseph form welcome")

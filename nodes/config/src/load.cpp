@@ -1,0 +1,412 @@
+#include "fcs/config/load.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+#include <type_traits>
+#include <utility>
+
+namespace fcs::config {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string message(const std::string& file, const std::string& key, const std::string& reason) {
+  return "config error: " + file + ": " + (key.empty() ? "" : key + ": ") + reason;
+}
+
+std::string num(double v) {
+  std::ostringstream os;
+  os << std::setprecision(10) << v;
+  return os.str();
+}
+
+std::string joined(const std::vector<std::string>& items) {
+  std::string out;
+  for (const std::string& s : items) out += (out.empty() ? "" : ", ") + s;
+  return out.empty() ? "(none)" : out;
+}
+
+/// Allowed interval of a numeric value (bounds excluded when *_open). The
+/// default admits every finite number; NaN is never inside.
+struct Range {
+  double lo = -kInf, hi = kInf;
+  bool lo_open = true, hi_open = true;
+
+  bool contains(double v) const { return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi); }
+  std::string str() const { return (lo_open ? "(" : "[") + num(lo) + ", " + num(hi) + (hi_open ? ")" : "]"); }
+};
+constexpr Range closed(double lo, double hi) { return {lo, hi, false, false}; }    // [lo, hi]
+constexpr Range leftOpen(double lo, double hi) { return {lo, hi, true, false}; }   // (lo, hi]
+constexpr Range openRange(double lo, double hi) { return {lo, hi, true, true}; }   // (lo, hi)
+
+std::string describe(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Scalar: return "'" + n.Scalar() + "'";
+    case YAML::NodeType::Sequence: return "a sequence of " + std::to_string(n.size()) + " items";
+    case YAML::NodeType::Map: return "a map";
+    default: return "nothing";
+  }
+}
+
+/// Numbers and booleans must be plain scalars: "5" (quoted) is a string.
+bool plain(const YAML::Node& n) { return n.IsScalar() && n.Tag() != "!"; }
+
+template <class T>
+struct Decode {
+  static constexpr const char* name = std::is_same_v<T, bool>            ? "a boolean (true or false)"
+                                      : std::is_floating_point_v<T>      ? "a number"
+                                      : std::is_unsigned_v<T>            ? "a non-negative integer"
+                                                                         : "an integer";
+  static bool decode(const YAML::Node& n, T& v) { return plain(n) && YAML::convert<T>::decode(n, v); }
+};
+template <>
+struct Decode<std::string> {
+  static constexpr const char* name = "a string";
+  static bool decode(const YAML::Node& n, std::string& v) {
+    if (!n.IsScalar()) return false;
+    v = n.Scalar();
+    return true;
+  }
+};
+
+/// A node of a config file and where it is (file, dotted key path), for error messages.
+struct Value {
+  YAML::Node node;
+  std::string file, path;
+
+  [[noreturn]] void fail(const std::string& reason) const { throw ConfigError(file, path, reason); }
+  Value element(std::size_t i) const {
+    const YAML::Node& n = node;
+    return {n[i], file, path + "[" + std::to_string(i) + "]"};
+  }
+};
+
+/// The one typed read: `v` as a T (double, int, std::uint64_t, bool, std::string
+/// or Vec3 = a sequence of 3 numbers), numbers within `range`.
+template <class T>
+T read(const Value& v, const Range& range = {}) {
+  if constexpr (std::is_same_v<T, Vec3>) {
+    if (!v.node.IsSequence() || v.node.size() != 3) v.fail("expected a sequence of 3 numbers, got " + describe(v.node));
+    return Vec3(read<double>(v.element(0), range), read<double>(v.element(1), range),
+                read<double>(v.element(2), range));
+  } else {
+    T out{};
+    if (!Decode<T>::decode(v.node, out)) v.fail(std::string("expected ") + Decode<T>::name + ", got " + describe(v.node));
+    if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
+      const double d = static_cast<double>(out);
+      if (!range.contains(d)) v.fail("must be in " + range.str() + ", got " + num(d));
+    }
+    return out;
+  }
+}
+
+/// A map node whose keys are all required. Every key read is remembered as
+/// allowed; finish() then rejects any other (or a repeated) key.
+class Map {
+ public:
+  explicit Map(Value v) : v_(std::move(v)) {
+    if (!v_.node.IsMap()) v_.fail("expected a map, got " + describe(v_.node));
+  }
+
+  Value at(const std::string& key) {
+    keys_.push_back(key);
+    const YAML::Node& n = v_.node;  // const lookup: does not insert the key
+    Value child{n[key], v_.file, join(key)};
+    if (!child.node.IsDefined()) child.fail("missing required key");
+    return child;
+  }
+  template <class T>
+  T get(const std::string& key, const Range& range = {}) {
+    return read<T>(at(key), range);
+  }
+  Map map(const std::string& key) { return Map(at(key)); }
+  /// Index of the string value in `options`.
+  int choice(const std::string& key, const std::vector<std::string>& options) {
+    const std::string s = get<std::string>(key);
+    const auto it = std::find(options.begin(), options.end(), s);
+    if (it == options.end()) fail(key, "must be one of " + joined(options) + ", got '" + s + "'");
+    return static_cast<int>(it - options.begin());
+  }
+
+  [[noreturn]] void fail(const std::string& key, const std::string& reason) const {
+    throw ConfigError(v_.file, join(key), reason);
+  }
+  void finish() const {
+    std::vector<std::string> present;
+    for (const auto& kv : v_.node) {
+      const std::string key = kv.first.Scalar();
+      if (std::find(keys_.begin(), keys_.end(), key) == keys_.end())
+        fail(key, "unknown key; allowed keys: " + joined(keys_));
+      if (std::find(present.begin(), present.end(), key) != present.end()) fail(key, "duplicate key");
+      present.push_back(key);
+    }
+  }
+
+ private:
+  std::string join(const std::string& key) const { return v_.path.empty() ? key : v_.path + "." + key; }
+
+  Value v_;
+  std::vector<std::string> keys_;
+};
+
+Map openFile(const fs::path& file) {
+  const std::string name = file.string();
+  std::ifstream in(file);
+  if (!fs::is_regular_file(file) || !in) throw ConfigError(name, "", "cannot open file (missing or unreadable)");
+  try {
+    return Map(Value{YAML::Load(in), name, ""});
+  } catch (const YAML::Exception& e) {
+    if (e.mark.is_null()) throw ConfigError(name, "", "YAML error: " + e.msg);
+    throw ConfigError(name, "", "YAML syntax error at line " + std::to_string(e.mark.line + 1) + ", column " +
+                                    std::to_string(e.mark.column + 1) + ": " + e.msg);
+  }
+}
+
+/// deg -> rad; .inf (no limit) becomes the core's "unlimited" value.
+Vec3 limitRad(const Vec3& deg, const Vec3& unlimited) {
+  Vec3 rad;
+  for (int i = 0; i < 3; ++i) rad[i] = std::isinf(deg[i]) ? unlimited[i] : deg2rad(deg[i]);
+  return rad;
+}
+
+void loadPlant(const fs::path& file, PlantConfig& p) {
+  Map m = openFile(file);
+  p.Ts_s = m.get<double>("sample_period_s", leftOpen(0, 0.1));
+  p.substeps = m.get<int>("rk4_substeps", closed(1, 100));
+  Map u = m.map("uncertainty");
+  const Range kF = closed(-0.9, 2.0);
+  p.scale = {1 + u.get<double>("CL", kF), 1 + u.get<double>("CD", kF), 1 + u.get<double>("CY", kF),
+             1 + u.get<double>("Cl", kF), 1 + u.get<double>("Cm", kF), 1 + u.get<double>("Cn", kF)};
+  u.finish();
+  Map d = m.map("disturbance");
+  p.disturbance.d1_radps = d.get<Vec3>("d1_radps", closed(-1, 1));
+  d.finish();
+  m.finish();
+}
+
+ActuatorConfig loadActuators(const fs::path& file) {
+  Map m = openFile(file);
+  ActuatorConfig a;
+  a.wn_radps = m.get<double>("wn_radps", leftOpen(0, 1000));
+  a.zeta = m.get<double>("zeta", leftOpen(0, 10));
+  a.position_limit_rad = deg2rad(m.get<double>("position_limit_deg", leftOpen(0, 90)));
+  a.rate_limit_radps = deg2rad(m.get<double>("rate_limit_degps", leftOpen(0, 2000)));
+  a.bias_rad = deg2rad(m.get<double>("bias_deg", closed(-10, 10)));
+  m.finish();
+  return a;
+}
+
+NoiseConfig loadNoise(const fs::path& file) {
+  struct Channel {
+    const char* key;
+    double max;  ///< sigma in [0, max], bias in [-max, max], as written
+    bool degrees;
+  };
+  // Order of ch::Index.
+  static const Channel kChannels[ch::kCount] = {
+      {"alpha_deg", 90, true},   {"beta_deg", 90, true},    {"p_degps", 1000, true},   {"q_degps", 1000, true},
+      {"r_degps", 1000, true},   {"phi_deg", 90, true},     {"theta_deg", 90, true},   {"psi_deg", 90, true},
+      {"V_mps", 50, false},      {"h_m", 1000, false},      {"servo_a_deg", 90, true}, {"servo_e_deg", 90, true},
+      {"servo_r_deg", 90, true}};
+  Map m = openFile(file);
+  NoiseConfig n;
+  n.switch_on_s = m.get<double>("switch_on_s", closed(0, 86400));
+  for (const bool is_sigma : {true, false}) {
+    Map group = m.map(is_sigma ? "sigma" : "bias");
+    for (int i = 0; i < ch::kCount; ++i) {
+      const Channel& c = kChannels[i];
+      const double v = group.get<double>(c.key, closed(is_sigma ? 0 : -c.max, c.max));
+      (is_sigma ? n.sigma : n.bias)[i] = c.degrees ? deg2rad(v) : v;
+    }
+    group.finish();
+  }
+  n.delay_samples = m.get<int>("delay_samples", closed(0, NoiseInjector::kMaxDelay));
+  n.seed = m.get<std::uint64_t>("seed");
+  m.finish();
+  return n;
+}
+
+EkfConfig loadEkf(const fs::path& file, double Ts_s) {
+  Map m = openFile(file);
+  EkfConfig e;
+  e.Ts_s = Ts_s;
+  const char* const kSigma[5] = {"sigma_alpha_deg", "sigma_beta_deg", "sigma_p_degps", "sigma_q_degps",
+                                 "sigma_r_degps"};
+  for (int i = 0; i < 5; ++i)
+    e.sigma_meas[i] = deg2rad(m.get<double>(kSigma[i], i < 2 ? leftOpen(0, 90) : leftOpen(0, 1000)));
+  e.qx_factor = m.get<double>("qx_factor", closed(0, 100));
+  e.qu_sigma_rad = deg2rad(m.get<double>("qu_sigma_deg", closed(0, 25)));
+  e.joseph_form = m.get<bool>("joseph_form");
+  m.finish();
+  return e;
+}
+
+CommandFilterConfig readFilter(Map m, const char* magnitude_key, const char* rate_key, const char* accel_key) {
+  const Range kLimit = leftOpen(0, kInf);
+  CommandFilterConfig f;
+  f.wn_radps = m.get<double>("wn_radps", leftOpen(0, 1000));
+  f.zeta = m.get<double>("zeta", leftOpen(0, 10));
+  f.magnitude_limit = limitRad(m.get<Vec3>(magnitude_key, kLimit), CommandFilterConfig{}.magnitude_limit);
+  f.rate_limit = limitRad(m.get<Vec3>(rate_key, kLimit), CommandFilterConfig{}.rate_limit);
+  f.accel_limit = limitRad(m.get<Vec3>(accel_key, kLimit), CommandFilterConfig{}.accel_limit);
+  m.finish();
+  return f;
+}
+
+DtibsConfig loadController(const fs::path& file, double Ts_s, ControllerFeed& feed) {
+  Map m = openFile(file);
+  DtibsConfig c;
+  c.Ts_s = Ts_s;
+  c.c1 = m.get<double>("c1", openRange(0, 1));
+  c.c2 = m.get<double>("c2", openRange(0, 1));
+  c.g2bar = m.get<Vec3>("g2bar_radps2_per_rad", closed(-1e4, 1e4));
+  for (int i = 0; i < 3; ++i)
+    if (c.g2bar[i] == 0.0)
+      m.fail("g2bar_radps2_per_rad[" + std::to_string(i) + "]", "must be nonzero (the controller inverts g2bar)");
+  c.filter1 = readFilter(m.map("filter1"), "magnitude_limit_deg", "rate_limit_degps", "accel_limit_degps2");
+  c.filter2 = readFilter(m.map("filter2"), "magnitude_limit_degps", "rate_limit_degps2", "accel_limit_degps3");
+  Map r = m.map("robust");
+  c.lambda1 = r.get<Vec3>("lambda1_per_sample", closed(0, 2));
+  c.lambda2 = r.get<Vec3>("lambda2_per_sample", closed(0, 2));
+  c.zeta1_limit_rad = r.get<Vec3>("zeta1_limit_rad", leftOpen(0, 10));
+  c.zeta2_limit_radps = r.get<Vec3>("zeta2_limit_radps", leftOpen(0, 10));
+  r.finish();
+  Map fil = m.map("fil");
+  c.fil_gain = fil.get<double>("gain", closed(0, 1));
+  c.fil_alpha = fil.get<double>("alpha", leftOpen(0, 1));
+  fil.finish();
+  c.surface_limit_rad = deg2rad(m.get<double>("surface_limit_deg", leftOpen(0, 90)));
+  feed = m.choice("feed", {"ekf", "raw"}) == 0 ? ControllerFeed::kEkf : ControllerFeed::kRaw;
+  m.finish();
+  return c;
+}
+
+}  // namespace
+
+ConfigError::ConfigError(const std::string& file_path, const std::string& key_path, const std::string& why)
+    : std::runtime_error(message(file_path, key_path, why)), file(file_path), key(key_path), reason(why) {}
+
+AirframeConfig loadAirframe(const fs::path& file) {
+  Map m = openFile(file);
+  AirframeConfig a;
+  Map geo = m.map("geometry");
+  a.b_m = geo.get<double>("b_m", leftOpen(0, 100));
+  a.S_m2 = geo.get<double>("S_m2", leftOpen(0, 1000));
+  a.cbar_m = geo.get<double>("cbar_m", leftOpen(0, 100));
+  geo.finish();
+  a.mass_kg = m.get<double>("mass_kg", leftOpen(0, 1000));
+  Map in = m.map("inertia");
+  a.Ixx_kgm2 = in.get<double>("Ixx_kgm2", leftOpen(0, 1e4));
+  a.Iyy_kgm2 = in.get<double>("Iyy_kgm2", leftOpen(0, 1e4));
+  a.Izz_kgm2 = in.get<double>("Izz_kgm2", leftOpen(0, 1e4));
+  a.Ixz_kgm2 = in.get<double>("Ixz_kgm2", closed(-1e4, 1e4));
+  // J = [[Ixx,0,-Ixz],[0,Iyy,0],[-Ixz,0,Izz]] is positive definite iff (with Ixx, Iyy, Izz > 0) Ixz^2 < Ixx Izz.
+  if (!(a.Ixz_kgm2 * a.Ixz_kgm2 < a.Ixx_kgm2 * a.Izz_kgm2))
+    in.fail("Ixz_kgm2", "inertia matrix must be positive definite: need Ixz^2 < Ixx*Izz = " +
+                            num(a.Ixx_kgm2 * a.Izz_kgm2) + ", got Ixz^2 = " + num(a.Ixz_kgm2 * a.Ixz_kgm2));
+  in.finish();
+  Map atm = m.map("atmosphere");
+  a.rho_kgm3 = atm.get<double>("rho_kgm3", leftOpen(0, 2));
+  a.g_mps2 = atm.get<double>("g_mps2", leftOpen(0, 30));
+  atm.finish();
+  a.aero_ref_x_m = m.get<double>("aero_ref_x_m", closed(-1, 1));
+
+  Map aero = m.map("aero");
+  AeroCoefficients& c = a.aero;
+  auto coef = [&aero](const char* key, Range range = closed(-100, 100)) { return aero.get<double>(key, range); };
+  c.CL0 = coef("CL0");
+  c.CLa = coef("CLa");
+  c.CLq = coef("CLq");
+  c.CLde = coef("CLde");
+  c.CD_vis = coef("CD_vis", closed(0, 10));
+  c.oswald_e = coef("oswald_e", leftOpen(0, 1));
+  c.CL_minD = coef("CL_minD");
+  c.CDde = coef("CDde", closed(0, 10));
+  c.CDda = coef("CDda", closed(0, 10));
+  c.CDdr = coef("CDdr", closed(0, 10));
+  c.CYb = coef("CYb");
+  c.CYp = coef("CYp");
+  c.CYr = coef("CYr");
+  c.CYda = coef("CYda");
+  c.CYdr = coef("CYdr");
+  c.Clb = coef("Clb");
+  c.Clp = coef("Clp");
+  c.Clr = coef("Clr");
+  c.Clda = coef("Clda");
+  c.Cldr = coef("Cldr");
+  c.Cm0 = coef("Cm0");
+  c.Cma = coef("Cma");
+  c.Cmq = coef("Cmq");
+  c.Cmde = coef("Cmde");
+  c.Cnb = coef("Cnb");
+  c.Cnp = coef("Cnp");
+  c.Cnr = coef("Cnr");
+  c.Cnda = coef("Cnda");
+  c.Cndr = coef("Cndr");
+  aero.finish();
+  m.finish();
+  return a;
+}
+
+ScenarioConfig loadScenario(const fs::path& file) {
+  Map m = openFile(file);
+  ScenarioConfig s;
+  s.duration_s = m.get<double>("duration_s", leftOpen(0, 86400));
+  Map trim = m.map("trim");
+  s.trim.V_mps = trim.get<double>("V_mps", leftOpen(0, 100));
+  s.trim.h_m = trim.get<double>("h_m", closed(0, 10000));
+  trim.finish();
+  const Value steps = m.at("steps");
+  if (!steps.node.IsSequence()) steps.fail("expected a sequence of steps, got " + describe(steps.node));
+  if (steps.node.size() > static_cast<std::size_t>(ScenarioConfig::kMaxSteps))
+    steps.fail("at most " + std::to_string(ScenarioConfig::kMaxSteps) + " steps allowed, got " +
+               std::to_string(steps.node.size()));
+  for (std::size_t i = 0; i < steps.node.size(); ++i) {
+    Map step(steps.element(i));
+    const double t_s = step.get<double>("t_s", closed(0, s.duration_s));
+    const int channel = step.choice("channel", {"phi", "alpha", "beta"});  // = att::Index
+    const double delta_rad = deg2rad(step.get<double>("delta_deg", closed(-180, 180)));
+    step.finish();
+    s.addStep(t_s, channel, delta_rad);
+  }
+  m.finish();
+  return s;
+}
+
+std::vector<std::string> availableScenarios(const fs::path& dir) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir / "scenarios", ec))
+    if (e.is_regular_file(ec) && e.path().extension() == ".yaml") names.push_back(e.path().stem().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+ClosedLoopConfig loadConfig(const fs::path& dir, const std::string& scenario_name) {
+  ClosedLoopConfig c;
+  c.plant.airframe = loadAirframe(dir / "airframe.yaml");
+  c.plant.actuator = loadActuators(dir / "actuators.yaml");
+  loadPlant(dir / "plant.yaml", c.plant);
+  c.noise = loadNoise(dir / "noise.yaml");
+  c.ekf = loadEkf(dir / "ekf.yaml", c.plant.Ts_s);
+  c.controller = loadController(dir / "controller.yaml", c.plant.Ts_s, c.feed);
+
+  const fs::path scenario = dir / "scenarios" / (scenario_name + ".yaml");
+  const std::vector<std::string> names = availableScenarios(dir);
+  if (std::find(names.begin(), names.end(), scenario_name) == names.end())
+    throw ConfigError(scenario.string(), "", "unknown scenario '" + scenario_name + "'; available: " + joined(names));
+  c.scenario = loadScenario(scenario);
+  return c;
+}
+
+}  // namespace fcs::config

@@ -1,0 +1,71 @@
+// fcs_sim — the in-process wiring of the core components.
+//   fcs_sim run --scenario paper --ekf in|out|both --out DIR [--seed N] [--uncertainty F] [--duration S] [--config DIR]
+//   fcs_sim trim --speed V [--uncertainty F] [--config DIR]
+//   fcs_sim linearize --speed V [--uncertainty F] [--config DIR]
+// Exit codes: 0 success, 1 runtime failure, 2 bad configuration or usage.
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <optional>
+
+#include "fcs/config/load.hpp"
+#include "sim_commands.hpp"
+
+namespace {
+
+constexpr int kExitUsage = 2;
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace fcs::sim;
+  CLI::App app{"fcs_sim: DTIBS + EKF flight control, in-process simulation"};
+  app.require_subcommand(1);
+
+  CommonOptions common;
+  common.config_dir = FCS_DEFAULT_CONFIG_DIR;
+  std::optional<double> uncertainty;
+  const auto add_common = [&](CLI::App* sub) {
+    sub->add_option("--config", common.config_dir, "config directory")->check(CLI::ExistingDirectory);
+    sub->add_option("--uncertainty", uncertainty, "coefficient uncertainty F: plant uses (1+F) x nominal, all groups")
+        ->check(CLI::Range(-0.9, 2.0));
+  };
+
+  RunOptions run;
+  CLI::App* run_cmd = app.add_subcommand("run", "run a scenario with the EKF in and/or out of the loop");
+  add_common(run_cmd);
+  run_cmd->add_option("--scenario", run.scenario, "scenario name (config/scenarios/NAME.yaml)");
+  run_cmd->add_option("--ekf", run.ekf, "controller fed by the EKF (in), raw measurements (out), or both runs")
+      ->check(CLI::IsMember({"in", "out", "both"}));
+  run_cmd->add_option("--out", run.out_dir, "output directory for metrics.json and traces")->required();
+  run_cmd->add_option("--seed", run.seed, "noise seed (overrides noise.yaml)");
+  run_cmd->add_option("--duration", run.duration_s, "simulated seconds (overrides the scenario)")
+      ->check(CLI::Range(0.005, 3600.0));
+
+  double speed = 22.0;
+  CLI::App* trim_cmd = app.add_subcommand("trim", "level trim at a speed, as JSON");
+  add_common(trim_cmd);
+  trim_cmd->add_option("--speed", speed, "airspeed [m/s]")->required()->check(CLI::Range(5.0, 80.0));
+  CLI::App* lin_cmd = app.add_subcommand("linearize", "trim, 12-state A and B, and modes, as JSON");
+  add_common(lin_cmd);
+  lin_cmd->add_option("--speed", speed, "airspeed [m/s]")->required()->check(CLI::Range(5.0, 80.0));
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitUsage;
+  }
+  common.uncertainty = uncertainty;
+
+  try {
+    if (run_cmd->parsed()) return runCommand(common, run, std::cout);
+    if (trim_cmd->parsed()) return trimCommand(common, speed, false, std::cout);
+    return trimCommand(common, speed, true, std::cout);
+  } catch (const fcs::config::ConfigError& e) {
+    std::cerr << "fcs_sim: " << e.what() << "\n";
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    std::cerr << "fcs_sim: error: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,107 @@
+#include "sim_commands.hpp"
+
+#include <chrono>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <vector>
+
+#include "fcs/config/load.hpp"
+#include "fcs/core/metrics.hpp"
+#include "metrics_report.hpp"
+#include "trace_csv.hpp"
+
+namespace fcs::sim {
+namespace {
+
+ClosedLoopConfig loadWithOverrides(const CommonOptions& common, const std::string& scenario) {
+  ClosedLoopConfig c = config::loadConfig(common.config_dir, scenario);
+  if (common.uncertainty) c.plant.scale = AeroScale::uniform(*common.uncertainty);
+  return c;
+}
+
+RunMetrics runOnce(const ClosedLoopConfig& cfg, const std::filesystem::path& trace_path) {
+  ClosedLoop loop(cfg);
+  TraceCsvWriter csv(trace_path);
+  std::vector<MetricsSample> trace;
+  trace.reserve(static_cast<std::size_t>(loop.totalSteps()));
+  while (!loop.done()) {
+    const ClosedLoopSample& s = loop.step();
+    csv.write(s);
+    trace.push_back(metricsSample(s));
+  }
+  csv.close();
+  return computeMetrics(trace, metricsConfig(cfg));
+}
+
+nlohmann::json modeJson(const Mode& m) { return {{"re", m.re}, {"im", m.im}, {"wn", m.wn}, {"zeta", m.zeta}}; }
+
+}  // namespace
+
+int runCommand(const CommonOptions& common, const RunOptions& run, std::ostream& out) {
+  ClosedLoopConfig base = loadWithOverrides(common, run.scenario);
+  if (run.seed) base.noise.seed = *run.seed;
+  if (run.duration_s) base.scenario.duration_s = *run.duration_s;
+
+  std::filesystem::create_directories(run.out_dir);
+  const auto t0 = std::chrono::steady_clock::now();
+  RunSet runs;
+  if (run.ekf != "out") {
+    ClosedLoopConfig c = base;
+    c.feed = ControllerFeed::kEkf;
+    runs["ekf_in"] = runOnce(c, run.out_dir / "trace_ekf_in.csv");
+  }
+  if (run.ekf != "in") {
+    ClosedLoopConfig c = base;
+    c.feed = ControllerFeed::kRaw;
+    runs["ekf_out"] = runOnce(c, run.out_dir / "trace_ekf_out.csv");
+  }
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  const ReportHeader header{run.scenario, base.noise.seed, base.plant.scale.CL - 1.0, base.scenario.duration_s, wall_s};
+  printTable(out, header, runs);
+  const std::filesystem::path json_path = run.out_dir / "metrics.json";
+  std::ofstream json(json_path);
+  json << reportJson(header, runs).dump(2) << "\n";
+  if (!json) throw std::runtime_error("cannot write " + json_path.string());
+  out << "\nwrote " << json_path.string() << " and the traces in " << run.out_dir.string() << "\n";
+  return 0;
+}
+
+int trimCommand(const CommonOptions& common, double speed_mps, bool with_linearization, std::ostream& out) {
+  const ClosedLoopConfig c = loadWithOverrides(common, "paper");
+  const Airframe airframe(c.plant.airframe, c.plant.scale);
+  const TrimResult t = trimLevel(airframe, {speed_mps, c.scenario.trim.h_m});
+  if (!t.converged) throw std::runtime_error("trim did not converge at " + std::to_string(speed_mps) + " m/s");
+  nlohmann::json j;
+  j["trim"] = {{"V", t.V_mps},
+               {"alpha_deg", rad2deg(t.alpha_rad)},
+               {"theta_deg", rad2deg(t.theta_rad)},
+               {"de_deg", rad2deg(t.surface_rad[surf::kElevator])},
+               {"da_deg", rad2deg(t.surface_rad[surf::kAileron])},
+               {"dr_deg", rad2deg(t.surface_rad[surf::kRudder])},
+               {"T_N", t.thrust_N},
+               {"residual", t.residual}};
+  if (with_linearization) {
+    const Linearization lin = linearize(airframe, t);
+    const Modes m = classifyModes(lin.A);
+    j["modes"] = {{"short_period", modeJson(m.short_period)},
+                  {"phugoid", modeJson(m.phugoid)},
+                  {"roll", modeJson(m.roll)},
+                  {"dutch_roll", modeJson(m.dutch_roll)},
+                  {"spiral", modeJson(m.spiral)}};
+    j["states"] = {"pn", "pe", "pd", "u", "v", "w", "phi", "theta", "psi", "p", "q", "r"};
+    j["inputs"] = {"da", "de", "dr"};
+    for (int r = 0; r < 12; ++r) {
+      std::vector<double> a(12), b(3);
+      for (int k = 0; k < 12; ++k) a[static_cast<std::size_t>(k)] = lin.A(r, k);
+      for (int k = 0; k < 3; ++k) b[static_cast<std::size_t>(k)] = lin.B(r, k);
+      j["A"].push_back(a);
+      j["B"].push_back(b);
+    }
+  }
+  out << j.dump(2) << "\n";
+  return 0;
+}
+
+}  // namespace fcs::sim

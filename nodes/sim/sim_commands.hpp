@@ -1,0 +1,31 @@
+#pragma once
+// The subcommands of fcs_sim.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <ostream>
+#include <string>
+
+namespace fcs::sim {
+
+struct CommonOptions {
+  std::filesystem::path config_dir;
+  std::optional<double> uncertainty;  ///< overrides every coefficient group's F
+};
+
+struct RunOptions {
+  std::string scenario = "paper";
+  std::string ekf = "both";
+  std::filesystem::path out_dir;
+  std::optional<std::uint64_t> seed;
+  std::optional<double> duration_s;
+};
+
+/// Runs the scenario, prints the metrics table, writes DIR/metrics.json and
+/// DIR/trace_ekf_in.csv / trace_ekf_out.csv. Returns the exit code.
+int runCommand(const CommonOptions& common, const RunOptions& run, std::ostream& out);
+
+/// Prints {"trim": ...} or, with linearize, also "modes", "A" and "B" as JSON.
+int trimCommand(const CommonOptions& common, double speed_mps, bool linearize, std::ostream& out);
+
+}  // namespace fcs::sim

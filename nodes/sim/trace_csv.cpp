@@ -1,0 +1,54 @@
+#include "trace_csv.hpp"
+
+#include <stdexcept>
+
+namespace fcs::sim {
+
+const char* TraceCsvWriter::header() {
+  return "t_s,"
+         "yr_phi_rad,yr_alpha_rad,yr_beta_rad,"
+         "yc_phi_rad,yc_alpha_rad,yc_beta_rad,"
+         "true_phi_rad,true_theta_rad,true_psi_rad,true_alpha_rad,true_beta_rad,"
+         "true_p_radps,true_q_radps,true_r_radps,true_V_mps,true_h_m,"
+         "meas_alpha_rad,meas_beta_rad,meas_p_radps,meas_q_radps,meas_r_radps,"
+         "meas_phi_rad,meas_theta_rad,meas_V_mps,"
+         "est_alpha_rad,est_beta_rad,est_p_radps,est_q_radps,est_r_radps,"
+         "cmd_da_rad,cmd_de_rad,cmd_dr_rad,"
+         "surf_da_rad,surf_de_rad,surf_dr_rad\n";
+}
+
+TraceCsvWriter::TraceCsvWriter(const std::filesystem::path& path) : path_(path) {
+  file_ = std::fopen(path.c_str(), "w");
+  if (!file_) throw std::runtime_error("cannot write trace file " + path.string());
+  std::fputs(header(), file_);
+}
+
+TraceCsvWriter::~TraceCsvWriter() {
+  if (file_) std::fclose(file_);
+}
+
+void TraceCsvWriter::write(const ClosedLoopSample& s) {
+  const PlantTruth& t = s.truth;
+  const SensorVector& y = s.measured.y;
+  const Vec5& e = s.estimate.x_hat;
+  const Vec3& c = s.control.delta_cmd;
+  std::fprintf(file_,
+               "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
+               "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
+               "%.17g,%.17g,%.17g,%.17g\n",
+               t.t_s, s.y_r[0], s.y_r[1], s.y_r[2], s.control.y_c[0], s.control.y_c[1], s.control.y_c[2],
+               t.x[rb::kPhi], t.x[rb::kTheta], t.x[rb::kPsi], t.alpha_rad, t.beta_rad, t.x[rb::kP], t.x[rb::kQ],
+               t.x[rb::kR], t.V_mps, -t.x[rb::kPd], y[ch::kAlpha], y[ch::kBeta], y[ch::kP], y[ch::kQ], y[ch::kR],
+               y[ch::kPhi], y[ch::kTheta], y[ch::kV], e[0], e[1], e[2], e[3], e[4], c[0], c[1], c[2],
+               t.surface_rad[0], t.surface_rad[1], t.surface_rad[2]);
+}
+
+void TraceCsvWriter::close() {
+  if (!file_) return;
+  const bool failed = std::ferror(file_) != 0;
+  const bool close_failed = std::fclose(file_) != 0;
+  file_ = nullptr;
+  if (failed || close_failed) throw std::runtime_error("error writing trace file " + path_.string());
+}
+
+}  // namespace fcs::sim

@@ -1,0 +1,30 @@
+#pragma once
+// Per-sample CSV trace of a closed-loop run, doubles written losslessly (%.17g).
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "fcs/core/closed_loop.hpp"
+
+namespace fcs::sim {
+
+class TraceCsvWriter {
+ public:
+  /// Opens (truncates) the file and writes the header; throws std::runtime_error on failure.
+  explicit TraceCsvWriter(const std::filesystem::path& path);
+  ~TraceCsvWriter();
+  TraceCsvWriter(const TraceCsvWriter&) = delete;
+  TraceCsvWriter& operator=(const TraceCsvWriter&) = delete;
+
+  void write(const ClosedLoopSample& s);
+  /// Flushes and closes; throws if any write failed.
+  void close();
+
+  static const char* header();
+
+ private:
+  std::filesystem::path path_;
+  std::FILE* file_ = nullptr;
+};
+
+}  // namespace fcs::sim

@@ -4,3 +4,10 @@ find_package(benchmark REQUIRED)
 
 add_executable(fcs_core_bench core_bench.cpp)
 target_link_libraries(fcs_core_bench PRIVATE fcs::core benchmark::benchmark_main)
+
+# Smoke test: the benchmark builds and runs (timings are reported, never asserted).
+if(FCS_BUILD_TESTS)
+  add_test(NAME fcs_core_bench_smoke
+           COMMAND fcs_core_bench --benchmark_filter=BM_ClosedLoopStep --benchmark_min_time=0.01)
+  set_tests_properties(fcs_core_bench_smoke PROPERTIES LABELS "bench")
+endif()

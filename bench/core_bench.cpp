@@ -1,13 +1,12 @@
 // Microbenchmarks of fcs::core: one closed-loop step, each component's step
 // alone, and the whole 60 s paper scenario (EKF in, then EKF out).
 //
-// The component benchmarks replay realistic inputs: a mirror of the
-// ClosedLoop::step() wiring (public API only) is run to t = 13 s, which gives
-// every component in its state at that sample, and the inputs each one sees
-// over the next kWindowSteps samples are recorded. Each benchmark steps its
-// component through that recording; at its end the component is restored from
-// the 13 s snapshot outside the timed region, so the replayed trajectory is
-// exactly the closed-loop one (checked bit for bit against ClosedLoop).
+// The component benchmarks replay realistic inputs: a ClosedLoop runs the
+// paper scenario to t = 13 s (noise on), a copy of each component is taken,
+// and the inputs each one receives over the next kWindowSteps samples are
+// recorded from the loop. Each benchmark steps its copy through that
+// recording and is restored from the 13 s copy, outside the timed region,
+// when the recording runs out.
 #include <benchmark/benchmark.h>
 
 #include <cstddef>
@@ -21,93 +20,43 @@ namespace {
 
 using namespace fcs;
 
-constexpr double kSnapshotTime_s = 13.0;        // noise is on (switch-on at 12 s)
-constexpr std::int64_t kWindowSteps = 2800;     // 13 s .. 27 s
+constexpr double kSnapshotTime_s = 13.0;     // noise is on (switch-on at 12 s)
+constexpr std::int64_t kWindowSteps = 2800;  // 13 s .. 27 s
 
 /// Components at t = 13 s of the paper scenario (EKF in), plus the inputs each
 /// of them receives over the following kWindowSteps samples.
 struct Recording {
-  ClosedLoopConfig config;
-  TrimResult trim;
   Plant plant;
   NoiseInjector noise;
   Ekf ekf;
   DtibsController controller;
-
   std::vector<Vec3> delta_cmd;          // plant input
   std::vector<SensorSample> clean;      // noise-injector input
   std::vector<SensorSample> measured;   // EKF input
   std::vector<DtibsInput> ctrl_in;      // controller input
-  ClosedLoopSample sample_13s;          // from the reference ClosedLoop
-  bool matches_closed_loop = false;
 
-  explicit Recording(const ClosedLoopConfig& cfg, const TrimResult& t)
-      : config(cfg),
-        trim(t),
-        plant(cfg.plant, trimPlantState(t, cfg.plant.actuator), t.thrust_N),
-        noise(cfg.noise),
-        ekf(cfg.ekf, cfg.plant.airframe),
-        controller(cfg.controller, cfg.plant.airframe) {}
-
-  std::size_t size() const { return delta_cmd.size(); }
+  explicit Recording(const ClosedLoop& loop)
+      : plant(loop.plant()), noise(loop.noise()), ekf(loop.ekf()), controller(loop.controller()) {}
 };
 
-/// The body of ClosedLoop::step() on separate components; records the inputs
-/// when `rec` is given.
-ClosedLoopSample mirrorStep(const ClosedLoopConfig& cfg, const TrimResult& trim, Plant& plant, NoiseInjector& noise,
-                            Ekf& ekf, DtibsController& controller, Recording* rec) {
-  ClosedLoopSample s;
-  s.truth = plant.truth();
-  const SensorSample clean = measureClean(s.truth);
-  s.measured = noise.step(clean);
-  s.estimate = ekf.step(s.measured);
-  s.y_r = referenceAt(cfg.scenario, trim.alpha_rad, s.truth.t_s);
-  const DtibsInput in = controllerInput(s.measured, s.estimate, cfg.feed, s.y_r);
-  s.control = controller.step(in);
-  plant.step(s.control.delta_cmd);
-  if (rec != nullptr) {
-    rec->clean.push_back(clean);
-    rec->measured.push_back(s.measured);
-    rec->ctrl_in.push_back(in);
-    rec->delta_cmd.push_back(s.control.delta_cmd);
-  }
-  return s;
-}
-
-bool sameSample(const ClosedLoopSample& a, const ClosedLoopSample& b) {
-  return a.truth.step == b.truth.step && a.truth.x == b.truth.x && a.truth.servo_rad == b.truth.servo_rad &&
-         a.measured.y == b.measured.y && a.estimate.x_hat == b.estimate.x_hat &&
-         a.estimate.P_diag == b.estimate.P_diag && a.y_r == b.y_r && a.control.delta_cmd == b.control.delta_cmd;
+ClosedLoop loopAtSnapshot(const ClosedLoopConfig& cfg) {
+  ClosedLoop loop(cfg);
+  const auto k_snap = static_cast<std::int64_t>(kSnapshotTime_s / cfg.plant.Ts_s + 0.5);
+  while (loop.steps() < k_snap) loop.step();
+  return loop;
 }
 
 const Recording& recording() {
   static const Recording rec = [] {
-    const ClosedLoopConfig cfg;  // the paper scenario, EKF in
-    ClosedLoop reference(cfg);
-    Recording r(cfg, reference.trim());
-    const auto k_snap = static_cast<std::int64_t>(kSnapshotTime_s / cfg.plant.Ts_s + 0.5);
-    for (std::int64_t k = 0; k < k_snap; ++k) {
-      reference.step();
-      mirrorStep(r.config, r.trim, r.plant, r.noise, r.ekf, r.controller, nullptr);
+    ClosedLoop loop = loopAtSnapshot(ClosedLoopConfig{});  // the paper scenario, EKF in
+    Recording r(loop);
+    for (std::int64_t k = 0; k < kWindowSteps; ++k) {
+      const ClosedLoopSample& s = loop.step();
+      r.clean.push_back(s.clean);
+      r.measured.push_back(s.measured);
+      r.ctrl_in.push_back(s.controller_input);
+      r.delta_cmd.push_back(s.control.delta_cmd);
     }
-    r.sample_13s = reference.step();  // the sample at t = 13 s
-
-    // Record the window on copies; the members stay at the 13 s snapshot.
-    Plant plant = r.plant;
-    NoiseInjector noise = r.noise;
-    Ekf ekf = r.ekf;
-    DtibsController controller = r.controller;
-    r.delta_cmd.reserve(kWindowSteps);
-    r.clean.reserve(kWindowSteps);
-    r.measured.reserve(kWindowSteps);
-    r.ctrl_in.reserve(kWindowSteps);
-    const ClosedLoopSample first = mirrorStep(r.config, r.trim, plant, noise, ekf, controller, &r);
-    bool same = sameSample(first, r.sample_13s);
-    for (std::int64_t k = 1; k < kWindowSteps; ++k) {
-      const ClosedLoopSample s = mirrorStep(r.config, r.trim, plant, noise, ekf, controller, &r);
-      same = same && sameSample(s, reference.step());
-    }
-    r.matches_closed_loop = same;
     return r;
   }();
   return rec;
@@ -116,10 +65,6 @@ const Recording& recording() {
 /// Steps a copy of one snapshot component through its recorded inputs.
 template <class Component, class Input>
 void replay(benchmark::State& state, const Component& snapshot, const std::vector<Input>& inputs) {
-  if (!recording().matches_closed_loop) {
-    state.SkipWithError("component mirror does not reproduce ClosedLoop; inputs would not be realistic");
-    return;
-  }
   Component c = snapshot;
   std::size_t i = 0;
   for (auto _ : state) {

@@ -39,10 +39,12 @@ std::int64_t ClosedLoop::totalSteps() const {
 
 const ClosedLoopSample& ClosedLoop::step() {
   sample_.truth = plant_.truth();
-  sample_.measured = noise_.step(measureClean(sample_.truth));
+  sample_.clean = measureClean(sample_.truth);
+  sample_.measured = noise_.step(sample_.clean);
   sample_.estimate = ekf_.step(sample_.measured);
   sample_.y_r = referenceAt(config_.scenario, trim_.alpha_rad, sample_.truth.t_s);
-  sample_.control = controller_.step(controllerInput(sample_.measured, sample_.estimate, config_.feed, sample_.y_r));
+  sample_.controller_input = controllerInput(sample_.measured, sample_.estimate, config_.feed, sample_.y_r);
+  sample_.control = controller_.step(sample_.controller_input);
   plant_.step(sample_.control.delta_cmd);
   ++k_;
   return sample_;

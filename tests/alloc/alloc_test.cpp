@@ -73,63 +73,6 @@ ClosedLoopConfig paperConfig(ControllerFeed feed) {
   return cfg;
 }
 
-/// ClosedLoop::step() spelled out on separate components (public API only),
-/// so each component's step can be counted alone on its closed-loop inputs.
-class ComponentLoop {
- public:
-  enum Component { kPlant, kNoise, kEkf, kController, kCount };
-
-  explicit ComponentLoop(const ClosedLoopConfig& cfg)
-      : cfg_(cfg),
-        trim_(ClosedLoop(cfg).trim()),
-        plant_(cfg.plant, fcs::trimPlantState(trim_, cfg.plant.actuator), trim_.thrust_N),
-        noise_(cfg.noise),
-        ekf_(cfg.ekf, cfg.plant.airframe),
-        controller_(cfg.controller, cfg.plant.airframe) {}
-
-  /// One sample; counts into tallies[component] when `tallies` is given.
-  const ClosedLoopSample& step(Tally* tallies) {
-    s_.truth = plant_.truth();
-    const std::int64_t k = s_.truth.step;
-    const double t = s_.truth.t_s;
-    const fcs::SensorSample clean = fcs::measureClean(s_.truth);
-    {
-      const AllocationCounter c;
-      s_.measured = noise_.step(clean);
-      if (tallies != nullptr) tallies[kNoise].add(c, k, t);
-    }
-    {
-      const AllocationCounter c;
-      s_.estimate = ekf_.step(s_.measured);
-      if (tallies != nullptr) tallies[kEkf].add(c, k, t);
-    }
-    s_.y_r = fcs::referenceAt(cfg_.scenario, trim_.alpha_rad, t);
-    const fcs::DtibsInput in = fcs::controllerInput(s_.measured, s_.estimate, cfg_.feed, s_.y_r);
-    {
-      const AllocationCounter c;
-      s_.control = controller_.step(in);
-      if (tallies != nullptr) tallies[kController].add(c, k, t);
-    }
-    {
-      const AllocationCounter c;
-      plant_.step(s_.control.delta_cmd);
-      if (tallies != nullptr) tallies[kPlant].add(c, k, t);
-    }
-    return s_;
-  }
-
-  std::int64_t totalSteps() const { return ClosedLoop(cfg_).totalSteps(); }
-
- private:
-  ClosedLoopConfig cfg_;
-  fcs::TrimResult trim_;
-  fcs::Plant plant_;
-  fcs::NoiseInjector noise_;
-  fcs::Ekf ekf_;
-  fcs::DtibsController controller_;
-  ClosedLoopSample s_;
-};
-
 // --- the hook itself ----------------------------------------------------------
 
 TEST(AllocationHook, CounterSeesAVectorAllocation) {
@@ -203,53 +146,77 @@ TEST_P(ZeroAllocation, ClosedLoopStepAllocatesNothingAfterWarmUp) {
   EXPECT_EQ(tally.total(), 0u) << tally.describe();
 }
 
-/// Runs the component loop, warm-up uncounted, and returns one component's tally.
-Tally componentTally(ControllerFeed feed, ComponentLoop::Component which) {
-  const ClosedLoopConfig cfg = paperConfig(feed);
-  ComponentLoop loop(cfg);
-  const std::int64_t n = loop.totalSteps();
-  for (std::int64_t k = 0; k < kWarmUpSteps; ++k) loop.step(nullptr);
-  Tally tallies[ComponentLoop::kCount];
-  for (std::int64_t k = kWarmUpSteps; k < n; ++k) loop.step(tallies);
-  expectWindowSpansNoiseSwitchOn(tallies[which], cfg);
-  return tallies[which];
+/// Inputs of each component over the counted window, recorded from a real
+/// ClosedLoop, and copies of the components as they were when it began.
+struct ComponentReplay {
+  fcs::Plant plant;
+  fcs::NoiseInjector noise;
+  fcs::Ekf ekf;
+  fcs::DtibsController controller;
+  std::vector<fcs::Vec3> delta_cmd;
+  std::vector<fcs::SensorSample> clean, measured;
+  std::vector<fcs::DtibsInput> ctrl_in;
+  std::vector<fcs::PlantTruth> truth;  // step index and time of each sample
+
+  explicit ComponentReplay(const ClosedLoop& loop)
+      : plant(loop.plant()), noise(loop.noise()), ekf(loop.ekf()), controller(loop.controller()) {}
+};
+
+ComponentReplay recordAfterWarmUp(const ClosedLoopConfig& cfg) {
+  ClosedLoop loop(cfg);
+  for (std::int64_t k = 0; k < kWarmUpSteps; ++k) loop.step();
+  ComponentReplay r(loop);
+  while (!loop.done()) {
+    const ClosedLoopSample& s = loop.step();
+    r.truth.push_back(s.truth);
+    r.clean.push_back(s.clean);
+    r.measured.push_back(s.measured);
+    r.ctrl_in.push_back(s.controller_input);
+    r.delta_cmd.push_back(s.control.delta_cmd);
+  }
+  return r;
+}
+
+/// Steps one component through its recorded closed-loop inputs, counting each step.
+template <class Component, class Input>
+Tally countSteps(Component& component, const std::vector<Input>& inputs, const ComponentReplay& r,
+                 const ClosedLoopConfig& cfg) {
+  Tally tally;
+  for (std::size_t k = 0; k < inputs.size(); ++k) {
+    const AllocationCounter c;
+    component.step(inputs[k]);
+    tally.add(c, r.truth[k].step, r.truth[k].t_s);
+  }
+  expectWindowSpansNoiseSwitchOn(tally, cfg);
+  return tally;
 }
 
 TEST_P(ZeroAllocation, PlantStepAllocatesNothingAfterWarmUp) {
-  const Tally t = componentTally(GetParam(), ComponentLoop::kPlant);
+  const ClosedLoopConfig cfg = paperConfig(GetParam());
+  ComponentReplay r = recordAfterWarmUp(cfg);
+  const Tally t = countSteps(r.plant, r.delta_cmd, r, cfg);
   EXPECT_EQ(t.total(), 0u) << t.describe();
 }
 
 TEST_P(ZeroAllocation, NoiseInjectorStepAllocatesNothingAfterWarmUp) {
-  const Tally t = componentTally(GetParam(), ComponentLoop::kNoise);
+  const ClosedLoopConfig cfg = paperConfig(GetParam());
+  ComponentReplay r = recordAfterWarmUp(cfg);
+  const Tally t = countSteps(r.noise, r.clean, r, cfg);
   EXPECT_EQ(t.total(), 0u) << t.describe();
 }
 
 TEST_P(ZeroAllocation, EkfStepAllocatesNothingAfterWarmUp) {
-  const Tally t = componentTally(GetParam(), ComponentLoop::kEkf);
+  const ClosedLoopConfig cfg = paperConfig(GetParam());
+  ComponentReplay r = recordAfterWarmUp(cfg);
+  const Tally t = countSteps(r.ekf, r.measured, r, cfg);
   EXPECT_EQ(t.total(), 0u) << t.describe();
 }
 
 TEST_P(ZeroAllocation, DtibsControllerStepAllocatesNothingAfterWarmUp) {
-  const Tally t = componentTally(GetParam(), ComponentLoop::kController);
-  EXPECT_EQ(t.total(), 0u) << t.describe();
-}
-
-/// The component tests are only meaningful on the closed-loop inputs: the
-/// spelled-out loop must reproduce ClosedLoop bit for bit.
-TEST_P(ZeroAllocation, ComponentLoopReproducesClosedLoop) {
   const ClosedLoopConfig cfg = paperConfig(GetParam());
-  ClosedLoop reference(cfg);
-  ComponentLoop components(cfg);
-  while (!reference.done()) {
-    const ClosedLoopSample& a = reference.step();
-    const ClosedLoopSample& b = components.step(nullptr);
-    ASSERT_EQ(a.truth.step, b.truth.step);
-    ASSERT_TRUE(a.truth.x == b.truth.x) << "step " << a.truth.step;
-    ASSERT_TRUE(a.measured.y == b.measured.y) << "step " << a.truth.step;
-    ASSERT_TRUE(a.estimate.x_hat == b.estimate.x_hat) << "step " << a.truth.step;
-    ASSERT_TRUE(a.control.delta_cmd == b.control.delta_cmd) << "step " << a.truth.step;
-  }
+  ComponentReplay r = recordAfterWarmUp(cfg);
+  const Tally t = countSteps(r.controller, r.ctrl_in, r, cfg);
+  EXPECT_EQ(t.total(), 0u) << t.describe();
 }
 
 std::string feedName(const ::testing::TestParamInfo<ControllerFeed>& param) {

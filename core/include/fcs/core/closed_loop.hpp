@@ -26,9 +26,11 @@ struct ClosedLoopConfig {
 /// Everything that happened at one sample k.
 struct ClosedLoopSample {
   PlantTruth truth;          ///< state at t_k
+  SensorSample clean;        ///< clean sensor reading of truth (noise-injector input)
   SensorSample measured;     ///< what the consumers received at k
   EkfOutput estimate;
   Vec3 y_r = Vec3::Zero();
+  DtibsInput controller_input;
   DtibsOutput control;       ///< control.delta_cmd is held over [t_k, t_k+1)
 };
 
@@ -47,6 +49,12 @@ class ClosedLoop {
   bool done() const { return k_ >= totalSteps(); }
   const TrimResult& trim() const { return trim_; }
   const ClosedLoopConfig& config() const { return config_; }
+
+  /// The components in their current state (copy one to replay it on recorded inputs).
+  const Plant& plant() const { return plant_; }
+  const NoiseInjector& noise() const { return noise_; }
+  const Ekf& ekf() const { return ekf_; }
+  const DtibsController& controller() const { return controller_; }
 
  private:
   ClosedLoopConfig config_;

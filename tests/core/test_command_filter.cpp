@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "fcs/core/command_filter.hpp"
+#include "fcs/core/dtibs_controller.hpp"
 
 namespace fcs {
 namespace {
@@ -33,39 +34,71 @@ TEST(CommandFilter, ConvergesToMagnitudeLimitForOutOfRangeInput) {
   EXPECT_LT((f.value() - Vec3(0.2, -0.3, 0.1)).cwiseAbs().maxCoeff(), 1e-9);
 }
 
-TEST(CommandFilter, RespectsMagnitudeAndRateLimits) {
-  // GIVEN filter 1's limits: |.| <= (60, 15, 10) deg, rate <= (60, 30, 30) deg/s
-  const Vec3 mag(deg2rad(60), deg2rad(15), deg2rad(10)), rate(deg2rad(60), deg2rad(30), deg2rad(30));
-  CommandFilter f(CommandFilterConfig{8.0, 1.0, mag, rate}, kTs);
+// Drives a filter with large steps back and forth and a large sine for 20 s; returns the largest
+// |value|, |rate|, |value change| / Ts and |rate change| / Ts seen, per channel.
+struct FilterExtremes {
+  Vec3 value = Vec3::Zero(), rate = Vec3::Zero(), fd_rate = Vec3::Zero(), fd_accel = Vec3::Zero();
+};
+
+FilterExtremes driveHard(const CommandFilterConfig& cfg) {
+  CommandFilter f(cfg, kTs);
   f.reset(Vec3::Zero());
-  const double margin = 1e-12;
-  Vec3 prev = f.value();
-  Vec3 max_value = Vec3::Zero(), max_rate = Vec3::Zero(), max_fd_rate = Vec3::Zero();
-  // WHEN driven by large steps back and forth and a large, fast sine
+  FilterExtremes e;
+  Vec3 prev = f.value(), prev_rate = f.rate();
   for (int k = 0; k < 4000; ++k) {
     const double t = k * kTs;
     Vec3 u;
     const double square = std::fmod(t, 4.0) < 2.0 ? 1.0 : -1.0;
     u << 3.0 * square, 2.0 * std::sin(2.0 * kPi * 0.3 * t), -1.0 * square + 0.5 * std::sin(2.0 * kPi * 3.0 * t);
     f.step(u);
-    // THEN the output never exceeds the magnitude limit and its rate (reported and actual) never
-    // exceeds the rate limit by more than a numeric margin
-    for (int i = 0; i < 3; ++i) {
-      EXPECT_LE(std::abs(f.value()[i]), mag[i] + margin) << "k = " << k << ", channel " << i;
-      EXPECT_LE(std::abs(f.rate()[i]), rate[i] * (1.0 + 1e-9)) << "k = " << k << ", channel " << i;
-      EXPECT_LE(std::abs(f.value()[i] - prev[i]) / kTs, rate[i] * (1.0 + 1e-9)) << "k = " << k << ", channel " << i;
-    }
-    max_value = max_value.cwiseMax(f.value().cwiseAbs());
-    max_rate = max_rate.cwiseMax(f.rate().cwiseAbs());
-    max_fd_rate = max_fd_rate.cwiseMax((f.value() - prev).cwiseAbs() / kTs);
+    e.value = e.value.cwiseMax(f.value().cwiseAbs());
+    e.rate = e.rate.cwiseMax(f.rate().cwiseAbs());
+    e.fd_rate = e.fd_rate.cwiseMax((f.value() - prev).cwiseAbs() / kTs);
+    e.fd_accel = e.fd_accel.cwiseMax((f.rate() - prev_rate).cwiseAbs() / kTs);
     prev = f.value();
+    prev_rate = f.rate();
+  }
+  return e;
+}
+
+void expectLimitsRespectedAndReached(const CommandFilterConfig& cfg) {
+  const FilterExtremes e = driveHard(cfg);
+  const Vec3& mag = cfg.magnitude_limit;
+  const Vec3& rate = cfg.rate_limit;
+  // THEN the output never exceeded the magnitude limit and its rate (reported, and actual over each
+  // sample) never exceeded the rate limit by more than a numeric margin
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_LE(e.value[i], mag[i] + 1e-12) << "channel " << i;
+    EXPECT_LE(e.rate[i], rate[i] * (1.0 + 1e-9)) << "channel " << i;
+    EXPECT_LE(e.fd_rate[i], rate[i] * (1.0 + 1e-9)) << "channel " << i;
   }
   // and both limits were actually reached (the test is not vacuous)
   for (int i = 0; i < 3; ++i) {
-    EXPECT_GT(max_value[i], 0.99 * mag[i]) << "channel " << i;
-    EXPECT_GT(max_rate[i], 0.99 * rate[i]) << "channel " << i;
-    EXPECT_GT(max_fd_rate[i], 0.95 * rate[i]) << "channel " << i;
+    EXPECT_GT(e.value[i], 0.99 * mag[i]) << "channel " << i;
+    EXPECT_GT(e.rate[i], 0.99 * rate[i]) << "channel " << i;
+    EXPECT_GT(e.fd_rate[i], 0.95 * rate[i]) << "channel " << i;
   }
+}
+
+TEST(CommandFilter, RespectsMagnitudeAndRateLimits) {
+  // GIVEN Farrell's filter with filter 1's spec limits: |.| <= (60, 15, 10) deg, rate <= (60, 30, 30) deg/s
+  const Vec3 mag(deg2rad(60), deg2rad(15), deg2rad(10)), rate(deg2rad(60), deg2rad(30), deg2rad(30));
+  CommandFilterConfig cfg;
+  cfg.wn_radps = 8.0;
+  cfg.zeta = 1.0;
+  cfg.magnitude_limit = mag;
+  cfg.rate_limit = rate;
+  // WHEN driven by large steps back and forth and a large sine (THEN: see the helper)
+  expectLimitsRespectedAndReached(cfg);
+}
+
+TEST(CommandFilter, ShippedFilterOneRespectsItsLimitsIncludingAcceleration) {
+  // GIVEN the controller's shipped filter 1 (which may add an acceleration limit to Farrell's form)
+  const CommandFilterConfig cfg = DtibsConfig{}.filter1;
+  expectLimitsRespectedAndReached(cfg);
+  // and the rate never changes faster than the acceleration limit
+  const FilterExtremes e = driveHard(cfg);
+  for (int i = 0; i < 3; ++i) EXPECT_LE(e.fd_accel[i], cfg.accel_limit[i] * (1.0 + 1e-9)) << "channel " << i;
 }
 
 // Unit step response of x'' + 2 zeta wn x' + wn^2 x = wn^2 u from rest.

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 
 #include "fcs/core/dtibs_controller.hpp"
@@ -173,28 +174,32 @@ TEST(DtibsController, RobustTermsStayBoundedUnderPersistentTrackingError) {
   in.y_r = Vec3(deg2rad(45.0), deg2rad(12.0), deg2rad(8.0));
   in.known = {22.0, 0.0, deg2rad(2.0), 35.0};
   std::uint16_t seen = 0;
+  double worst_zeta1 = 0.0, worst_zeta2 = 0.0, worst_surface = 0.0;  // |value| / bound
+  int bad_flags = 0, first_bad_flag_step = -1;
   // WHEN the controller runs for 500 s (lambda2 for r is only 0.01 Ts per sample, so zeta2_r winds slowly)
   for (int k = 0; k < 100000; ++k) {
     const DtibsOutput& out = ctrl.step(in);
-    // THEN the robust terms never exceed their bounds and the command never exceeds the surface limit
     for (int i = 0; i < 3; ++i) {
-      EXPECT_LE(std::abs(out.zeta1[i]), cfg.zeta1_limit_rad[i]) << "k = " << k;
-      EXPECT_LE(std::abs(out.zeta2[i]), cfg.zeta2_limit_radps[i]) << "k = " << k;
-      EXPECT_LE(std::abs(out.delta_cmd[i]), cfg.surface_limit_rad) << "k = " << k;
+      worst_zeta1 = std::max(worst_zeta1, std::abs(out.zeta1[i]) / cfg.zeta1_limit_rad[i]);
+      worst_zeta2 = std::max(worst_zeta2, std::abs(out.zeta2[i]) / cfg.zeta2_limit_radps[i]);
+      worst_surface = std::max(worst_surface, std::abs(out.delta_cmd[i]) / cfg.surface_limit_rad);
       // a set flag bit means the quantity sits at its bound
-      if (out.saturated & (1u << (3 + i))) {
-        EXPECT_EQ(std::abs(out.zeta1[i]), cfg.zeta1_limit_rad[i]);
-      }
-      if (out.saturated & (1u << (6 + i))) {
-        EXPECT_EQ(std::abs(out.zeta2[i]), cfg.zeta2_limit_radps[i]);
-      }
-      if (out.saturated & (1u << i)) {
-        EXPECT_EQ(std::abs(out.delta_cmd[i]), cfg.surface_limit_rad);
-      }
+      const bool ok = (!(out.saturated & (1u << (3 + i))) || std::abs(out.zeta1[i]) == cfg.zeta1_limit_rad[i]) &&
+                      (!(out.saturated & (1u << (6 + i))) || std::abs(out.zeta2[i]) == cfg.zeta2_limit_radps[i]) &&
+                      (!(out.saturated & (1u << i)) || std::abs(out.delta_cmd[i]) == cfg.surface_limit_rad);
+      if (!ok && bad_flags++ == 0) first_bad_flag_step = k;
     }
-    if (!out.delta_cmd.allFinite()) break;
+    if (!out.delta_cmd.allFinite() || !out.zeta1.allFinite() || !out.zeta2.allFinite()) {
+      ADD_FAILURE() << "non-finite output at k = " << k;
+      break;
+    }
     seen = static_cast<std::uint16_t>(seen | out.saturated);
   }
+  // THEN the robust terms never exceeded their bounds and the command never exceeded the surface limit
+  EXPECT_LE(worst_zeta1, 1.0);
+  EXPECT_LE(worst_zeta2, 1.0);
+  EXPECT_LE(worst_surface, 1.0);
+  EXPECT_EQ(bad_flags, 0) << "first at k = " << first_bad_flag_step;
   // and the clamps were hit, and flagged, on every channel of both robust terms, and still are at the end
   EXPECT_EQ(seen & 0x1F8u, 0x1F8u) << "flags seen: 0x" << std::hex << seen;
   EXPECT_EQ(ctrl.output().saturated & 0x1F8u, 0x1F8u) << "flags at the end: 0x" << std::hex << ctrl.output().saturated;

@@ -11,6 +11,7 @@ endif()
 
 option(FCS_BUILD_TESTS "Build the test suite" ON)
 option(FCS_BUILD_BENCH "Build the Google Benchmark targets" ON)
+option(FCS_BUILD_DDS "Build the DDS node set (needs Fast DDS 2.9)" ON)
 option(FCS_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ON)
 
 # Determinism: no FMA contraction, so traces do not depend on -march or on
@@ -23,6 +24,9 @@ endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 add_subdirectory(core)
+if(FCS_BUILD_DDS)
+  add_subdirectory(idl)
+endif()
 add_subdirectory(nodes)
 if(FCS_BUILD_TESTS)
   enable_testing()

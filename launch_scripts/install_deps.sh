@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package fcs needs to build, test and run.
 # Idempotent: packages already present are skipped, so a second call is quick.
-# Usage: launch_scripts/install_deps.sh [--dds]   (--dds adds the Fast DDS stack)
+# Usage: launch_scripts/install_deps.sh
 set -euo pipefail
 
 packages=(
@@ -9,15 +9,12 @@ packages=(
   libeigen3-dev libyaml-cpp-dev libcli11-dev libspdlog-dev
   libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev
   python3
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools libssl-dev openssl iproute2
 )
-dds_packages=(libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools libssl-dev openssl iproute2)
-
-for arg in "$@"; do
-  case "$arg" in
-    --dds) packages+=("${dds_packages[@]}") ;;
-    *) echo "install_deps.sh: unknown option '$arg' (allowed: --dds)" >&2; exit 2 ;;
-  esac
-done
+if (($#)); then
+  echo "install_deps.sh: takes no arguments (got: $*)" >&2
+  exit 2
+fi
 
 missing=()
 for p in "${packages[@]}"; do

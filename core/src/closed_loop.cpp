@@ -33,9 +33,11 @@ ClosedLoop::ClosedLoop(const ClosedLoopConfig& config)
       ekf_(config.ekf, config.plant.airframe),
       controller_(config.controller, config.plant.airframe) {}
 
-std::int64_t ClosedLoop::totalSteps() const {
-  return static_cast<std::int64_t>(std::llround(config_.scenario.duration_s / config_.plant.Ts_s));
+std::int64_t scenarioSteps(const ClosedLoopConfig& c) {
+  return static_cast<std::int64_t>(std::llround(c.scenario.duration_s / c.plant.Ts_s));
 }
+
+std::int64_t ClosedLoop::totalSteps() const { return scenarioSteps(config_); }
 
 const ClosedLoopSample& ClosedLoop::step() {
   sample_.truth = plant_.truth();

@@ -34,6 +34,9 @@ struct ClosedLoopSample {
   DtibsOutput control;       ///< control.delta_cmd is held over [t_k, t_k+1)
 };
 
+/// Samples in a run: duration / sample period.
+std::int64_t scenarioSteps(const ClosedLoopConfig& config);
+
 /// Controller input from a measurement and, for "EKF in", the estimate.
 DtibsInput controllerInput(const SensorSample& measured, const EkfOutput& estimate, ControllerFeed feed,
                            const Vec3& y_r);

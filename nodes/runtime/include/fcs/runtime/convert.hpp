@@ -1,0 +1,46 @@
+#pragma once
+// Conversions between the IDL topic types and the core's structs. Lossless:
+// doubles are copied bit for bit, so a node set in lockstep computes exactly
+// what fcs_sim computes.
+#include <cstdint>
+
+#include "actuatorsPubSubTypes.h"
+#include "estimatePubSubTypes.h"
+#include "fcs/core/closed_loop.hpp"
+#include "healthPubSubTypes.h"
+#include "plantPubSubTypes.h"
+#include "referencePubSubTypes.h"
+#include "sensorsPubSubTypes.h"
+
+namespace fcs::runtime {
+
+/// CLOCK_REALTIME in ns (header stamps) and CLOCK_MONOTONIC in ns (ages).
+std::int64_t realtimeNs();
+std::int64_t monotonicNs();
+
+/// Fills a header: version, stamp_ns = now, sample stamp, step (seq is set by the Writer).
+void stampHeader(msg::Header& h, std::uint16_t version, std::int64_t sample_stamp_ns, std::int64_t step);
+
+/// `step` is the step at which the sample is delivered; s.t_s stays the time it was taken
+/// (they differ by the injector's delay). fromMsg sets step from the header.
+msg::SensorSample toMsg(const SensorSample& s, std::int64_t step);
+SensorSample fromMsg(const msg::SensorSample& m);
+
+msg::PlantTruth toMsg(const PlantTruth& t);
+PlantTruth fromMsg(const msg::PlantTruth& m);
+
+msg::StateEstimate toMsg(const EkfOutput& e, double t_s, std::int64_t step);
+EkfOutput fromMsg(const msg::StateEstimate& m);
+
+msg::AttitudeReference toReferenceMsg(const Vec3& y_r, double t_s, std::int64_t step);
+Vec3 fromMsg(const msg::AttitudeReference& m);
+
+msg::ActuatorCommand toCommandMsg(const Vec3& delta_cmd_rad, msg::ControllerMode mode, std::int64_t step);
+Vec3 fromMsg(const msg::ActuatorCommand& m);
+
+msg::ControllerStatus toStatusMsg(const DtibsOutput& o, double t_s, std::int64_t step, msg::ControllerMode mode);
+
+/// Simulated time as a sample stamp (ns), for lockstep headers.
+inline std::int64_t simStampNs(double t_s) { return static_cast<std::int64_t>(t_s * 1e9 + 0.5); }
+
+}  // namespace fcs::runtime

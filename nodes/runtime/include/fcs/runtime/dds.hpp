@@ -1,0 +1,133 @@
+#pragma once
+// RAII wrappers over the Fast DDS 2.x DDS API. Constructors throw
+// std::runtime_error naming the entity that could not be created; destructors
+// delete what they created. QoS comes from the XML profiles (config/dds/).
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <stdexcept>
+#include <string>
+
+namespace fcs::runtime {
+
+namespace dds = eprosima::fastdds::dds;
+
+struct DdsOptions {
+  std::filesystem::path profiles_file;   ///< Fast DDS XML profiles
+  std::string participant_profile = "fcs_local";
+  int domain = 0;
+  std::string name;                      ///< participant name (the node's)
+};
+
+/// Loads and checks an XML profiles file; throws naming the file.
+void loadProfiles(const std::filesystem::path& file);
+
+class Participant {
+ public:
+  explicit Participant(const DdsOptions& options);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  dds::DomainParticipant* get() const { return participant_; }
+  dds::Publisher* publisher() const { return publisher_; }
+  dds::Subscriber* subscriber() const { return subscriber_; }
+
+  /// The topic of that name, created (and its type registered) on first use.
+  template <class PubSubType>
+  dds::Topic* topic(const std::string& name) {
+    if (auto it = topics_.find(name); it != topics_.end()) return it->second;
+    dds::TypeSupport type(new PubSubType());
+    if (type.register_type(participant_) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
+      throw std::runtime_error("cannot register type " + type.get_type_name());
+    dds::Topic* t = participant_->create_topic(name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    if (!t) throw std::runtime_error("cannot create topic " + name);
+    topics_.emplace(name, t);
+    return t;
+  }
+
+ private:
+  dds::DomainParticipant* participant_ = nullptr;
+  dds::Publisher* publisher_ = nullptr;
+  dds::Subscriber* subscriber_ = nullptr;
+  std::map<std::string, dds::Topic*> topics_;
+};
+
+template <class Msg, class PubSubType>
+class Writer {
+ public:
+  Writer(Participant& p, const std::string& topic_name, const std::string& profile = "fcs_state_writer")
+      : publisher_(p.publisher()) {
+    writer_ = publisher_->create_datawriter_with_profile(p.topic<PubSubType>(topic_name), profile);
+    if (!writer_) throw std::runtime_error("cannot create writer for " + topic_name + " (profile " + profile + ")");
+  }
+  ~Writer() { publisher_->delete_datawriter(writer_); }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  /// Stamps header.seq and publishes. Returns false if DDS refused the sample.
+  bool write(Msg& msg) {
+    msg.header().seq(++seq_);
+    return writer_->write(&msg);
+  }
+  int matchedReaders() const {
+    dds::PublicationMatchedStatus s;
+    writer_->get_publication_matched_status(s);
+    return s.current_count;
+  }
+
+ private:
+  dds::Publisher* publisher_;
+  dds::DataWriter* writer_ = nullptr;
+  std::uint64_t seq_ = 0;
+};
+
+/// Takes every sample as it arrives (listener thread) and hands it to on_sample.
+template <class Msg, class PubSubType>
+class Reader : public dds::DataReaderListener {
+ public:
+  using Callback = std::function<void(const Msg&)>;
+
+  Reader(Participant& p, const std::string& topic_name, Callback on_sample,
+         const std::string& profile = "fcs_state_reader")
+      : subscriber_(p.subscriber()), on_sample_(std::move(on_sample)) {
+    reader_ = subscriber_->create_datareader_with_profile(p.topic<PubSubType>(topic_name), profile, this);
+    if (!reader_) throw std::runtime_error("cannot create reader for " + topic_name + " (profile " + profile + ")");
+  }
+  ~Reader() override {
+    reader_->set_listener(nullptr);
+    subscriber_->delete_datareader(reader_);
+  }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  int matchedWriters() const {
+    dds::SubscriptionMatchedStatus s;
+    reader_->get_subscription_matched_status(s);
+    return s.current_count;
+  }
+
+  void on_data_available(dds::DataReader* reader) override {
+    dds::SampleInfo info;
+    while (reader->take_next_sample(&buffer_, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
+      if (info.valid_data) on_sample_(buffer_);
+  }
+
+ private:
+  dds::Subscriber* subscriber_;
+  dds::DataReader* reader_ = nullptr;
+  Callback on_sample_;
+  Msg buffer_;
+};
+
+}  // namespace fcs::runtime

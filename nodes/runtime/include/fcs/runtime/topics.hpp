@@ -1,0 +1,32 @@
+#pragma once
+// Topic names of DESIGN.md, and the typed endpoints of each.
+#include "fcs/runtime/convert.hpp"
+#include "fcs/runtime/dds.hpp"
+
+namespace fcs::runtime {
+
+inline constexpr const char* kTopicClock = "fcs/clock";
+inline constexpr const char* kTopicTruth = "fcs/plant/truth";
+inline constexpr const char* kTopicSensorsClean = "fcs/sensors/clean";
+inline constexpr const char* kTopicSensorsMeasured = "fcs/sensors/measured";
+inline constexpr const char* kTopicEstimate = "fcs/estimate";
+inline constexpr const char* kTopicReference = "fcs/reference";
+inline constexpr const char* kTopicCommand = "fcs/actuators/command";
+inline constexpr const char* kTopicControllerStatus = "fcs/controller/status";
+inline constexpr const char* kTopicHealth = "fcs/health";
+
+using SensorWriter = Writer<msg::SensorSample, msg::SensorSamplePubSubType>;
+using SensorReader = Reader<msg::SensorSample, msg::SensorSamplePubSubType>;
+using TruthWriter = Writer<msg::PlantTruth, msg::PlantTruthPubSubType>;
+using TickWriter = Writer<msg::SimTick, msg::SimTickPubSubType>;
+using TickReader = Reader<msg::SimTick, msg::SimTickPubSubType>;
+using EstimateWriter = Writer<msg::StateEstimate, msg::StateEstimatePubSubType>;
+using EstimateReader = Reader<msg::StateEstimate, msg::StateEstimatePubSubType>;
+using ReferenceWriter = Writer<msg::AttitudeReference, msg::AttitudeReferencePubSubType>;
+using ReferenceReader = Reader<msg::AttitudeReference, msg::AttitudeReferencePubSubType>;
+using CommandWriter = Writer<msg::ActuatorCommand, msg::ActuatorCommandPubSubType>;
+using CommandReader = Reader<msg::ActuatorCommand, msg::ActuatorCommandPubSubType>;
+using StatusWriter = Writer<msg::ControllerStatus, msg::ControllerStatusPubSubType>;
+using HealthReader = Reader<msg::NodeHealth, msg::NodeHealthPubSubType>;
+
+}  // namespace fcs::runtime

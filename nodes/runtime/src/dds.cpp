@@ -1,0 +1,37 @@
+#include "fcs/runtime/dds.hpp"
+
+namespace fcs::runtime {
+
+void loadProfiles(const std::filesystem::path& file) {
+  if (!std::filesystem::is_regular_file(file))
+    throw std::runtime_error("DDS profiles file not found: " + file.string());
+  if (dds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(file.string()) !=
+      eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
+    throw std::runtime_error("DDS profiles file is not valid Fast DDS XML: " + file.string());
+}
+
+Participant::Participant(const DdsOptions& o) {
+  loadProfiles(o.profiles_file);
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  dds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(o.participant_profile, qos) !=
+      eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
+    throw std::runtime_error("no participant profile '" + o.participant_profile + "' in " + o.profiles_file.string());
+  qos.name(o.name);
+  participant_ = factory->create_participant(static_cast<dds::DomainId_t>(o.domain), qos);
+  if (!participant_) throw std::runtime_error("cannot create DDS participant on domain " + std::to_string(o.domain));
+  publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+  if (!publisher_ || !subscriber_) {
+    participant_->delete_contained_entities();
+    factory->delete_participant(participant_);
+    throw std::runtime_error("cannot create DDS publisher/subscriber");
+  }
+}
+
+Participant::~Participant() {
+  participant_->delete_contained_entities();
+  dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+}  // namespace fcs::runtime

@@ -1,0 +1,80 @@
+#include "fcs/runtime/executor.hpp"
+
+#include <sched.h>
+#include <sys/mman.h>
+#include <time.h>
+
+#include <chrono>
+
+namespace fcs::runtime {
+namespace {
+
+constexpr std::int64_t kNsPerS = 1000000000LL;
+
+timespec toTimespec(std::int64_t ns) { return {static_cast<time_t>(ns / kNsPerS), static_cast<long>(ns % kNsPerS)}; }
+
+std::int64_t nowNs() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * kNsPerS + ts.tv_nsec;
+}
+
+}  // namespace
+
+const char* tryRealtimeScheduling(int fifo_priority) {
+  sched_param p{};
+  p.sched_priority = fifo_priority;
+  const bool fifo = sched_setscheduler(0, SCHED_FIFO, &p) == 0;
+  const bool locked = mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
+  if (fifo && locked) return "SCHED_FIFO and mlockall in effect";
+  if (fifo) return "SCHED_FIFO in effect; mlockall not permitted (pages may fault in)";
+  if (locked) return "mlockall in effect; SCHED_FIFO not permitted (running SCHED_OTHER, expect ms-scale jitter)";
+  return "SCHED_FIFO and mlockall not permitted (need root or CAP_SYS_NICE/CAP_IPC_LOCK): running SCHED_OTHER";
+}
+
+Executor::Executor(const ExecutorConfig& config, Wakeup& wakeup, const std::atomic<bool>& stop)
+    : config_(config), wakeup_(wakeup), stop_(stop) {}
+
+void Executor::run(const std::function<bool(Event)>& poll) {
+  if (config_.mode == RunMode::kRealtime && config_.drive == Drive::kTimer) runTimer(poll);
+  else runInput(poll);
+}
+
+void Executor::runTimer(const std::function<bool(Event)>& poll) {
+  const auto period = static_cast<std::int64_t>(config_.period_s * 1e9);
+  std::int64_t next = nowNs() + period;
+  while (!stop_.load(std::memory_order_relaxed)) {
+    const timespec deadline = toTimespec(next);
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr) != 0) {
+      if (stop_.load(std::memory_order_relaxed)) return;
+    }
+    const std::int64_t now = nowNs();
+    stats_.last_lateness_ns.store(now - next, std::memory_order_relaxed);
+    stats_.wakeups.fetch_add(1, std::memory_order_relaxed);
+    if (!poll(Event::kDeadline)) return;
+    next += period;
+    const std::int64_t after = nowNs();
+    if (after > next) {  // overran one or more periods: count them and skip ahead
+      const std::int64_t missed = (after - next) / period + 1;
+      stats_.overruns.fetch_add(static_cast<std::uint64_t>(missed), std::memory_order_relaxed);
+      next += missed * period;
+    }
+  }
+}
+
+void Executor::runInput(const std::function<bool(Event)>& poll) {
+  const double wait_s = config_.mode == RunMode::kRealtime ? config_.period_s : config_.lockstep_wait_s;
+  const auto wait = std::chrono::nanoseconds(static_cast<std::int64_t>(wait_s * 1e9));
+  auto deadline = std::chrono::steady_clock::now() + wait;
+  while (!stop_.load(std::memory_order_relaxed)) {
+    const bool input = wakeup_.waitUntil(deadline);
+    stats_.wakeups.fetch_add(1, std::memory_order_relaxed);
+    if (!input) stats_.deadlines.fetch_add(1, std::memory_order_relaxed);
+    if (!poll(input ? Event::kInput : Event::kDeadline)) return;
+    if (!input || config_.mode == RunMode::kLockstep) deadline = std::chrono::steady_clock::now() + wait;
+    else deadline += wait;  // realtime watchdog stays on the period grid
+    if (deadline < std::chrono::steady_clock::now()) deadline = std::chrono::steady_clock::now() + wait;
+  }
+}
+
+}  // namespace fcs::runtime

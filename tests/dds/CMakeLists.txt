@@ -1,0 +1,7 @@
+# Multi-process tests of the DDS node set (label "dds"; run alone with ctest -L dds).
+# Each run stays in a private network namespace when root, and uses its own domain id.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME dds_lockstep_matches_sim
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_lockstep_matches_sim.py
+                 --bin-dir ${CMAKE_BINARY_DIR}/nodes --fcs-sim $<TARGET_FILE:fcs_sim>)
+set_tests_properties(dds_lockstep_matches_sim PROPERTIES LABELS "dds" TIMEOUT 600 RUN_SERIAL TRUE)

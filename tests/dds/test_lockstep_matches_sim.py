@@ -1,0 +1,89 @@
+#!/usr/bin/env python3
+"""The architecture's main invariant (DESIGN.md): the node set in lockstep
+gives bit-identical actuator commands and truth to fcs_sim for the same config
+and seed, EKF in and EKF out. Each run stays in its own network namespace."""
+import argparse
+import csv
+import os
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).parent))
+from netns import run_isolated  # noqa: E402
+from nodeset import NODES, NodeSet  # noqa: E402
+
+ARGS = None
+STEPS = 12000
+
+TRUTH_PAIRS = [("true_phi_rad", "phi"), ("true_theta_rad", "theta"), ("true_psi_rad", "psi"),
+               ("true_alpha_rad", "alpha_rad"), ("true_beta_rad", "beta_rad"), ("true_p_radps", "p"),
+               ("true_q_radps", "q"), ("true_r_radps", "r"), ("true_V_mps", "V_mps"),
+               ("surf_da_rad", "surf_a"), ("surf_de_rad", "surf_e"), ("surf_dr_rad", "surf_r")]
+CMD_COLUMNS = ["cmd_da_rad", "cmd_de_rad", "cmd_dr_rad"]
+
+
+def fly_lockstep(run_dir, ekf, domain):
+    """Inside the namespace: recorder, four nodes, then the plant; returns the plant's wall time."""
+    with NodeSet(ARGS.bin_dir, run_dir, domain) as ns:
+        ns.start("fcs_record", "--out", str(run_dir / "rec"), "--count", str(STEPS))
+        for node in NODES:
+            ns.start_node(node, *(["--ekf", ekf] if node == "controller" else []))
+        t0 = time.monotonic()
+        ns.start_node("plant", "--expect", *[f"fcs_{n}_node" for n in NODES], "fcs_record")
+        rc = ns.wait("fcs_plant_node", timeout=120)
+        wall = time.monotonic() - t0
+        assert rc == 0, f"plant exited {rc}:\n{ns.log('fcs_plant_node')}"
+        for name in ["fcs_record"] + [f"fcs_{n}_node" for n in NODES]:
+            assert ns.wait(name, timeout=20) == 0, f"{name} failed:\n{ns.log(name)}"
+    (run_dir / "wall_s").write_text(f"{wall:.3f}\n")
+
+
+def exact(a, b):
+    return float(a).hex() == float(b).hex()
+
+
+class LockstepMatchesSim(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = Path(tempfile.mkdtemp(prefix="fcs_lockstep_"))
+        subprocess.run([ARGS.fcs_sim, "run", "--ekf", "both", "--out", str(cls.tmp / "sim")], check=True,
+                       stdout=subprocess.DEVNULL)
+
+    def check(self, ekf, domain):
+        run_dir = self.tmp / f"nodeset_{ekf}"
+        rc = run_isolated([sys.executable, __file__, "--inner", str(run_dir), ekf, str(domain), "--bin-dir",
+                           ARGS.bin_dir, "--fcs-sim", ARGS.fcs_sim], timeout=300)
+        self.assertEqual(rc, 0, "node set run failed")
+        sim = list(csv.DictReader(open(self.tmp / "sim" / f"trace_ekf_{ekf}.csv")))
+        truth = list(csv.DictReader(open(run_dir / "rec" / "plant_truth.csv")))
+        cmd = list(csv.DictReader(open(run_dir / "rec" / "actuators_command.csv")))
+        self.assertEqual((len(sim), len(truth), len(cmd)), (STEPS, STEPS, STEPS))
+        for k, (s, t, c) in enumerate(zip(sim, truth, cmd)):
+            self.assertEqual((int(t["step"]), int(c["step"])), (k, k))
+            for a, b in TRUTH_PAIRS:
+                self.assertTrue(exact(s[a], t[b]), f"truth {a} differs at step {k}: {s[a]} vs {t[b]}")
+            for col in CMD_COLUMNS:
+                self.assertTrue(exact(s[col], c[col]), f"{col} differs at step {k}: {s[col]} vs {c[col]}")
+        print(f"EKF {ekf}: {STEPS} steps bit-identical, lockstep wall {(run_dir / 'wall_s').read_text().strip()} s")
+
+    def test_ekf_in_is_bit_identical(self):
+        self.check("in", 40 + os.getpid() % 50)
+
+    def test_ekf_out_is_bit_identical(self):
+        self.check("out", 100 + os.getpid() % 50)
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--bin-dir", required=True)
+    parser.add_argument("--fcs-sim", required=True)
+    parser.add_argument("--inner", nargs=3, metavar=("RUN_DIR", "EKF", "DOMAIN"))
+    ARGS, rest = parser.parse_known_args()
+    if ARGS.inner:
+        fly_lockstep(Path(ARGS.inner[0]), ARGS.inner[1], int(ARGS.inner[2]))
+        sys.exit(0)
+    unittest.main(argv=[sys.argv[0], *rest], verbosity=2)

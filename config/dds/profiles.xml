@@ -44,12 +44,14 @@
       </rtps>
     </participant>
 
-    <!-- State topics: every sample matters in lockstep, so RELIABLE with a short
-         KEEP_LAST history (a reader that falls behind loses old samples, never blocks
-         the writer). -->
+    <!-- State topics: RELIABLE, KEEP_LAST 1000 (5 s at 200 Hz). KEEP_LAST never blocks
+         the writer, so a slow monitor cannot stall the control loop; the depth lets a
+         monitor or recorder lag up to 5 s without losing a sample. With depth 16 a
+         recorder busy formatting CSV lost truth samples (nothing paces fcs/plant/truth
+         in lockstep). Memory grows only with samples actually outstanding. -->
     <data_writer profile_name="fcs_state_writer">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -59,7 +61,7 @@
     </data_writer>
     <data_reader profile_name="fcs_state_reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>

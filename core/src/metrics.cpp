@@ -145,7 +145,10 @@ RunMetrics computeMetrics(const std::vector<MetricsSample>& trace, const Metrics
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
     return cfg.scenario.steps[static_cast<std::size_t>(a)].t_s < cfg.scenario.steps[static_cast<std::size_t>(b)].t_s;
   });
-  for (int i : order) r.steps.push_back(stepResponse(trace, cfg, i));
+  // Steps after the last sample did not happen in this run (a shortened scenario).
+  const double t_last = trace.empty() ? 0.0 : trace.back().t_s;
+  for (int i : order)
+    if (cfg.scenario.steps[static_cast<std::size_t>(i)].t_s <= t_last) r.steps.push_back(stepResponse(trace, cfg, i));
   return r;
 }
 

@@ -2,6 +2,7 @@
 //   fcs_sim run --scenario paper --ekf in|out|both --out DIR [--seed N] [--uncertainty F] [--duration S] [--config DIR]
 //   fcs_sim trim --speed V [--uncertainty F] [--config DIR]
 //   fcs_sim linearize --speed V [--uncertainty F] [--config DIR]
+//   fcs_sim metrics --ekf-in REC_DIR [--ekf-out REC_DIR] [--json FILE]   (node-set recordings)
 // Exit codes: 0 success, 1 runtime failure, 2 bad configuration or usage.
 #include <CLI/CLI.hpp>
 #include <iostream>
@@ -41,6 +42,14 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--duration", run.duration_s, "simulated seconds (overrides the scenario)")
       ->check(CLI::Range(0.005, 3600.0));
 
+  MetricsOptions metrics;
+  CLI::App* metrics_cmd = app.add_subcommand("metrics", "score node-set recordings (fcs_record directories)");
+  add_common(metrics_cmd);
+  metrics_cmd->add_option("--scenario", metrics.scenario, "scenario the recordings flew");
+  metrics_cmd->add_option("--ekf-in", metrics.ekf_in_dir, "recording of the EKF-in run")->check(CLI::ExistingDirectory);
+  metrics_cmd->add_option("--ekf-out", metrics.ekf_out_dir, "recording of the EKF-out run")->check(CLI::ExistingDirectory);
+  metrics_cmd->add_option("--json", metrics.json_path, "write metrics.json here");
+
   double speed = 22.0;
   CLI::App* trim_cmd = app.add_subcommand("trim", "level trim at a speed, as JSON");
   add_common(trim_cmd);
@@ -59,6 +68,7 @@ int main(int argc, char** argv) {
 
   try {
     if (run_cmd->parsed()) return runCommand(common, run, std::cout);
+    if (metrics_cmd->parsed()) return metricsCommand(common, metrics, std::cout);
     if (trim_cmd->parsed()) return trimCommand(common, speed, false, std::cout);
     return trimCommand(common, speed, true, std::cout);
   } catch (const fcs::config::ConfigError& e) {

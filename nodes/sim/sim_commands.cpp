@@ -9,6 +9,7 @@
 #include "fcs/config/load.hpp"
 #include "fcs/core/metrics.hpp"
 #include "metrics_report.hpp"
+#include "recording.hpp"
 #include "trace_csv.hpp"
 
 namespace fcs::sim {
@@ -65,6 +66,28 @@ int runCommand(const CommonOptions& common, const RunOptions& run, std::ostream&
   json << reportJson(header, runs).dump(2) << "\n";
   if (!json) throw std::runtime_error("cannot write " + json_path.string());
   out << "\nwrote " << json_path.string() << " and the traces in " << run.out_dir.string() << "\n";
+  return 0;
+}
+
+int metricsCommand(const CommonOptions& common, const MetricsOptions& o, std::ostream& out) {
+  const ClosedLoopConfig c = loadWithOverrides(common, o.scenario);
+  RunSet runs;
+  std::size_t rows = 0;
+  for (const auto& [name, dir] : {std::pair{"ekf_in", o.ekf_in_dir}, std::pair{"ekf_out", o.ekf_out_dir}}) {
+    if (dir.empty()) continue;
+    const std::vector<MetricsSample> trace = readRecording(dir);
+    if (trace.empty()) throw std::runtime_error("no complete step in the recording " + dir.string());
+    rows = trace.size();
+    runs[name] = computeMetrics(trace, metricsConfig(c));
+  }
+  const ReportHeader header{o.scenario + " (node set recording)", c.noise.seed, c.plant.scale.CL - 1.0,
+                            static_cast<double>(rows) * c.plant.Ts_s, 0.0};
+  printTable(out, header, runs);
+  if (!o.json_path.empty()) {
+    std::ofstream json(o.json_path);
+    json << reportJson(header, runs).dump(2) << "\n";
+    if (!json) throw std::runtime_error("cannot write " + o.json_path.string());
+  }
   return 0;
 }
 

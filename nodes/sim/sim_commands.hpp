@@ -25,6 +25,15 @@ struct RunOptions {
 /// DIR/trace_ekf_in.csv / trace_ekf_out.csv. Returns the exit code.
 int runCommand(const CommonOptions& common, const RunOptions& run, std::ostream& out);
 
+struct MetricsOptions {
+  std::string scenario = "paper";
+  std::filesystem::path ekf_in_dir, ekf_out_dir;  ///< fcs_record directories (either may be empty)
+  std::filesystem::path json_path;                ///< metrics.json to write (optional)
+};
+
+/// Scores node-set recordings with the same metrics and table as `run`.
+int metricsCommand(const CommonOptions& common, const MetricsOptions& options, std::ostream& out);
+
 /// Prints {"trim": ...} or, with linearize, also "modes", "A" and "B" as JSON.
 int trimCommand(const CommonOptions& common, double speed_mps, bool linearize, std::ostream& out);
 

@@ -1,5 +1,8 @@
 // fcs_record --out DIR: every fcs topic to one CSV each (doubles at %.17g, lossless).
-// Stops on SIGINT/SIGTERM, or after --count N actuator commands.
+// Stops on SIGINT/SIGTERM, or once every recorded topic has --count N samples
+// (each topic has its own listener, so counting one of them would cut others short).
+#include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <filesystem>
 #include <mutex>
@@ -26,34 +29,33 @@ class Csv {
     std::fprintf(file_, "%lld,%llu", static_cast<long long>(h.step()), static_cast<unsigned long long>(h.sample_stamp_ns()));
   }
   void value(double v) { std::fprintf(file_, ",%.17g", v); }
+  void text(const std::string& s) { std::fprintf(file_, ",%s", s.c_str()); }
   template <class Array>
   void values(const Array& a) {
     for (double v : a) value(v);
   }
-  void end() { std::fputc('\n', file_); }
+  void end() {
+    std::fputc('\n', file_);
+    rows_.fetch_add(1, std::memory_order_relaxed);
+  }
+  long long rows() const { return rows_.load(std::memory_order_relaxed); }
 
  private:
   std::FILE* file_;
+  std::atomic<long long> rows_{0};
 };
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::string name = "fcs_record";
-  CLI::App app{"fcs_record: every fcs topic to one CSV each"};
-  NodeOptions options;
-  addNodeOptions(app, options);
   std::filesystem::path out_dir;
-  app.add_option("--out", out_dir, "output directory")->required();
   long long count = 0;
-  app.add_option("--count", count, "stop after this many actuator commands (0: until signalled)");
-  if (const int rc = parseNodeCommandLine(app, argc, argv); rc >= 0) return rc;
-  return guardedMain(name, [&] {
-    const NodeSetup setup = loadNodeSetup(name, options);
+  const auto options = [&](CLI::App& app) {
+    app.add_option("--out", out_dir, "output directory")->required();
+    app.add_option("--count", count, "stop once every topic has this many samples (0: until signalled)");
+  };
+  return runNode("fcs_record", "every fcs topic to one CSV each", argc, argv, options, [&](NodeContext& ctx) {
     std::filesystem::create_directories(out_dir);
-    Wakeup wakeup;
-    installSignalHandlers(wakeup);
-    std::atomic<long long> commands{0};
 
     Csv truth_csv(out_dir / "plant_truth.csv",
                   "t_s,pn,pe,pd,u,v,w,phi,theta,psi,p,q,r,servo_a,servo_e,servo_r,servo_rate_a,servo_rate_e,"
@@ -64,6 +66,8 @@ int main(int argc, char** argv) {
     Csv clean_csv(out_dir / "sensors_clean.csv", sensor_cols);
     Csv meas_csv(out_dir / "sensors_measured.csv", sensor_cols);
     Csv ref_csv(out_dir / "reference.csv", "t_s,phi_rad,alpha_rad,beta_rad");
+    Csv health_csv(out_dir / "health.csv",
+                   "node,state,steps,overruns,stale_inputs,rejected_samples,period_mean_s,lateness_max_s");
     Csv status_csv(out_dir / "controller_status.csv",
                    "t_s,yc_phi,yc_alpha,yc_beta,ydotc_phi,ydotc_alpha,ydotc_beta,x2c_p,x2c_q,x2c_r,z1_phi,z1_alpha,"
                    "z1_beta,z2_p,z2_q,z2_r,zeta1_phi,zeta1_alpha,zeta1_beta,zeta2_p,zeta2_q,zeta2_r,saturated,mode");
@@ -77,7 +81,7 @@ int main(int argc, char** argv) {
       c.value(m.thrust_N());
       c.end();
     };
-    Participant participant(setup.dds);
+    Participant& participant = ctx.participant;
     Reader<msg::PlantTruth, msg::PlantTruthPubSubType> truth(participant, kTopicTruth, [&](const msg::PlantTruth& m) {
       truth_csv.begin(m.header());
       truth_csv.value(m.t_s());
@@ -93,10 +97,6 @@ int main(int argc, char** argv) {
       cmd_csv.values(m.delta_cmd_rad());
       cmd_csv.value(static_cast<double>(m.mode()));
       cmd_csv.end();
-      if (count > 0 && ++commands >= count) {
-        stopFlag() = true;
-        wakeup.notify();
-      }
     });
     EstimateReader estimate(participant, kTopicEstimate, [&](const msg::StateEstimate& m) {
       est_csv.begin(m.header());
@@ -125,17 +125,29 @@ int main(int argc, char** argv) {
           status_csv.value(static_cast<double>(m.mode()));
           status_csv.end();
         });
+    HealthReader health(participant, kTopicHealth, [&](const msg::NodeHealth& m) {
+      health_csv.begin(m.header());
+      health_csv.text(m.node().to_string());
+      for (double v : {static_cast<double>(m.state()), static_cast<double>(m.steps()), static_cast<double>(m.overruns()),
+                       static_cast<double>(m.stale_inputs()), static_cast<double>(m.rejected_samples()),
+                       m.period_mean_s(), m.lateness_max_s()})
+        health_csv.value(v);
+      health_csv.end();
+    });
     // Reports READY on fcs/health once every topic has a writer, so a lockstep
     // plant started with --expect fcs_record waits for the recording to begin.
-    ExecutorStats no_executor;
-    HealthReporter health(participant, name, no_executor);
-    while (!stopFlag()) {
-      const bool all = truth.matchedWriters() && command.matchedWriters() && estimate.matchedWriters() &&
-                       clean.matchedWriters() && measured.matchedWriters() && reference.matchedWriters() &&
-                       status.matchedWriters();
-      health.counters().state = all ? msg::NODE_READY : msg::NODE_STARTING;
-      wakeup.waitUntil(std::chrono::steady_clock::now() + std::chrono::milliseconds(50));
-    }
-    return 0;
+    return ctx.run(
+        Drive::kInput,
+        [&](Event) {
+          const bool all = truth.matchedWriters() && command.matchedWriters() && estimate.matchedWriters() &&
+                           clean.matchedWriters() && measured.matchedWriters() && reference.matchedWriters() &&
+                           status.matchedWriters();
+          ctx.counters().state = all ? msg::NODE_READY : msg::NODE_STARTING;
+          long long fewest = truth_csv.rows();
+          for (const Csv* c : {&cmd_csv, &est_csv, &clean_csv, &meas_csv, &ref_csv, &status_csv})
+            fewest = std::min(fewest, c->rows());
+          return !(count > 0 && fewest >= count);
+        },
+        0.05);
   });
 }

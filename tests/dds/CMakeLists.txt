@@ -5,3 +5,7 @@ add_test(NAME dds_lockstep_matches_sim
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_lockstep_matches_sim.py
                  --bin-dir ${CMAKE_BINARY_DIR}/nodes --fcs-sim $<TARGET_FILE:fcs_sim>)
 set_tests_properties(dds_lockstep_matches_sim PROPERTIES LABELS "dds" TIMEOUT 600 RUN_SERIAL TRUE)
+add_test(NAME dds_realtime
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_realtime.py
+                 --bin-dir ${CMAKE_BINARY_DIR}/nodes --fcs-sim $<TARGET_FILE:fcs_sim>)
+set_tests_properties(dds_realtime PROPERTIES LABELS "dds" TIMEOUT 300 RUN_SERIAL TRUE)

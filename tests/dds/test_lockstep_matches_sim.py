@@ -5,6 +5,7 @@ and seed, EKF in and EKF out. Each run stays in its own network namespace."""
 import argparse
 import csv
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -42,6 +43,11 @@ def fly_lockstep(run_dir, ekf, domain):
     (run_dir / "wall_s").write_text(f"{wall:.3f}\n")
 
 
+def read_csv(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
 def exact(a, b):
     return float(a).hex() == float(b).hex()
 
@@ -53,14 +59,19 @@ class LockstepMatchesSim(unittest.TestCase):
         subprocess.run([ARGS.fcs_sim, "run", "--ekf", "both", "--out", str(cls.tmp / "sim")], check=True,
                        stdout=subprocess.DEVNULL)
 
+    @classmethod
+    def tearDownClass(cls):
+        if not os.environ.get("FCS_KEEP_TEST_DIRS"):
+            shutil.rmtree(cls.tmp)
+
     def check(self, ekf, domain):
         run_dir = self.tmp / f"nodeset_{ekf}"
         rc = run_isolated([sys.executable, __file__, "--inner", str(run_dir), ekf, str(domain), "--bin-dir",
                            ARGS.bin_dir, "--fcs-sim", ARGS.fcs_sim], timeout=300)
         self.assertEqual(rc, 0, "node set run failed")
-        sim = list(csv.DictReader(open(self.tmp / "sim" / f"trace_ekf_{ekf}.csv")))
-        truth = list(csv.DictReader(open(run_dir / "rec" / "plant_truth.csv")))
-        cmd = list(csv.DictReader(open(run_dir / "rec" / "actuators_command.csv")))
+        sim = read_csv(self.tmp / "sim" / f"trace_ekf_{ekf}.csv")
+        truth = read_csv(run_dir / "rec" / "plant_truth.csv")
+        cmd = read_csv(run_dir / "rec" / "actuators_command.csv")
         self.assertEqual((len(sim), len(truth), len(cmd)), (STEPS, STEPS, STEPS))
         for k, (s, t, c) in enumerate(zip(sim, truth, cmd)):
             self.assertEqual((int(t["step"]), int(c["step"])), (k, k))

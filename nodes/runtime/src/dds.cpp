@@ -1,13 +1,15 @@
 #include "fcs/runtime/dds.hpp"
 
+#include "fcs/config/load.hpp"
+
 namespace fcs::runtime {
 
 void loadProfiles(const std::filesystem::path& file) {
   if (!std::filesystem::is_regular_file(file))
-    throw std::runtime_error("DDS profiles file not found: " + file.string());
+    throw config::ConfigError(file.string(), "", "DDS profiles file not found");
   if (dds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(file.string()) !=
       eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
-    throw std::runtime_error("DDS profiles file is not valid Fast DDS XML: " + file.string());
+    throw config::ConfigError(file.string(), "", "not a valid Fast DDS XML profiles file (see the XMLPARSER lines above)");
 }
 
 Participant::Participant(const DdsOptions& o) {

@@ -49,7 +49,8 @@ void Executor::runTimer(const std::function<bool(Event)>& poll) {
       if (stop_.load(std::memory_order_relaxed)) return;
     }
     const std::int64_t now = nowNs();
-    stats_.last_lateness_ns.store(now - next, std::memory_order_relaxed);
+    stats_.recordLateness(now - next);
+    lateness_.record(now - next);
     stats_.wakeups.fetch_add(1, std::memory_order_relaxed);
     if (!poll(Event::kDeadline)) return;
     next += period;

@@ -1,6 +1,7 @@
 #include "fcs/runtime/node.hpp"
 
 #include <csignal>
+#include <cstdio>
 #include <spdlog/async.h>
 #include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -16,44 +17,8 @@ Wakeup* g_wakeup = nullptr;
 void onSignal(int) {
   stopFlag().store(true);
   // notify() takes a mutex: not async-signal-safe in general, but the executor
-  // also polls the flag at every deadline, so a missed wake only delays the stop.
+  // also checks the flag at every deadline, so a missed wake only delays the stop.
   if (g_wakeup) g_wakeup->notify();
-}
-
-}  // namespace
-
-struct HealthWriter {
-  Writer<msg::NodeHealth, msg::NodeHealthPubSubType> writer;
-  HealthWriter(Participant& p) : writer(p, "fcs/health") {}
-};
-
-void addNodeOptions(CLI::App& app, NodeOptions& o) {
-  o.config_dir = FCS_DEFAULT_CONFIG_DIR;
-  app.add_option("--config", o.config_dir, "config directory")->check(CLI::ExistingDirectory);
-  app.add_option("--domain", o.domain, "DDS domain id")->check(CLI::Range(0, 232));
-  app.add_option("--profile", o.profile, "participant profile in the XML profiles file");
-  app.add_option("--profiles-file", o.profiles_file, "Fast DDS XML profiles (default <config>/dds/profiles.xml)");
-  app.add_option("--mode", o.mode, "lockstep or realtime")->check(CLI::IsMember({"lockstep", "realtime"}));
-  app.add_option("--log-level", o.log_level, "trace, debug, info, warn, error")
-      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
-  app.add_option("--log-dir", o.log_dir, "write <node>.log there too");
-  app.add_option("--scenario", o.scenario, "scenario name (config/scenarios/NAME.yaml)");
-  app.add_option("--duration", o.duration_s, "realtime: run this many seconds (0: until SIGINT/SIGTERM)")
-      ->check(CLI::Range(0.0, 86400.0));
-}
-
-int parseNodeCommandLine(CLI::App& app, int argc, char** argv) {
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
-  return -1;
-}
-
-std::atomic<bool>& stopFlag() {
-  static std::atomic<bool> flag{false};
-  return flag;
 }
 
 void installSignalHandlers(Wakeup& wakeup) {
@@ -80,19 +45,59 @@ std::shared_ptr<spdlog::logger> makeLogger(const std::string& node, const NodeOp
   return logger;
 }
 
-NodeSetup loadNodeSetup(const std::string& node, const NodeOptions& o) {
-  NodeSetup s;
-  s.config = config::loadConfig(o.config_dir, o.scenario);
-  s.mode = o.mode == "realtime" ? RunMode::kRealtime : RunMode::kLockstep;
-  s.dds.profiles_file = o.profiles_file.empty() ? o.config_dir / "dds" / "profiles.xml" : o.profiles_file;
-  s.dds.participant_profile = o.profile;
-  s.dds.domain = o.domain;
-  s.dds.name = node;
-  loadProfiles(s.dds.profiles_file);  // a bad XML file is a configuration error: before any entity exists
-  return s;
+/// DDS options of a node; the profiles file is checked here, so a bad XML file
+/// is a configuration error reported before any entity exists.
+DdsOptions ddsOptions(const std::string& node, const NodeOptions& o) {
+  DdsOptions d;
+  d.profiles_file = o.profiles_file.empty() ? o.config_dir / "dds" / "profiles.xml" : o.profiles_file;
+  d.participant_profile = o.profile;
+  d.domain = o.domain;
+  d.name = node;
+  loadProfiles(d.profiles_file);
+  return d;
 }
 
-HealthReporter::HealthReporter(Participant& p, const std::string& node, const ExecutorStats& executor)
+/// Realtime runs end after --duration seconds (never, in lockstep or with 0).
+class RunTimer {
+ public:
+  explicit RunTimer(const NodeOptions& o) {
+    if (o.mode == "realtime" && o.duration_s > 0.0)
+      end_ns_ = monotonicNs() + static_cast<std::int64_t>(o.duration_s * 1e9);
+  }
+  bool expired() const { return end_ns_ != 0 && monotonicNs() >= end_ns_; }
+
+ private:
+  std::int64_t end_ns_ = 0;
+};
+
+}  // namespace
+
+struct HealthWriter {
+  Writer<msg::NodeHealth, msg::NodeHealthPubSubType> writer;
+  explicit HealthWriter(Participant& p) : writer(p, "fcs/health") {}
+};
+
+void addNodeOptions(CLI::App& app, NodeOptions& o) {
+  o.config_dir = FCS_DEFAULT_CONFIG_DIR;
+  app.add_option("--config", o.config_dir, "config directory")->check(CLI::ExistingDirectory);
+  app.add_option("--domain", o.domain, "DDS domain id")->check(CLI::Range(0, 232));
+  app.add_option("--profile", o.profile, "participant profile in the XML profiles file");
+  app.add_option("--profiles-file", o.profiles_file, "Fast DDS XML profiles (default <config>/dds/profiles.xml)");
+  app.add_option("--mode", o.mode, "lockstep or realtime")->check(CLI::IsMember({"lockstep", "realtime"}));
+  app.add_option("--log-level", o.log_level, "trace, debug, info, warn, error")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
+  app.add_option("--log-dir", o.log_dir, "write <node>.log there too");
+  app.add_option("--scenario", o.scenario, "scenario name (config/scenarios/NAME.yaml)");
+  app.add_option("--duration", o.duration_s, "realtime: run this many seconds (0: until SIGINT/SIGTERM)")
+      ->check(CLI::Range(0.0, 86400.0));
+}
+
+std::atomic<bool>& stopFlag() {
+  static std::atomic<bool> flag{false};
+  return flag;
+}
+
+HealthReporter::HealthReporter(Participant& p, const std::string& node, ExecutorStats& executor)
     : node_(node), executor_(executor), writer_(std::make_unique<HealthWriter>(p)), thread_([this] { loop(); }) {}
 
 HealthReporter::~HealthReporter() {
@@ -114,28 +119,65 @@ void HealthReporter::loop() {
     m.overruns(executor_.overruns.load());
     m.stale_inputs(counters_.stale_inputs.load());
     m.rejected_samples(counters_.rejected_samples.load());
-    m.period_mean_s(steps > last_steps ? (static_cast<double>(now - last_t) * 1e-9) / static_cast<double>(steps - last_steps) : 0.0);
-    m.lateness_p99_s(static_cast<double>(executor_.last_lateness_ns.load()) * 1e-9);
+    m.period_mean_s(steps > last_steps
+                        ? static_cast<double>(now - last_t) * 1e-9 / static_cast<double>(steps - last_steps)
+                        : 0.0);
+    m.lateness_max_s(static_cast<double>(executor_.takeMaxLateness()) * 1e-9);
     writer_->writer.write(m);
     last_steps = steps;
     last_t = now;
   }
 }
 
-RunTimer::RunTimer(const NodeOptions& o) {
-  if (o.mode == "realtime" && o.duration_s > 0.0) end_ns_ = monotonicNs() + static_cast<std::int64_t>(o.duration_s * 1e9);
+NodeContext::NodeContext(const std::string& node_name, const NodeOptions& node_options)
+    : name(node_name),
+      options(node_options),
+      config(config::loadConfig(node_options.config_dir, node_options.scenario)),
+      mode(node_options.mode == "realtime" ? RunMode::kRealtime : RunMode::kLockstep),
+      log(makeLogger(node_name, node_options)),
+      participant(ddsOptions(node_name, node_options)) {
+  installSignalHandlers(wakeup);
 }
 
-bool RunTimer::expired() const { return end_ns_ != 0 && monotonicNs() >= end_ns_; }
+int NodeContext::run(Drive drive, const std::function<bool(Event)>& poll, double lockstep_wait_s) {
+  ExecutorConfig ec;
+  ec.mode = mode;
+  ec.drive = drive;
+  ec.period_s = config.plant.Ts_s;
+  ec.lockstep_wait_s = lockstep_wait_s;
+  // Realtime: the executor thread asks for SCHED_FIFO + mlockall (DDS threads stay SCHED_OTHER).
+  if (mode == RunMode::kRealtime) log->info("{}", tryRealtimeScheduling(80));
+  Executor executor(ec, wakeup, stopFlag());
+  health_.emplace(participant, name, executor.stats());
+  const RunTimer timer(options);
+  log->info("up: domain {}, {} mode", options.domain, options.mode);
+  executor.run([&](Event e) { return !timer.expired() && poll(e); });
+  if (mode == RunMode::kRealtime && drive == Drive::kTimer)
+    log->info("wake-up lateness: {}; overruns {}", executor.lateness().summary(), executor.stats().overruns.load());
+  log->info("stopping after {} steps", health_->counters().steps.load());
+  health_.reset();
+  return 0;
+}
 
-int guardedMain(const std::string& node, const std::function<int()>& body) {
+int runNode(const std::string& name, const std::string& description, int argc, char** argv,
+            const std::function<void(CLI::App&)>& add_options, const std::function<int(NodeContext&)>& body) {
+  CLI::App app{name + ": " + description};
+  NodeOptions options;
+  addNodeOptions(app, options);
+  if (add_options) add_options(app);
   try {
-    return body();
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  try {
+    NodeContext ctx(name, options);
+    return body(ctx);
   } catch (const config::ConfigError& e) {
-    std::fprintf(stderr, "%s: %s\n", node.c_str(), e.what());
+    std::fprintf(stderr, "%s: %s\n", name.c_str(), e.what());
     return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s: error: %s\n", node.c_str(), e.what());
+    std::fprintf(stderr, "%s: error: %s\n", name.c_str(), e.what());
     return 1;
   }
 }

@@ -53,7 +53,7 @@ struct StepMetrics {
 
 struct RunMetrics {
   ErrorStats tracking_pre[3], tracking_post[3];   ///< per x1 channel, rad
-  std::vector<StepMetrics> steps;                 ///< in time order
+  std::vector<StepMetrics> steps;                 ///< in time order, those within the trace
   double estimation_rms_raw[5] = {}, estimation_rms_ekf[5] = {};  ///< after split, per x_F state
   Vec3 surface_std_post_rad = Vec3::Zero();
   double max_abs_surface_rad = 0.0;

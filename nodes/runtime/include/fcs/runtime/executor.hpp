@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <functional>
 
+#include "fcs/runtime/latency_log.hpp"
 #include "fcs/runtime/wakeup.hpp"
 
 namespace fcs::runtime {
@@ -28,7 +29,15 @@ enum class Event { kInput, kDeadline };
 
 struct ExecutorStats {
   std::atomic<std::uint64_t> wakeups{0}, overruns{0}, deadlines{0};
-  std::atomic<std::int64_t> last_lateness_ns{0};
+  /// Worst timer wake-up lateness since takeMaxLateness() was last called.
+  std::atomic<std::int64_t> max_lateness_ns{0};
+
+  void recordLateness(std::int64_t ns) {
+    std::int64_t seen = max_lateness_ns.load(std::memory_order_relaxed);
+    while (ns > seen && !max_lateness_ns.compare_exchange_weak(seen, ns, std::memory_order_relaxed)) {
+    }
+  }
+  std::int64_t takeMaxLateness() { return max_lateness_ns.exchange(0, std::memory_order_relaxed); }
 };
 
 /// Requests SCHED_FIFO and mlockall when permitted; returns a one-line report.
@@ -40,7 +49,9 @@ class Executor {
 
   /// Runs until poll returns false or stop is set.
   void run(const std::function<bool(Event)>& poll);
-  const ExecutorStats& stats() const { return stats_; }
+  ExecutorStats& stats() { return stats_; }
+  /// Wake-up lateness of every timer deadline (realtime timer mode; the first 10 min at 200 Hz).
+  const LatencyLog& lateness() const { return lateness_; }
 
  private:
   void runTimer(const std::function<bool(Event)>& poll);
@@ -50,6 +61,7 @@ class Executor {
   Wakeup& wakeup_;
   const std::atomic<bool>& stop_;
   ExecutorStats stats_;
+  LatencyLog lateness_{200 * 600};
 };
 
 }  // namespace fcs::runtime

@@ -1,0 +1,478 @@
+#!/usr/bin/env bash
+# Starts the fcs node set (reference, noise, ekf, controller, an optional
+# recorder, then the sensor source), watches it, and tears it down.
+#
+#   launch_scripts/start_nodeset.sh --mode lockstep|realtime
+#       --sensors plant|replay:FILE|external --ekf in|out
+#       [--duration S] [--record DIR] [--domain N] [--config DIR]
+#       [--build DIR] [--run-dir DIR]
+#
+# See usage() below, or run it with --help.
+set -euo pipefail
+
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+repo=$(dirname "$here")
+# (SC1091: plain shellcheck does not follow it, shellcheck -x does)
+# shellcheck source-path=SCRIPTDIR disable=SC1091
+# shellcheck source=lib_nodeset.sh
+source "$here/lib_nodeset.sh"
+prog=start_nodeset.sh
+
+usage() {
+  cat <<'EOF'
+usage: launch_scripts/start_nodeset.sh --mode lockstep|realtime
+           --sensors plant|replay:FILE|external --ekf in|out
+           [--duration S] [--record DIR] [--domain N] [--config DIR]
+           [--build DIR] [--run-dir DIR]
+
+Starts fcs_reference_node, fcs_noise_node, fcs_ekf_node, fcs_controller_node,
+fcs_record (with --record) and, last, the sensor source, each with its log
+(stdout + stderr) and PID file in the run directory, plus nodes.pids
+("PID NAME START_TICKS" a line, read by stop_nodeset.sh).
+
+  --mode lockstep|realtime  lockstep: the plant owns time and the run ends after
+                            the scenario's last step; realtime: 200 Hz wall clock
+  --sensors SOURCE          plant: the simulated plant (fcs_plant_node);
+                            replay:FILE: fcs_replay FILE replays recorded
+                            fcs/sensors/clean samples; external: no sensor source,
+                            your own publisher provides fcs/sensors/clean
+  --ekf in|out              the controller is fed by the EKF (in) or by the raw
+                            measurements (out; the EKF still runs)
+  --duration S              realtime: stop after S seconds (0 or none: run until
+                            SIGINT/SIGTERM); a lockstep run ends by itself
+  --record DIR              also run fcs_record --out DIR (the source waits for it)
+  --domain N                DDS domain id, 0..232 (default 0)
+  --config DIR              config directory (default: the nodes' built-in one,
+                            config/ of the source tree)
+  --build DIR               build directory holding nodes/fcs_* (default build;
+                            a relative DIR is taken from the repository root)
+  --run-dir DIR             run directory (default runs/nodeset-<UTC time> in the
+                            repository root)
+
+The nodes use the local-only DDS profile of <config>/dds/profiles.xml (shared
+memory and UDP on 127.0.0.1).
+
+It exits 0 when the run ended and every node exited 0. If a node exits non-zero,
+dies, or stops on its own too early, it stops the others and exits 1 naming
+that node and its log. On SIGINT/SIGTERM/SIGHUP it stops every node it started
+(SIGTERM, then SIGKILL after FCS_STOP_GRACE_S seconds, default 3) and exits 0
+if this was an open-ended realtime run that stopped cleanly, else 128+signal.
+Bad arguments or missing binaries: exit 2, nothing started.
+EOF
+}
+
+usage_error() {
+  printf '%s: %s\n' "$prog" "$1" >&2
+  printf "(run '%s --help' for the usage)\n" "$prog" >&2
+  exit 2
+}
+
+declare -A allowed=(
+  [--mode]="lockstep or realtime"
+  [--sensors]="plant, replay:FILE or external"
+  [--ekf]="in or out"
+  [--duration]="seconds, a number from 0 to 86400"
+  [--record]="a directory for the recording"
+  [--domain]="a DDS domain id from 0 to 232"
+  [--config]="a config directory"
+  [--build]="a build directory"
+  [--run-dir]="a directory for logs and PID files"
+)
+
+# ---------------------------------------------------------------- arguments
+mode="" sensors="" ekf="" duration="" record="" domain=0 config="" build=build run_dir=""
+while (($# > 0)); do
+  opt=$1 val="" inline=0
+  if [[ $opt == --*=* ]]; then
+    val=${opt#*=} opt=${opt%%=*} inline=1
+  fi
+  case $opt in
+    -h | --help)
+      usage
+      exit 0
+      ;;
+    --mode | --sensors | --ekf | --duration | --record | --domain | --config | --build | --run-dir)
+      if ((!inline)); then
+        if (($# < 2)) || [[ $2 == --* ]]; then
+          usage_error "$opt needs a value: ${allowed[$opt]}"
+        fi
+        val=$2
+        shift
+      fi
+      ;;
+    -*)
+      usage_error "unknown option '$opt' (allowed: --mode --sensors --ekf --duration --record --domain --config --build --run-dir --help)"
+      ;;
+    *) usage_error "unexpected argument '$opt' (the script takes options only; see --help)" ;;
+  esac
+  shift
+  case $opt in
+    --mode) mode=$val ;;
+    --sensors) sensors=$val ;;
+    --ekf) ekf=$val ;;
+    --duration) duration=$val ;;
+    --record) record=$val ;;
+    --domain) domain=$val ;;
+    --config) config=$val ;;
+    --build) build=$val ;;
+    --run-dir) run_dir=$val ;;
+  esac
+done
+
+case $mode in
+  lockstep | realtime) ;;
+  "") usage_error "--mode is required: lockstep or realtime" ;;
+  *) usage_error "bad --mode '$mode': allowed lockstep or realtime" ;;
+esac
+replay_file=""
+case $sensors in
+  plant | external) ;;
+  replay:*)
+    replay_file=${sensors#replay:}
+    [[ -n $replay_file ]] || usage_error "--sensors replay:FILE needs a FILE, the recording to replay (e.g. --sensors replay:runs/rec/sensors_clean.csv)"
+    [[ -e $replay_file && -r $replay_file ]] || usage_error "replay FILE '$replay_file' does not exist or is not readable (--sensors replay:FILE)"
+    replay_file=$(realpath -m -- "$replay_file")
+    ;;
+  "") usage_error "--sensors is required: plant, replay:FILE or external" ;;
+  *) usage_error "bad --sensors '$sensors': allowed plant, replay:FILE or external" ;;
+esac
+case $ekf in
+  in | out) ;;
+  "") usage_error "--ekf is required: in or out" ;;
+  *) usage_error "bad --ekf '$ekf': allowed in or out" ;;
+esac
+if [[ -n $duration ]]; then
+  if ! [[ $duration =~ ^([0-9]+([.][0-9]*)?|[.][0-9]+)$ ]] ||
+    ! awk -v d="$duration" 'BEGIN { exit !(d + 0 <= 86400) }'; then
+    usage_error "bad --duration '$duration': allowed ${allowed[--duration]}"
+  fi
+  if [[ $mode == lockstep ]]; then
+    printf '%s: note: --duration applies to realtime runs; a lockstep run ends after the scenario'"'"'s last step (ignored)\n' "$prog" >&2
+    duration=""
+  elif awk -v d="$duration" 'BEGIN { exit !(d + 0 == 0) }'; then
+    duration=""  # 0: until signalled, as the nodes read it
+  fi
+fi
+if ! [[ $domain =~ ^[0-9]+$ ]] || ((10#$domain > 232)); then
+  usage_error "bad --domain '$domain': allowed ${allowed[--domain]}"
+fi
+domain=$((10#$domain))
+if [[ -n $config ]]; then
+  [[ -d $config ]] || usage_error "--config '$config' is not a directory"
+  config=$(realpath -m -- "$config")
+fi
+if [[ -n $record ]]; then
+  [[ ! -e $record || -d $record ]] || usage_error "--record '$record' exists and is not a directory"
+  record=$(realpath -m -- "$record")
+fi
+[[ $build == /* ]] || build=$repo/$build
+bin_dir=$(realpath -m -- "$build/nodes")
+
+case $sensors in
+  plant) source_bin=fcs_plant_node ;;
+  replay:*) source_bin=fcs_replay ;;
+  *) source_bin="" ;;
+esac
+needed=(fcs_reference_node fcs_noise_node fcs_ekf_node fcs_controller_node)
+[[ -n $record ]] && needed+=(fcs_record)
+[[ -n $source_bin ]] && needed+=("$source_bin")
+missing=()
+for b in "${needed[@]}"; do
+  [[ -x $bin_dir/$b ]] || missing+=("$b")
+done
+if ((${#missing[@]} > 0)); then
+  printf '%s: missing node binaries in %s: %s\n' "$prog" "$bin_dir" "${missing[*]}" >&2
+  printf 'build them with launch_scripts/build.sh (or point --build at your build directory)\n' >&2
+  exit 2
+fi
+
+if [[ -z $run_dir ]]; then
+  base=$repo/runs/nodeset-$(date -u +%Y%m%dT%H%M%SZ)
+  run_dir=$base
+  n=1
+  while ! mkdir -p "$(dirname "$base")" || ! mkdir "$run_dir" 2>/dev/null; do
+    n=$((n + 1))
+    ((n < 100)) || usage_error "cannot create a run directory $base-N"
+    run_dir=$base-$n
+  done
+else
+  run_dir=$(realpath -m -- "$run_dir")
+  [[ ! -e $run_dir/nodes.pids ]] || usage_error "--run-dir '$run_dir' already holds a run (nodes.pids); pick another one"
+  mkdir -p "$run_dir" || usage_error "cannot create --run-dir '$run_dir'"
+fi
+
+# ---------------------------------------------------------------- processes
+grace_s=${FCS_STOP_GRACE_S:-3}
+[[ $grace_s =~ ^[0-9]+$ ]] || grace_s=3
+finish_s=15          # once one node ended by itself, the others have this long to end too
+declare -A names=() ticks=() live=() self_end=() signalled=()
+order=()             # PIDs in start order
+tearing_down=0 hurry=0
+problems=()          # what went wrong while stopping
+errfd=2              # the caller's stderr (fd 3 once the shell's own stderr goes to launcher.log)
+
+log_of() { printf '%s/%s.log' "$run_dir" "$1"; }
+
+say() { printf '%s\n' "$*"; }
+say_err() { printf '%s: %s\n' "$prog" "$*" >&"$errfd"; }
+
+# describe_exit NAME RC: "NAME exited RC" or "NAME was killed by SIGx".
+describe_exit() {
+  if (($2 > 128)) && [[ -n $(kill -l "$(($2 - 128))" 2>/dev/null) ]]; then
+    printf '%s was killed by SIG%s (exit %d)' "$1" "$(kill -l "$(($2 - 128))")" "$2"
+  else
+    printf '%s exited %d' "$1" "$2"
+  fi
+}
+
+# start_node NAME SELF_END ARGS...: starts bin_dir/NAME ARGS... in the
+# background (a process group of its own: job control is on), with its log;
+# SELF_END=1 when it ends by itself at the end of the run.
+start_node() {
+  local name=$1 self=$2 pid
+  shift 2
+  printf '%q ' "$bin_dir/$name" "$@" >>"$run_dir/commands.txt"
+  printf '\n' >>"$run_dir/commands.txt"
+  "$bin_dir/$name" "$@" </dev/null >"$(log_of "$name")" 2>&1 3>&- &
+  pid=$!
+  names[$pid]=$name
+  live[$pid]=1
+  order+=("$pid")
+  self_end[$pid]=$self
+  ticks[$pid]=$(proc_start_ticks "$pid" || true)
+  printf '%s\n' "$pid" >"$run_dir/$name.pid"
+  printf '%s %s %s\n' "$pid" "$name" "${ticks[$pid]}" >>"$run_dir/nodes.pids"
+  printf 'started %-20s pid %s\n' "$name" "$pid"
+}
+
+# reap_ended: collects the exit status of started processes that are gone;
+# calls on_ended PID NAME RC for each (unless tearing down).
+reap_ended() {
+  local pid rc
+  for pid in "${order[@]}"; do
+    [[ -n ${live[$pid]:-} ]] || continue
+    proc_alive "$pid" "${ticks[$pid]}" && continue
+    rc=0
+    wait "$pid" || rc=$?
+    unset "live[$pid]"
+    if ((tearing_down)); then
+      if ((rc != 0)); then
+        problems+=("also: $(describe_exit "${names[$pid]}" "$rc"), see $(log_of "${names[$pid]}")")
+      fi
+    else
+      on_ended "$pid" "${names[$pid]}" "$rc"
+    fi
+  done
+}
+
+live_count() {
+  local pid n=0
+  for pid in "${order[@]}"; do
+    [[ -n ${live[$pid]:-} ]] && n=$((n + 1))
+  done
+  printf '%d\n' "$n"
+}
+
+# teardown: one SIGTERM to every started process still running (the source
+# first), SIGKILL to those still there after grace_s (or at once on a second
+# SIGINT/SIGTERM); only PIDs this script started, each checked against its
+# start time. Never a second SIGTERM: a node must get one stop request only.
+teardown() {
+  local pid i waited=0 last=${!:-}
+  tearing_down=1
+  trap 'hurry=1' INT TERM HUP
+  # a signal between a fork and its bookkeeping in start_node
+  if [[ -n $last && -z ${names[$last]:-} ]]; then
+    names[$last]="child $last"
+    ticks[$last]=""
+    live[$last]=1
+    order+=("$last")
+  fi
+  reap_ended
+  (($(live_count) > 0)) || return 0
+  for ((i = ${#order[@]} - 1; i >= 0; i--)); do
+    pid=${order[i]}
+    if [[ -n ${live[$pid]:-} && -z ${signalled[$pid]:-} ]] && proc_alive "$pid" "${ticks[$pid]}"; then
+      kill -TERM "$pid" 2>/dev/null || true
+      signalled[$pid]=TERM
+    fi
+  done
+  while (($(live_count) > 0 && waited < grace_s * 10 && !hurry)); do
+    sleep 0.1
+    waited=$((waited + 1))
+    reap_ended
+  done
+  for pid in "${order[@]}"; do
+    if [[ -n ${live[$pid]:-} ]] && proc_alive "$pid" "${ticks[$pid]}"; then
+      kill -KILL "$pid" 2>/dev/null || true
+      signalled[$pid]=KILL
+      if ((hurry)); then
+        problems+=("${names[$pid]} killed (SIGKILL) on a second signal, see $(log_of "${names[$pid]}")")
+      else
+        problems+=("${names[$pid]} did not stop within ${grace_s} s of SIGTERM: killed (SIGKILL), see $(log_of "${names[$pid]}")")
+      fi
+    fi
+  done
+  for pid in "${order[@]}"; do
+    if [[ -n ${live[$pid]:-} ]]; then
+      wait "$pid" || true
+      unset "live[$pid]"
+    fi
+  done
+}
+
+finish() {  # finish RC MESSAGE [quiet]: the final word (unless quiet), also kept in RUN/result
+  local rc=$1 msg=$2
+  if [[ ${3:-} != quiet ]]; then
+    if ((rc == 0)); then
+      say "$msg"
+    else
+      say_err "$msg"
+    fi
+  fi
+  printf '%d %s\n' "$rc" "$msg" >"$run_dir/result"
+  trap - EXIT
+  exit "$rc"
+}
+
+report_problems() {
+  local p
+  for p in "${problems[@]}"; do
+    say_err "$p"
+  done
+}
+
+# fail MESSAGE [NAME]: stops everything, shows the end of NAME's log, exits 1.
+fail() {
+  local msg=$1 name=${2:-}
+  say_err "$msg"
+  if [[ -n $name && -s $(log_of "$name") ]]; then
+    {
+      printf -- '--- last lines of %s:\n' "$(log_of "$name")"
+      tail -n 8 "$(log_of "$name")" | sed 's/^/  /'
+      printf -- '---\n'
+    } >&"$errfd"
+  fi
+  teardown
+  report_problems
+  finish 1 "$msg" quiet
+}
+
+finish_deadline=""
+on_ended() {  # on_ended PID NAME RC
+  local pid=$1 name=$2 rc=$3
+  if ((rc != 0)); then
+    fail "$(describe_exit "$name" "$rc"), see $(log_of "$name")" "$name"
+  fi
+  if [[ -z ${self_end[$pid]} ]]; then
+    fail "$name stopped on its own (exit 0) before the run ended, see $(log_of "$name")" "$name"
+  fi
+  printf 'ended   %-20s exit 0\n' "$name"
+  [[ -n $finish_deadline ]] || finish_deadline=$((SECONDS + finish_s))
+}
+
+on_signal() {  # on_signal SIGNAME SIGNUM
+  say_err "SIG$1: stopping the node set"
+  teardown
+  report_problems
+  if [[ $mode == realtime && -z $duration && ${#problems[@]} -eq 0 ]]; then
+    finish 0 "stopped on SIG$1: every node exited 0; logs in $run_dir"
+  fi
+  finish $((128 + $2)) "interrupted by SIG$1; logs in $run_dir"
+}
+
+on_exit() {  # an error of this script itself (set -e): still stop everything
+  local rc=$?
+  teardown
+  report_problems
+  say_err "unexpected error (exit $rc), see $run_dir/launcher.log"
+  exit "$rc"
+}
+
+: >"$run_dir/nodes.pids"
+printf '%s %s\n' "$$" "$(proc_start_ticks "$$" || true)" >"$run_dir/launcher.pid"
+# This shell's own stderr (job notices, errors) to launcher.log, messages to the caller's stderr.
+exec 3>&2 2>>"$run_dir/launcher.log"
+errfd=3
+trap on_exit EXIT
+trap 'on_signal INT 2' INT
+trap 'on_signal TERM 15' TERM
+trap 'on_signal HUP 1' HUP
+say "run directory: $run_dir"
+say "mode $mode, sensors $sensors, EKF $ekf, domain $domain${duration:+, $duration s}"
+
+common=(--mode "$mode" --domain "$domain")
+[[ -n $config ]] && common+=(--config "$config")
+[[ -n $duration ]] && common+=(--duration "$duration")
+ends=0
+[[ $mode == lockstep || -n $duration ]] && ends=1
+
+# Job control while starting: every node in a process group of its own, so a
+# Ctrl-C on the terminal reaches this script only, and each node gets a single
+# SIGTERM, from teardown (a second one can hang or crash a stopping node).
+set -m
+start_node fcs_reference_node "$ends" "${common[@]}"
+start_node fcs_noise_node "$ends" "${common[@]}"
+start_node fcs_ekf_node "$ends" "${common[@]}"
+start_node fcs_controller_node "$ends" "${common[@]}" --ekf "$ekf"
+expect=(fcs_noise_node fcs_ekf_node fcs_controller_node fcs_reference_node)
+if [[ -n $record ]]; then
+  # In lockstep the recorder runs until this script stops it after the run;
+  # in realtime it ends with --duration like the others.
+  record_ends=0
+  [[ -n $duration ]] && record_ends=1
+  start_node fcs_record "$record_ends" "${common[@]}" --out "$record"
+  expect+=(fcs_record)
+  say "recording to $record"
+fi
+case $sensors in
+  plant) start_node fcs_plant_node "$ends" "${common[@]}" --expect "${expect[@]}" ;;
+  replay:*) start_node fcs_replay "$ends" "$replay_file" "${common[@]}" --expect "${expect[@]}" ;;
+  external)
+    say "sensor source: external (publish fcs/sensors/clean on domain $domain$([[ $mode == lockstep ]] && printf ', and fcs/clock step by step in lockstep'))"
+    ;;
+esac
+set +m
+
+if ((ends)); then
+  say "running until the run ends ($([[ $mode == lockstep ]] && printf 'last lockstep step' || printf '%s s' "$duration")); Ctrl-C or launch_scripts/stop_nodeset.sh $run_dir stops it"
+else
+  say "running until SIGINT/SIGTERM (Ctrl-C, or launch_scripts/stop_nodeset.sh $run_dir)"
+fi
+
+# ---------------------------------------------------------------- watch
+run_deadline=""
+if [[ -n $duration ]]; then
+  run_deadline=$((SECONDS + $(awk -v d="$duration" 'BEGIN { printf "%d", d + 0.999 }') + 60))
+fi
+while :; do
+  reap_ended
+  pending_self=0
+  pending=()
+  for pid in "${order[@]}"; do
+    [[ -n ${live[$pid]:-} ]] || continue
+    pending+=("${names[$pid]}")
+    [[ ${self_end[$pid]} == 1 ]] && pending_self=$((pending_self + 1))
+  done
+  if ((ends && pending_self == 0)); then
+    # The run ended; what is left (the lockstep recorder) is stopped now, after
+    # a moment for the last samples in flight.
+    if ((${#pending[@]} > 0)); then
+      sleep 0.5
+      say "stopping ${pending[*]}"
+    fi
+    teardown
+    if ((${#problems[@]} > 0)); then
+      report_problems
+      finish 1 "the run ended but stopping failed: ${problems[0]}"
+    fi
+    finish 0 "node set finished: every node exited 0; logs in $run_dir"
+  fi
+  if [[ -n $finish_deadline ]] && ((SECONDS > finish_deadline)); then
+    fail "the run ended but ${pending[*]} did not end within ${finish_s} s, see the logs in $run_dir"
+  fi
+  if [[ -n $run_deadline ]] && ((SECONDS > run_deadline)); then
+    fail "still running 60 s past --duration: ${pending[*]}, see the logs in $run_dir"
+  fi
+  sleep 0.2
+done

@@ -1,0 +1,199 @@
+#!/usr/bin/env python3
+"""The DDS tools against a running node set (each run in its own network
+namespace when root, on its own domain):
+  (a) a late monitor: fcs_echo started after a lockstep run has begun gets
+      its --count rows, the same values fcs_record wrote;
+  (b) fcs_topics during that run sees fcs/sensors/clean with a publisher and a rate;
+  (c) the sensor source swap: fcs_replay of that run's sensors_clean.csv, with
+      no plant, makes the EKF and the controller compute bit-identical estimates and commands;
+  (d) bad input (unknown topic, missing or malformed replay file) exits 2 with a clear message."""
+import argparse
+import csv
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).parent))
+from netns import run_isolated  # noqa: E402
+from nodeset import NODES, NodeSet  # noqa: E402
+
+ARGS = None
+STEPS = 12000  # the paper scenario: 60 s at 200 Hz
+NODE_NAMES = [f"fcs_{n}_node" for n in NODES]
+X_HAT = ["alpha", "beta", "p", "q", "r"]  # estimate.csv columns of x_hat
+CMD = ["cmd_da_rad", "cmd_de_rad", "cmd_dr_rad"]
+ECHO_COUNT = 5
+
+
+def wait_for_text(ns, name, text, timeout):
+    deadline = time.monotonic() + timeout
+    while text not in ns.log(name):
+        assert ns.procs[name].poll() is None, f"{name} exited:\n{ns.log(name)}"
+        assert time.monotonic() < deadline, f"no '{text}' from {name}:\n{ns.log(name)}"
+        time.sleep(0.05)
+
+
+def finish(ns, names, timeout=30):
+    for name in names:
+        rc = ns.wait(name, timeout=timeout)
+        assert rc == 0, f"{name} exited {rc}:\n{ns.log(name)}"
+
+
+def inner_recorded_run(run_dir, domain):
+    """A lockstep run (EKF in) recorded by fcs_record, with fcs_echo and fcs_topics joining once it runs."""
+    with NodeSet(ARGS.bin_dir, run_dir, domain) as ns:
+        ns.start("fcs_record", "--out", str(run_dir / "rec"), "--count", str(STEPS))
+        for node in NODES:
+            ns.start_node(node, *(["--ekf", "in"] if node == "controller" else []))
+        ns.start_node("plant", "--expect", *NODE_NAMES, "fcs_record")
+        wait_for_text(ns, "fcs_plant_node", "node set ready", timeout=60)
+        time.sleep(0.3)  # well into the run
+        bin_dir, common = Path(ARGS.bin_dir), ["--domain", str(domain)]
+        with open(run_dir / "echo.csv", "w") as out, open(run_dir / "fcs_echo.log", "w") as log:
+            echo = subprocess.Popen([str(bin_dir / "fcs_echo"), *common, "fcs/plant/truth", "--count", str(ECHO_COUNT),
+                                     "--csv"], stdout=out, stderr=log)
+        with open(run_dir / "topics.json", "w") as out, open(run_dir / "fcs_topics.log", "w") as log:
+            topics = subprocess.Popen([str(bin_dir / "fcs_topics"), *common, "--duration", "1", "--json"],
+                                      stdout=out, stderr=log)
+        ns.procs.update({"fcs_echo": echo, "fcs_topics": topics})  # stopped by PID with the rest, whatever happens
+        plant_alive = ns.procs["fcs_plant_node"].poll() is None
+        finish(ns, ["fcs_echo", "fcs_topics"], timeout=30)
+        finish(ns, ["fcs_plant_node"], timeout=180)
+        finish(ns, ["fcs_record", *NODE_NAMES])
+    (run_dir / "monitors_joined_during_run").write_text(f"{plant_alive}\n")
+
+
+def inner_replay_run(run_dir, domain, recording):
+    """The same node set minus the plant: fcs_replay publishes the recorded clean samples in lockstep."""
+    with NodeSet(ARGS.bin_dir, run_dir, domain) as ns:
+        ns.start("fcs_record", "--out", str(run_dir / "rec"), "--count", str(STEPS))
+        for node in NODES:
+            ns.start_node(node, *(["--ekf", "in"] if node == "controller" else []))
+        # fcs_record reports READY only once fcs/plant/truth has a writer, which a replay
+        # set lacks; the replay waits for the four nodes, and this pause lets the
+        # recorder match their writers before step 0 (discovery takes ~0.1 s here).
+        time.sleep(2.0)
+        ns.start("fcs_replay", str(recording / "sensors_clean.csv"), "--mode", "lockstep")
+        finish(ns, ["fcs_replay"], timeout=180)
+        finish(ns, ["fcs_record", *NODE_NAMES])
+
+
+def inner_bad_input(run_dir, domain):
+    """Usage errors; each must exit 2 before any DDS entity exists (the processes run in the namespace anyway)."""
+    run_dir.mkdir(parents=True, exist_ok=True)
+    good = "step,sample_stamp_ns,t_s,alpha_rad,beta_rad,p_radps,q_radps,r_radps,phi_rad,theta_rad,psi_rad,V_mps,h_m," \
+           "servo_a,servo_e,servo_r,thrust_N"
+    row = ",".join(["0", "0"] + ["0.5"] * 15)
+    files = {"bad_header.csv": good.replace("p_radps", "p") + "\n" + row + "\n",
+             "nan_cell.csv": good + "\n" + row + "\n" + row.replace("0,0,0.5,0.5", "1,5000000,0.5,nan", 1) + "\n",
+             "text_cell.csv": good + "\n" + row.replace("0.5", "x", 1) + "\n"}
+    for name, text in files.items():
+        (run_dir / name).write_text(text)
+    cases = {"unknown_topic": ["fcs_echo", "fcs/nope"],
+             "missing_file": ["fcs_replay", str(run_dir / "missing.csv")],
+             **{name: ["fcs_replay", str(run_dir / name)] for name in files}}
+    results = {}
+    for case, argv in cases.items():
+        p = subprocess.run([str(Path(ARGS.bin_dir) / argv[0]), "--domain", str(domain), *argv[1:]],
+                           capture_output=True, text=True, timeout=30)
+        results[case] = {"rc": p.returncode, "stderr": p.stderr + p.stdout}
+    (run_dir / "results.json").write_text(json.dumps(results))
+
+
+def rows(path):
+    return list(csv.DictReader(open(path)))
+
+
+def exact(a, b):
+    return float(a).hex() == float(b).hex()
+
+
+class Tools(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = Path(tempfile.mkdtemp(prefix="fcs_tools_"))
+        cls.recorded = cls.tmp / "recorded"
+        cls.recorded_rc = cls.inner("recorded", cls.recorded, 150 + os.getpid() % 40)
+
+    @staticmethod
+    def inner(kind, run_dir, domain):
+        return run_isolated([sys.executable, __file__, "--inner", kind, str(run_dir), str(domain),
+                             "--bin-dir", ARGS.bin_dir], timeout=400)
+
+    def setUp(self):
+        if self.id().endswith("bad_input"):
+            return
+        self.assertEqual(self.recorded_rc, 0, "the recorded lockstep run failed (logs in %s)" % self.recorded)
+
+    def test_a_late_echo_gets_its_rows(self):
+        self.assertEqual((self.recorded / "monitors_joined_during_run").read_text().strip(), "True",
+                         "the run ended before the monitors started: not a late join")
+        echo = rows(self.recorded / "echo.csv")
+        self.assertEqual(len(echo), ECHO_COUNT)
+        steps = [int(r["step"]) for r in echo]
+        self.assertGreater(steps[0], 0, "fcs_echo should have joined a run already going")
+        self.assertEqual(steps, list(range(steps[0], steps[0] + ECHO_COUNT)), "fcs_echo lost samples")
+        truth = {int(r["step"]): r for r in rows(self.recorded / "rec" / "plant_truth.csv")}
+        for r in echo:
+            t = truth[int(r["step"])]
+            for col in ("t_s", "pn", "pd", "u", "phi", "theta", "p", "q", "r", "V_mps", "alpha_rad", "thrust_N"):
+                self.assertTrue(exact(r[col], t[col]), f"echo {col} at step {r['step']}: {r[col]} vs {t[col]}")
+
+    def test_b_topics_sees_clean_sensors(self):
+        report = json.loads((self.recorded / "topics.json").read_text())
+        topics = {t["topic"]: t for t in report["topics"]}
+        self.assertEqual(len(topics), 9)
+        clean = topics["fcs/sensors/clean"]
+        self.assertEqual(clean["type"], "fcs::msg::SensorSample")
+        self.assertGreaterEqual(clean["publishers"], 1)
+        self.assertGreater(clean["samples"], 0)
+        self.assertGreater(clean["rate_hz"], 0.0)
+        print(f"\nfcs/sensors/clean: {clean['publishers']} publisher(s), {clean['rate_hz']:.0f} Hz in lockstep")
+
+    def test_c_replay_without_plant_is_bit_identical(self):
+        replay = self.tmp / "replay"
+        rc = self.inner("replay", replay, 190 + os.getpid() % 40)
+        self.assertEqual(rc, 0, f"the replay run failed (logs in {replay})")
+        for name, cols in (("sensors_clean.csv", None), ("estimate.csv", X_HAT), ("actuators_command.csv", CMD)):
+            a, b = rows(self.recorded / "rec" / name), rows(replay / "rec" / name)
+            self.assertEqual((len(a), len(b)), (STEPS, STEPS), name)
+            for k, (x, y) in enumerate(zip(a, b)):
+                self.assertEqual((int(x["step"]), int(y["step"])), (k, k), f"{name} row {k}")
+                for col in cols or [c for c in x if c != "step"]:
+                    self.assertTrue(exact(x[col], y[col]), f"{name} {col} differs at step {k}: {x[col]} vs {y[col]}")
+        print(f"\nreplay: {STEPS} estimates and commands bit-identical to the recorded run")
+
+    def test_d_bad_input(self):
+        run_dir = self.tmp / "bad_input"
+        rc = self.inner("bad_input", run_dir, 230)
+        self.assertEqual(rc, 0)
+        results = json.loads((run_dir / "results.json").read_text())
+        for case, r in results.items():
+            self.assertEqual(r["rc"], 2, f"{case}: exit {r['rc']}:\n{r['stderr']}")
+        self.assertIn("fcs/plant/truth", results["unknown_topic"]["stderr"])  # lists the known topics
+        self.assertIn("missing.csv", results["missing_file"]["stderr"])
+        self.assertIn("bad_header.csv:1:6 (p_radps)", results["bad_header.csv"]["stderr"])
+        self.assertIn("nan_cell.csv:3:4 (alpha_rad)", results["nan_cell.csv"]["stderr"])
+        self.assertIn("text_cell.csv:2:3 (t_s)", results["text_cell.csv"]["stderr"])
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--bin-dir", required=True)
+    parser.add_argument("--inner", nargs=3, metavar=("KIND", "RUN_DIR", "DOMAIN"))
+    ARGS, rest = parser.parse_known_args()
+    if ARGS.inner:
+        kind, run_dir, domain = ARGS.inner[0], Path(ARGS.inner[1]), int(ARGS.inner[2])
+        if kind == "recorded":
+            inner_recorded_run(run_dir, domain)
+        elif kind == "replay":
+            inner_replay_run(run_dir, domain, run_dir.parent / "recorded" / "rec")
+        else:
+            inner_bad_input(run_dir, domain)
+        sys.exit(0)
+    unittest.main(argv=[sys.argv[0], *rest], verbosity=2)

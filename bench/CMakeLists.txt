@@ -11,3 +11,6 @@ if(FCS_BUILD_TESTS)
            COMMAND fcs_core_bench --benchmark_filter=BM_ClosedLoopStep --benchmark_min_time=0.01)
   set_tests_properties(fcs_core_bench_smoke PROPERTIES LABELS "bench")
 endif()
+
+# Floor for the node executors' wake-up lateness (used by bench/nodeset_bench.py).
+add_executable(fcs_bare_sleep_loop bare_sleep_loop.cpp)

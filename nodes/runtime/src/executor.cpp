@@ -25,7 +25,9 @@ const char* tryRealtimeScheduling(int fifo_priority) {
   sched_param p{};
   p.sched_priority = fifo_priority;
   const bool fifo = sched_setscheduler(0, SCHED_FIFO, &p) == 0;
-  const bool locked = mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
+  // MCL_ONFAULT: lock pages as they are touched. Without it every thread's whole
+  // 8 MB stack (Fast DDS starts many threads) is faulted in: ~100 MB RSS per node.
+  const bool locked = mlockall(MCL_CURRENT | MCL_FUTURE | MCL_ONFAULT) == 0;
   if (fifo && locked) return "SCHED_FIFO and mlockall in effect";
   if (fifo) return "SCHED_FIFO in effect; mlockall not permitted (pages may fault in)";
   if (locked) return "mlockall in effect; SCHED_FIFO not permitted (running SCHED_OTHER, expect ms-scale jitter)";

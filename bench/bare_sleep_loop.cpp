@@ -1,0 +1,44 @@
+// The floor for executor lateness: a bare 200 Hz clock_nanosleep(TIMER_ABSTIME)
+// loop, with SCHED_FIFO + mlockall when permitted, as the node executor uses.
+//   fcs_bare_sleep_loop SECONDS   -> prints "bare loop lateness: p50 .. us, p99 .. us, max .. us (n ..)"
+#include <sched.h>
+#include <sys/mman.h>
+#include <time.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
+
+int main(int argc, char** argv) {
+  const double seconds = argc > 1 ? std::atof(argv[1]) : 20.0;
+  if (!(seconds > 0.0 && seconds <= 3600.0)) {
+    std::fprintf(stderr, "usage: fcs_bare_sleep_loop SECONDS (0 < SECONDS <= 3600)\n");
+    return 2;
+  }
+  sched_param p{};
+  p.sched_priority = 80;
+  const bool fifo = sched_setscheduler(0, SCHED_FIFO, &p) == 0;
+  mlockall(MCL_CURRENT | MCL_FUTURE | MCL_ONFAULT);
+  const long period = 5000000;
+  const auto n = static_cast<std::size_t>(seconds * 200.0);
+  std::vector<long> lateness(n);
+  timespec next{};
+  clock_gettime(CLOCK_MONOTONIC, &next);
+  for (std::size_t i = 0; i < n; ++i) {
+    next.tv_nsec += period;
+    if (next.tv_nsec >= 1000000000L) {
+      next.tv_nsec -= 1000000000L;
+      ++next.tv_sec;
+    }
+    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
+    timespec now{};
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    lateness[i] = (now.tv_sec - next.tv_sec) * 1000000000L + (now.tv_nsec - next.tv_nsec);
+  }
+  std::sort(lateness.begin(), lateness.end());
+  const auto at = [&](double q) { return static_cast<double>(lateness[static_cast<std::size_t>(q * static_cast<double>(n - 1))]) * 1e-3; };
+  std::printf("bare loop lateness: p50 %.1f us, p99 %.1f us, max %.1f us (n %zu, %s)\n", at(0.5), at(0.99), at(1.0), n,
+              fifo ? "SCHED_FIFO" : "SCHED_OTHER");
+  return 0;
+}

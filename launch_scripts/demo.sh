@@ -1,11 +1,60 @@
 #!/usr/bin/env bash
-# The README's main job: installs what is missing, builds, flies the paper
-# scenario with the EKF in and out of the loop and prints the metrics table.
-# Results (metrics.json, one CSV trace per run) go to ${FCS_DEMO_OUT:-runs/demo}.
+# The README's main job: installs what is missing, builds, then
+#  1. flies the paper scenario in-process (fcs_sim), EKF in and out, and prints the metrics table;
+#  2. flies it through the DDS node set in lockstep, EKF in and out, and prints the
+#     same table computed from the recordings;
+#  3. runs the node set 10 s in realtime and prints its rates and latencies.
+# Results go to ${FCS_DEMO_OUT:-runs/demo}.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./launch_scripts/install_deps.sh
 ./launch_scripts/build.sh
+build=${FCS_BUILD_DIR:-build}
 out=${FCS_DEMO_OUT:-runs/demo}
+rm -rf "$out"
+mkdir -p "$out"
+
 echo
-"${FCS_BUILD_DIR:-build}/nodes/sim/fcs_sim" run --scenario paper --ekf both --out "$out"
+echo "== 1. in-process (fcs_sim)"
+"$build/nodes/sim/fcs_sim" run --scenario paper --ekf both --out "$out/sim"
+
+echo
+echo "== 2. DDS node set, lockstep (five processes; each run ~5 s)"
+for ekf in in out; do
+  ./launch_scripts/private_netns.sh ./launch_scripts/start_nodeset.sh --mode lockstep --sensors plant --ekf "$ekf" \
+    --record "$out/nodeset_$ekf/rec" --run-dir "$out/nodeset_$ekf" --build "$build" >"$out/nodeset_$ekf.log" 2>&1 ||
+    { echo "node set run (EKF $ekf) failed:"; tail -n 20 "$out/nodeset_$ekf.log"; exit 1; }
+done
+"$build/nodes/sim/fcs_sim" metrics --ekf-in "$out/nodeset_in/rec" --ekf-out "$out/nodeset_out/rec" \
+  --json "$out/nodeset_metrics.json"
+if cmp -s <(cut -d, -f3-5 "$out/nodeset_in/rec/actuators_command.csv" | tail -n +2) \
+          <(cut -d, -f31-33 "$out/sim/trace_ekf_in.csv" | tail -n +2); then
+  echo "EKF in: the node set's 12000 actuator commands equal fcs_sim's, digit for digit"
+fi
+
+echo
+echo "== 3. DDS node set, realtime 10 s at 200 Hz"
+./launch_scripts/private_netns.sh ./launch_scripts/start_nodeset.sh --mode realtime --sensors plant --ekf in \
+  --duration 10 --record "$out/realtime/rec" --run-dir "$out/realtime" --build "$build" >"$out/realtime.log" 2>&1 ||
+  { echo "realtime run failed:"; tail -n 20 "$out/realtime.log"; exit 1; }
+python3 - "$out/realtime" <<'PY'
+import csv, sys
+from pathlib import Path
+run = Path(sys.argv[1])
+rows = list(csv.DictReader(open(run / "rec" / "health.csv")))
+for node in sorted({r["node"] for r in rows} - {"fcs_record"}):
+    own = [r for r in rows if r["node"] == node]
+    active = [b for a, b in zip(own, own[1:]) if b["steps"] != a["steps"]][1:-1]
+    if len(active) < 2:
+        continue
+    steps = float(active[-1]["steps"]) - float(active[0]["steps"])
+    secs = (int(active[-1]["sample_stamp_ns"]) - int(active[0]["sample_stamp_ns"])) * 1e-9
+    print(f"  {node:22s} {steps / secs:7.2f} Hz   overruns {own[-1]['overruns']:>3}   stale inputs {own[-1]['stale_inputs']}")
+plant_log = next(run.glob("fcs_plant_node*.log")).read_text()
+for what in ("chain latency", "wake-up lateness"):
+    line = next((l for l in plant_log.splitlines() if what in l), None)
+    if line:
+        print("  " + line.split("] ")[-1])
+PY
+echo
+echo "results in $out"

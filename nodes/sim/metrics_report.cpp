@@ -71,9 +71,14 @@ void printTable(std::ostream& out, const ReportHeader& h, const RunSet& runs) {
       cols.emplace_back(std::string(name) == "ekf_in" ? "EKF in" : "EKF out", &it->second);
 
   char line[256];
-  std::snprintf(line, sizeof line, "scenario %s | seed %llu | uncertainty F = %+.2f | %.1f s simulated | wall %.3f s\n\n",
-                h.scenario.c_str(), static_cast<unsigned long long>(h.seed), h.uncertainty, h.duration_s, h.wall_s);
+  std::snprintf(line, sizeof line, "scenario %s | seed %llu | uncertainty F = %+.2f | %.1f s simulated",
+                h.scenario.c_str(), static_cast<unsigned long long>(h.seed), h.uncertainty, h.duration_s);
   out << line;
+  if (h.wall_s > 0.0) {  // not known for a recording
+    std::snprintf(line, sizeof line, " | wall %.3f s", h.wall_s);
+    out << line;
+  }
+  out << "\n\n";
   const auto row = [&](const std::string& label, auto&& cell) {
     std::snprintf(line, sizeof line, "%-52s", label.c_str());
     out << line;

@@ -1,0 +1,50 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!-- Opt-in profile for a node set spread over several hosts:
+       --profiles-file config/dds/profiles_multihost.xml --profile fcs_multihost
+     UDPv4 only (no shared memory: peers are on other machines), standard SPDP
+     multicast discovery on every interface (add an initialPeersList under
+     <builtin> if multicast is not routed between your hosts).
+     Do not use it on a machine whose network you do not control. -->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>fcs_udp</transport_id>
+        <type>UDPv4</type>
+        <maxInitialPeersRange>32</maxInitialPeersRange>
+      </transport_descriptor>
+    </transport_descriptors>
+
+    <participant profile_name="fcs_multihost">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>fcs_udp</transport_id>
+        </userTransports>
+      </rtps>
+    </participant>
+
+    <!-- Same QoS as the local profile (see profiles.xml for why). -->
+    <data_writer profile_name="fcs_state_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="fcs_state_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+  </profiles>
+</dds>

@@ -226,15 +226,24 @@ describe_exit() {
 }
 
 # start_node NAME SELF_END ARGS...: starts bin_dir/NAME ARGS... in the
-# background (a process group of its own: job control is on), with its log;
-# SELF_END=1 when it ends by itself at the end of the run.
+# background with its log; SELF_END=1 when it ends by itself at the end of the
+# run. Job control is on for the fork only: the node gets a process group of
+# its own, so a Ctrl-C on the terminal reaches this script only, and each node
+# gets a single SIGTERM, from teardown (a second one can hang or crash a
+# stopping node).
 start_node() {
   local name=$1 self=$2 pid
   shift 2
   printf '%q ' "$bin_dir/$name" "$@" >>"$run_dir/commands.txt"
   printf '\n' >>"$run_dir/commands.txt"
-  "$bin_dir/$name" "$@" </dev/null >"$(log_of "$name")" 2>&1 3>&- &
+  set -m
+  # (the subshell restores SIGPIPE, ignored by this script, then becomes the node)
+  (
+    trap - PIPE
+    exec "$bin_dir/$name" "$@"
+  ) </dev/null >"$(log_of "$name")" 2>&1 3>&- &
   pid=$!
+  set +m
   names[$pid]=$name
   live[$pid]=1
   order+=("$pid")
@@ -256,13 +265,23 @@ reap_ended() {
     wait "$pid" || rc=$?
     unset "live[$pid]"
     if ((tearing_down)); then
-      if ((rc != 0)); then
+      # killed by our own SIGTERM (before it set up its handler): stopped, not failed
+      if ((rc != 0)) && ! [[ $rc == 143 && ${signalled[$pid]:-} == TERM ]]; then
         problems+=("also: $(describe_exit "${names[$pid]}" "$rc"), see $(log_of "${names[$pid]}")")
       fi
     else
       on_ended "$pid" "${names[$pid]}" "$rc"
     fi
   done
+}
+
+some_not_up() {  # true while a running node has not logged "up:" (signal handler and DDS endpoints set up)
+  local pid
+  for pid in "${order[@]}"; do
+    [[ -n ${live[$pid]:-} ]] || continue
+    grep -q '\] up: ' "$(log_of "${names[$pid]}")" 2>/dev/null || return 0
+  done
+  return 1
 }
 
 live_count() {
@@ -290,6 +309,14 @@ teardown() {
   fi
   reap_ended
   (($(live_count) > 0)) || return 0
+  # A node that has not logged "up:" yet may not have its signal handler: a
+  # SIGTERM would kill it outright, leaving its shared-memory files behind.
+  # Give such nodes up to 2 s to get there.
+  for ((i = 0; i < 20 && !hurry; i++)); do
+    some_not_up || break
+    sleep 0.1
+    reap_ended
+  done
   for ((i = ${#order[@]} - 1; i >= 0; i--)); do
     pid=${order[i]}
     if [[ -n ${live[$pid]:-} && -z ${signalled[$pid]:-} ]] && proc_alive "$pid" "${ticks[$pid]}"; then
@@ -358,6 +385,23 @@ fail() {
   finish 1 "$msg" quiet
 }
 
+# settle: before a lockstep source starts, until every node started so far logged
+# "up:" (its DDS endpoints exist; at most 10 s), then 0.5 s for discovery.
+# The source waits for their READY anyway; this narrows a start-up race in
+# the nodes (a subscriber reports READY when it has matched the writer, not
+# when the writer has matched it, so a first sample can be lost). A node that
+# fails meanwhile is reported at once.
+settle() {
+  local i
+  for ((i = 0; i < 100; i++)); do
+    reap_ended
+    some_not_up || break
+    sleep 0.1
+  done
+  sleep 0.5
+  reap_ended
+}
+
 finish_deadline=""
 on_ended() {  # on_ended PID NAME RC
   local pid=$1 name=$2 rc=$3
@@ -385,7 +429,8 @@ on_exit() {  # an error of this script itself (set -e): still stop everything
   local rc=$?
   teardown
   report_problems
-  say_err "unexpected error (exit $rc), see $run_dir/launcher.log"
+  say_err "unexpected error (exit $rc), see $run_dir/launcher.log" || true
+  printf '%d unexpected error, see launcher.log\n' "$rc" >"$run_dir/result"
   exit "$rc"
 }
 
@@ -398,6 +443,9 @@ trap on_exit EXIT
 trap 'on_signal INT 2' INT
 trap 'on_signal TERM 15' TERM
 trap 'on_signal HUP 1' HUP
+# A closed stdout (| head) makes a message fail (set -e: on_exit, teardown)
+# instead of killing this script by SIGPIPE with its nodes left running.
+trap '' PIPE
 say "run directory: $run_dir"
 say "mode $mode, sensors $sensors, EKF $ekf, domain $domain${duration:+, $duration s}"
 
@@ -407,10 +455,6 @@ common=(--mode "$mode" --domain "$domain")
 ends=0
 [[ $mode == lockstep || -n $duration ]] && ends=1
 
-# Job control while starting: every node in a process group of its own, so a
-# Ctrl-C on the terminal reaches this script only, and each node gets a single
-# SIGTERM, from teardown (a second one can hang or crash a stopping node).
-set -m
 start_node fcs_reference_node "$ends" "${common[@]}"
 start_node fcs_noise_node "$ends" "${common[@]}"
 start_node fcs_ekf_node "$ends" "${common[@]}"
@@ -425,17 +469,22 @@ if [[ -n $record ]]; then
   expect+=(fcs_record)
   say "recording to $record"
 fi
+[[ $mode == lockstep ]] && settle  # realtime: no step 0 to lose; --duration already runs
 case $sensors in
   plant) start_node fcs_plant_node "$ends" "${common[@]}" --expect "${expect[@]}" ;;
   replay:*) start_node fcs_replay "$ends" "$replay_file" "${common[@]}" --expect "${expect[@]}" ;;
   external)
-    say "sensor source: external (publish fcs/sensors/clean on domain $domain$([[ $mode == lockstep ]] && printf ', and fcs/clock step by step in lockstep'))"
+    if [[ $mode == lockstep ]]; then
+      say "sensor source: external (publish fcs/sensors/clean and fcs/clock, step by step, on domain $domain)"
+    else
+      say "sensor source: external (publish fcs/sensors/clean on domain $domain)"
+    fi
     ;;
 esac
-set +m
 
 if ((ends)); then
-  say "running until the run ends ($([[ $mode == lockstep ]] && printf 'last lockstep step' || printf '%s s' "$duration")); Ctrl-C or launch_scripts/stop_nodeset.sh $run_dir stops it"
+  if [[ $mode == lockstep ]]; then until="the last lockstep step"; else until="$duration s"; fi
+  say "running until $until; Ctrl-C or launch_scripts/stop_nodeset.sh $run_dir stops it"
 else
   say "running until SIGINT/SIGTERM (Ctrl-C, or launch_scripts/stop_nodeset.sh $run_dir)"
 fi

@@ -125,6 +125,7 @@ int main(int argc, char** argv) {
   double rate_hz = 200.0;
   std::vector<std::string> expect{"fcs_noise_node", "fcs_ekf_node", "fcs_controller_node", "fcs_reference_node"};
   double start_timeout_s = 30.0;
+  int clean_readers = 1;
   const auto options = [&](CLI::App& app) {
     // The file is read and checked while the command line is parsed, so a bad
     // file exits 2 with its line and column before any DDS entity exists.
@@ -143,6 +144,11 @@ int main(int argc, char** argv) {
     app.add_option("--rate-hz", rate_hz, "realtime: rows published per second")->check(CLI::Range(1.0, 10000.0));
     app.add_option("--expect", expect, "nodes that must report READY before the first row");
     app.add_option("--start-timeout", start_timeout_s, "lockstep: give up if the set is not ready after this long [s]");
+    // A recorder cannot be awaited by name (fcs_record reports READY only once fcs/plant/truth
+    // has a writer, and a replay set has none): count it among the readers instead.
+    app.add_option("--clean-readers", clean_readers,
+                   "lockstep: wait until fcs/sensors/clean has this many readers (e.g. 2: noise node and fcs_record)")
+        ->check(CLI::Range(1, 64));
   };
   return runNode("fcs_replay", "publish recorded fcs/sensors/clean samples", argc, argv, options, [&](NodeContext& ctx) {
     const bool lockstep = ctx.lockstep();
@@ -175,7 +181,8 @@ int main(int argc, char** argv) {
 
     // Ready as the plant is: every expected node READY and, in lockstep, this node's endpoints matched.
     const auto setReady = [&] {
-      const bool mine = clean.matchedReaders() > 0 && clock.matchedReaders() > 0 && command.matchedWriters() > 0;
+      const bool mine =
+          clean.matchedReaders() >= clean_readers && clock.matchedReaders() > 0 && command.matchedWriters() > 0;
       ctx.counters().state = mine ? msg::NODE_READY : msg::NODE_STARTING;
       std::lock_guard<std::mutex> lock(ready_mutex);
       for (const std::string& n : expect)

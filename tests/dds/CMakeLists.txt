@@ -9,3 +9,7 @@ add_test(NAME dds_realtime
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_realtime.py
                  --bin-dir ${CMAKE_BINARY_DIR}/nodes --fcs-sim $<TARGET_FILE:fcs_sim>)
 set_tests_properties(dds_realtime PROPERTIES LABELS "dds" TIMEOUT 300 RUN_SERIAL TRUE)
+add_test(NAME dds_launch_scripts
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_launch_scripts.py
+                 --bin-dir ${CMAKE_BINARY_DIR}/nodes --repo ${PROJECT_SOURCE_DIR})
+set_tests_properties(dds_launch_scripts PROPERTIES LABELS "dds" TIMEOUT 600 RUN_SERIAL TRUE)

@@ -35,18 +35,19 @@ STEPS = 12000
 OUR_BINARIES = {"fcs_reference_node", "fcs_noise_node", "fcs_ekf_node", "fcs_controller_node", "fcs_plant_node",
                 "fcs_record", "fcs_replay"}
 SHM_PREFIXES = ("fastrtps_", "fast_datasharing_")
-# Domain ids of this run: 8 in a row (one per case), apart from those of
+# Domain ids of this run: 9 in a row (one per case), apart from those of
 # test_lockstep_matches_sim.py (40..149).
-DOMAIN_BASE = 150 + (os.getpid() % 10) * 8
+DOMAIN_BASE = 150 + (os.getpid() % 9) * 9
 CASES = {  # case: (domain offset, namespace timeout [s])
     "lockstep_record": (0, 300),
     "bad_config": (1, 120),
     "node_dies": (2, 120),
     "interrupt": (3, 120),
-    "stop_script": (4, 120),
+    "stop_script": (4, 240),
     "order_reverse": (5, 300),
     "order_shuffled": (6, 300),
     "bad_arguments": (7, 120),
+    "realtime_duration": (8, 120),
 }
 
 
@@ -178,9 +179,14 @@ def shm_holders():
 
 
 def wait_running(script, run_dir, n_nodes, timeout=30):
-    """Until the script says it runs and its n_nodes processes are up."""
-    return wait_for(lambda: script.proc.poll() is None and "running until" in script.out.read_text()
-                    and sum(same_process(*p) for p in read_pids(run_dir)) == n_nodes, timeout)
+    """Until the script says it runs, its n_nodes processes are up and each logged "up:" (its
+    signal handlers and DDS endpoints exist)."""
+    def up():
+        pids = read_pids(run_dir)
+        return (script.proc.poll() is None and "running until" in script.out.read_text()
+                and sum(same_process(*p) for p in pids) == n_nodes
+                and all("] up: " in (Path(run_dir) / f"{name}.log").read_text() for _, name, _ in pids))
+    return wait_for(up, timeout)
 
 
 # ------------------------------------------------------------------ cases (inside the namespace)
@@ -198,6 +204,19 @@ def case_lockstep_record(work, domain):
             "plant_steps": re.findall(r"stopping after (\d+) steps", logs.get("fcs_plant_node", "")),
             "cmd_steps": csv_steps(cmd_csv) if cmd_csv.exists() else None,
             "leftovers": leftovers(run_dir)}
+
+
+def case_realtime_duration(work, domain):
+    run_dir, rec = work / "run", work / "rec"
+    s = Script(work, "start", *start_args(domain, run_dir, "--mode", "realtime", "--sensors", "plant", "--ekf", "out",
+                                          "--duration", "3", "--record", str(rec)))
+    rc = s.wait(60)
+    out, err = s.text()
+    logs = {name: (run_dir / f"{name}.log").read_text() for _, name, _ in read_pids(run_dir)}
+    cmd_csv = rec / "actuators_command.csv"
+    return {"rc": rc, "out": out, "err": err, "wall_s": time.monotonic() - s.t0, "nodes": sorted(logs),
+            "stopped": {n: "stopping after" in t for n, t in logs.items()},
+            "cmd_rows": len(csv_steps(cmd_csv)) if cmd_csv.exists() else None, "leftovers": leftovers(run_dir)}
 
 
 def case_bad_config(work, domain):
@@ -289,6 +308,7 @@ def case_stop_script(work, domain):
     run2 = work / "run2"
     s2 = Script(work, "start2", *start_args(domain, run2, "--mode", "realtime", "--sensors", "plant", "--ekf", "out"))
     result["up2"] = wait_running(s2, run2, 5)
+    time.sleep(1)
     s2.proc.kill()
     s2.proc.wait()
     stop2 = Script(work, "stop2", str(run2), script="stop_nodeset.sh")
@@ -328,12 +348,13 @@ def fly_in_order(work, domain, order):
         rcs = {}
         for name in ["fcs_plant_node", "fcs_record"] + [f"fcs_{n}_node" for n in NODES]:
             try:
-                rcs[name] = ns.wait(name, timeout=150 if name == "fcs_plant_node" else 20)
+                rcs[name] = ns.wait(name, timeout=120 if name == "fcs_plant_node" else 10)
             except subprocess.TimeoutExpired:
                 rcs[name] = None
         logs = {name: ns.log(name) for name in rcs}
     cmd_csv = rec / "actuators_command.csv"
-    return {"order": order, "rcs": rcs,
+    rec_rows = {f.stem: len(csv_steps(f)) for f in sorted(rec.glob("*.csv")) if f.stem != "health"}
+    return {"order": order, "rcs": rcs, "rec_rows": rec_rows,
             "steps": {n: re.findall(r"stopping after (\d+) steps", t) for n, t in logs.items()},
             "cmd_steps": csv_steps(cmd_csv) if cmd_csv.exists() else None,
             "plant_log_tail": logs["fcs_plant_node"][-2000:]}
@@ -379,14 +400,14 @@ def case_bad_arguments(work, domain):
     for i, (args, words) in enumerate(cases):
         run_dir = work / f"run{i}"
         s = Script(work, f"start{i}", *args, "--run-dir", str(run_dir))
-        rc = s.wait(20)
+        rc = s.wait(5)
         out, err = s.text()
         results.append({"args": args, "words": words, "rc": rc, "err": err, "started": run_dir.exists()})
     stop = Script(work, "stop_bad", "--bogus", script="stop_nodeset.sh")
-    results.append({"args": ["stop_nodeset.sh", "--bogus"], "words": ["--bogus"], "rc": stop.wait(20),
+    results.append({"args": ["stop_nodeset.sh", "--bogus"], "words": ["--bogus"], "rc": stop.wait(5),
                     "err": stop.text()[1], "started": False})
     stop = Script(work, "stop_missing", str(work / "no_such_run"), script="stop_nodeset.sh")
-    results.append({"args": ["stop_nodeset.sh", "no_such_run"], "words": ["no_such_run"], "rc": stop.wait(20),
+    results.append({"args": ["stop_nodeset.sh", "no_such_run"], "words": ["no_such_run"], "rc": stop.wait(5),
                     "err": stop.text()[1], "started": False})
     return {"results": results}
 
@@ -403,6 +424,19 @@ def run_inner(case, work, domain):
 
 # ------------------------------------------------------------------ the tests (outside)
 
+def missing_ranges(steps):
+    """The steps 0..STEPS-1 absent from steps, as "a-b" ranges."""
+    missing = sorted(set(range(STEPS)) - set(steps))
+    ranges, start = [], None
+    for i, k in enumerate(missing):
+        if start is None:
+            start = k
+        if i + 1 == len(missing) or missing[i + 1] != k + 1:
+            ranges.append(f"{start}-{k}" if k > start else str(k))
+            start = None
+    return ", ".join(ranges) or "none"
+
+
 def tail(text, n=25):
     return "\n".join(text.splitlines()[-n:])
 
@@ -412,9 +446,18 @@ class LaunchScripts(unittest.TestCase):
     def setUpClass(cls):
         cls.tmp = Path(tempfile.mkdtemp(prefix="fcs_launch_"))
 
+        cls.keep = bool(os.environ.get("FCS_KEEP_TEST_DIRS"))
+
+    def tearDown(self):
+        result = getattr(self._outcome, "result", None)
+        if result is None or any(t is self for t, _ in result.failures + result.errors):
+            type(self).keep = True
+
     @classmethod
     def tearDownClass(cls):
-        if not os.environ.get("FCS_KEEP_TEST_DIRS"):
+        if cls.keep:
+            print(f"\nrun directories kept in {cls.tmp}")
+        else:
             shutil.rmtree(cls.tmp, ignore_errors=True)
 
     def inner(self, case):
@@ -439,9 +482,20 @@ class LaunchScripts(unittest.TestCase):
         self.assertTrue(all(r["stopped"].values()), f"logs without 'stopping after': {r['stopped']}")
         self.assertEqual(r["plant_steps"], [str(STEPS)])
         self.assertIsNotNone(r["cmd_steps"], "no actuators_command.csv in the recording")
-        self.assertEqual(r["cmd_steps"], list(range(STEPS)), "command rows are not steps 0..11999")
+        self.assertEqual(r["cmd_steps"], list(range(STEPS)), f"command rows are not steps 0..{STEPS - 1}: "
+                         f"{len(r['cmd_steps'])} rows, missing {missing_ranges(r['cmd_steps'])}")
         self.assertNoLeftovers(r)
         print(f"\nlockstep run via start_nodeset.sh: {STEPS} command rows, {r['wall_s']:.1f} s")
+
+    def test_a_realtime_run_with_duration(self):
+        r = self.inner("realtime_duration")
+        self.assertEqual(r["rc"], 0, f"start_nodeset.sh failed:\n{tail(r['out'])}\n{tail(r['err'])}")
+        self.assertEqual(len(r["nodes"]), 6)
+        self.assertTrue(all(r["stopped"].values()), f"logs without 'stopping after': {r['stopped']}")
+        self.assertGreater(r["cmd_rows"] or 0, 100, "hardly any command recorded in 3 s at 200 Hz")
+        self.assertLess(r["wall_s"], 30)
+        self.assertNoLeftovers(r)
+        print(f"\nrealtime --duration 3: exit 0 after {r['wall_s']:.1f} s, {r['cmd_rows']} command rows")
 
     def test_b_failing_node_is_named(self):
         r = self.inner("bad_config")
@@ -450,7 +504,8 @@ class LaunchScripts(unittest.TestCase):
         self.assertIsNotNone(r["named"], f"no 'NODE exited N, see LOG' in:\n{r['err']}")
         self.assertIn(r["named"], OUR_BINARIES)
         self.assertIn("c1", r["named_log"], "the named node's log does not tell about c1")
-        self.assertEqual(r["n_pids"], 5)
+        # every node rejects the config (each loads all of config/); the plant may not even be started
+        self.assertGreaterEqual(r["n_pids"], 4)
         self.assertNoLeftovers(r)
         self.assertLess(r["wall_s"], 30)
         print(f"\nbad config: exit {r['rc']} in {r['wall_s']:.1f} s: {r['err'].splitlines()[0]}")
@@ -498,12 +553,12 @@ class LaunchScripts(unittest.TestCase):
 
     def check_order(self, case):
         r = self.inner(case)
-        msg = f"order {r['order']}:\n{r['plant_log_tail']}"
+        msg = f"order {r['order']}, rows recorded {r['rec_rows']}:\n{r['plant_log_tail']}"
         self.assertEqual(r["rcs"], {n: 0 for n in r["rcs"]}, msg)
         self.assertEqual(r["steps"]["fcs_plant_node"], [str(STEPS)], msg)
         for n in NODES:
             self.assertEqual(r["steps"][f"fcs_{n}_node"], [str(STEPS)], msg)
-        self.assertEqual(r["cmd_steps"], list(range(STEPS)), msg)
+        self.assertEqual(r["cmd_steps"], list(range(STEPS)), f"missing {missing_ranges(r['cmd_steps'] or [])}; {msg}")
         print(f"\nstart order {' '.join(r['order'])}: {STEPS} steps, every node exit 0")
 
     def test_d_reverse_start_order(self):

@@ -3,7 +3,7 @@
 namespace when root, on its own domain):
   (a) a late monitor: fcs_echo started after a lockstep run has begun gets
       its --count rows, the same values fcs_record wrote;
-  (b) fcs_topics during that run sees fcs/sensors/clean with a publisher and a rate;
+  (b) fcs_topics listening during that run sees fcs/sensors/clean with a publisher and a rate;
   (c) the sensor source swap: fcs_replay of that run's sensors_clean.csv, with
       no plant, makes the EKF and the controller compute bit-identical estimates and commands;
   (d) bad input (unknown topic, missing or malformed replay file) exits 2 with a clear message."""
@@ -11,6 +11,7 @@ import argparse
 import csv
 import json
 import os
+import signal
 import subprocess
 import sys
 import tempfile
@@ -30,6 +31,24 @@ CMD = ["cmd_da_rad", "cmd_de_rad", "cmd_dr_rad"]
 ECHO_COUNT = 5
 
 
+def profile_args():
+    return ["--profiles-file", ARGS.profiles_file] if ARGS.profiles_file else []
+
+
+class ToolSet(NodeSet):
+    """A NodeSet whose processes all take --profiles-file when the test was given one."""
+
+    def start(self, name, *args):
+        return super().start(name, *args, *profile_args())
+
+    def start_capture(self, name, out_path, *args):
+        """A tool whose stdout is its result: stdout to out_path, stderr to <name>.log."""
+        with open(out_path, "w") as out, open(self.run_dir / f"{name}.log", "w") as log:
+            self.procs[name] = subprocess.Popen([str(self.bin_dir / name), "--domain", str(self.domain), *args,
+                                                 *profile_args()], stdout=out, stderr=log)
+        return self.procs[name]
+
+
 def wait_for_text(ns, name, text, timeout):
     deadline = time.monotonic() + timeout
     while text not in ns.log(name):
@@ -40,47 +59,60 @@ def wait_for_text(ns, name, text, timeout):
 
 def finish(ns, names, timeout=30):
     for name in names:
-        rc = ns.wait(name, timeout=timeout)
+        try:
+            rc = ns.wait(name, timeout=timeout)
+        except subprocess.TimeoutExpired:
+            raise AssertionError(f"{name} still running after {timeout} s (a lockstep run that stalled?):\n"
+                                 f"{ns.log(name)[-2000:]}") from None
         assert rc == 0, f"{name} exited {rc}:\n{ns.log(name)}"
 
 
+def stop_recorder(ns):
+    """fcs_record stops by --count only once every topic has that many samples: never in a
+    replay set (no fcs/plant/truth), nor when it lost one. Once the nodes are done, SIGTERM
+    ends it; the tests then see what it recorded."""
+    try:
+        ns.wait("fcs_record", timeout=1.0)
+    except subprocess.TimeoutExpired:
+        ns.procs["fcs_record"].send_signal(signal.SIGTERM)
+    finish(ns, ["fcs_record"])
+
+
 def inner_recorded_run(run_dir, domain):
-    """A lockstep run (EKF in) recorded by fcs_record, with fcs_echo and fcs_topics joining once it runs."""
-    with NodeSet(ARGS.bin_dir, run_dir, domain) as ns:
+    """A lockstep run (EKF in) recorded by fcs_record, watched by fcs_topics, and fcs_echo joining once it runs."""
+    with ToolSet(ARGS.bin_dir, run_dir, domain) as ns:
         ns.start("fcs_record", "--out", str(run_dir / "rec"), "--count", str(STEPS))
         for node in NODES:
             ns.start_node(node, *(["--ekf", "in"] if node == "controller" else []))
+        # fcs_topics listens across the start of the run: 4 s from here covers set-up and
+        # the first seconds of the ~5 s run. (fcs_echo is the late joiner.)
+        ns.start_capture("fcs_topics", run_dir / "topics.json", "--duration", "4", "--json")
         ns.start_node("plant", "--expect", *NODE_NAMES, "fcs_record")
         wait_for_text(ns, "fcs_plant_node", "node set ready", timeout=60)
         time.sleep(0.3)  # well into the run
-        bin_dir, common = Path(ARGS.bin_dir), ["--domain", str(domain)]
-        with open(run_dir / "echo.csv", "w") as out, open(run_dir / "fcs_echo.log", "w") as log:
-            echo = subprocess.Popen([str(bin_dir / "fcs_echo"), *common, "fcs/plant/truth", "--count", str(ECHO_COUNT),
-                                     "--csv"], stdout=out, stderr=log)
-        with open(run_dir / "topics.json", "w") as out, open(run_dir / "fcs_topics.log", "w") as log:
-            topics = subprocess.Popen([str(bin_dir / "fcs_topics"), *common, "--duration", "1", "--json"],
-                                      stdout=out, stderr=log)
-        ns.procs.update({"fcs_echo": echo, "fcs_topics": topics})  # stopped by PID with the rest, whatever happens
+        ns.start_capture("fcs_echo", run_dir / "echo.csv", "fcs/plant/truth", "--count", str(ECHO_COUNT), "--csv")
         plant_alive = ns.procs["fcs_plant_node"].poll() is None
         finish(ns, ["fcs_echo", "fcs_topics"], timeout=30)
-        finish(ns, ["fcs_plant_node"], timeout=180)
-        finish(ns, ["fcs_record", *NODE_NAMES])
-    (run_dir / "monitors_joined_during_run").write_text(f"{plant_alive}\n")
+        finish(ns, ["fcs_plant_node"], timeout=90)
+        finish(ns, NODE_NAMES)
+        stop_recorder(ns)
+    (run_dir / "echo_joined_during_run").write_text(f"{plant_alive}\n")
 
 
 def inner_replay_run(run_dir, domain, recording):
     """The same node set minus the plant: fcs_replay publishes the recorded clean samples in lockstep."""
-    with NodeSet(ARGS.bin_dir, run_dir, domain) as ns:
+    with ToolSet(ARGS.bin_dir, run_dir, domain) as ns:
         ns.start("fcs_record", "--out", str(run_dir / "rec"), "--count", str(STEPS))
         for node in NODES:
             ns.start_node(node, *(["--ekf", "in"] if node == "controller" else []))
-        # fcs_record reports READY only once fcs/plant/truth has a writer, which a replay
-        # set lacks; the replay waits for the four nodes, and this pause lets the
-        # recorder match their writers before step 0 (discovery takes ~0.1 s here).
+        # fcs_record reports READY only once fcs/plant/truth has a writer, which a replay set
+        # lacks: the replay waits for it as a second reader of fcs/sensors/clean instead, and
+        # this pause lets it match the four nodes' writers (discovery takes ~0.1 s when idle).
         time.sleep(2.0)
-        ns.start("fcs_replay", str(recording / "sensors_clean.csv"), "--mode", "lockstep")
-        finish(ns, ["fcs_replay"], timeout=180)
-        finish(ns, ["fcs_record", *NODE_NAMES])
+        ns.start("fcs_replay", str(recording / "sensors_clean.csv"), "--mode", "lockstep", "--clean-readers", "2")
+        finish(ns, ["fcs_replay"], timeout=90)
+        finish(ns, NODE_NAMES)
+        stop_recorder(ns)
 
 
 def inner_bad_input(run_dir, domain):
@@ -106,7 +138,8 @@ def inner_bad_input(run_dir, domain):
 
 
 def rows(path):
-    return list(csv.DictReader(open(path)))
+    with open(path) as f:
+        return list(csv.DictReader(f))
 
 
 def exact(a, b):
@@ -122,8 +155,9 @@ class Tools(unittest.TestCase):
 
     @staticmethod
     def inner(kind, run_dir, domain):
+        extra = ["--profiles-file", ARGS.profiles_file] if ARGS.profiles_file else []
         return run_isolated([sys.executable, __file__, "--inner", kind, str(run_dir), str(domain),
-                             "--bin-dir", ARGS.bin_dir], timeout=400)
+                             "--bin-dir", ARGS.bin_dir, *extra], timeout=400)
 
     def setUp(self):
         if self.id().endswith("bad_input"):
@@ -131,8 +165,8 @@ class Tools(unittest.TestCase):
         self.assertEqual(self.recorded_rc, 0, "the recorded lockstep run failed (logs in %s)" % self.recorded)
 
     def test_a_late_echo_gets_its_rows(self):
-        self.assertEqual((self.recorded / "monitors_joined_during_run").read_text().strip(), "True",
-                         "the run ended before the monitors started: not a late join")
+        self.assertEqual((self.recorded / "echo_joined_during_run").read_text().strip(), "True",
+                         "the run ended before fcs_echo started: not a late join")
         echo = rows(self.recorded / "echo.csv")
         self.assertEqual(len(echo), ECHO_COUNT)
         steps = [int(r["step"]) for r in echo]
@@ -140,6 +174,7 @@ class Tools(unittest.TestCase):
         self.assertEqual(steps, list(range(steps[0], steps[0] + ECHO_COUNT)), "fcs_echo lost samples")
         truth = {int(r["step"]): r for r in rows(self.recorded / "rec" / "plant_truth.csv")}
         for r in echo:
+            self.assertIn(int(r["step"]), truth, "fcs_record lost the truth sample fcs_echo printed")
             t = truth[int(r["step"])]
             for col in ("t_s", "pn", "pd", "u", "phi", "theta", "p", "q", "r", "V_mps", "alpha_rad", "thrust_N"):
                 self.assertTrue(exact(r[col], t[col]), f"echo {col} at step {r['step']}: {r[col]} vs {t[col]}")
@@ -161,7 +196,8 @@ class Tools(unittest.TestCase):
         self.assertEqual(rc, 0, f"the replay run failed (logs in {replay})")
         for name, cols in (("sensors_clean.csv", None), ("estimate.csv", X_HAT), ("actuators_command.csv", CMD)):
             a, b = rows(self.recorded / "rec" / name), rows(replay / "rec" / name)
-            self.assertEqual((len(a), len(b)), (STEPS, STEPS), name)
+            # A recorder that falls behind loses samples (KEEP_LAST history): nothing to compare then.
+            self.assertEqual((len(a), len(b)), (STEPS, STEPS), f"{name}: rows recorded (recorded run, replay run)")
             for k, (x, y) in enumerate(zip(a, b)):
                 self.assertEqual((int(x["step"]), int(y["step"])), (k, k), f"{name} row {k}")
                 for col in cols or [c for c in x if c != "step"]:
@@ -185,6 +221,7 @@ class Tools(unittest.TestCase):
 if __name__ == "__main__":
     parser = argparse.ArgumentParser()
     parser.add_argument("--bin-dir", required=True)
+    parser.add_argument("--profiles-file", help="Fast DDS XML profiles for every process (default: the config's)")
     parser.add_argument("--inner", nargs=3, metavar=("KIND", "RUN_DIR", "DOMAIN"))
     ARGS, rest = parser.parse_known_args()
     if ARGS.inner:

@@ -474,10 +474,11 @@ case $sensors in
   plant) start_node fcs_plant_node "$ends" "${common[@]}" --expect "${expect[@]}" ;;
   replay:*) start_node fcs_replay "$ends" "$replay_file" "${common[@]}" --expect "${expect[@]}" ;;
   external)
+    # fcs_reference_node steps on fcs/clock (in both modes), so the publisher provides it too
     if [[ $mode == lockstep ]]; then
       say "sensor source: external (publish fcs/sensors/clean and fcs/clock, step by step, on domain $domain)"
     else
-      say "sensor source: external (publish fcs/sensors/clean on domain $domain)"
+      say "sensor source: external (publish fcs/sensors/clean and fcs/clock on domain $domain)"
     fi
     ;;
 esac

@@ -48,7 +48,11 @@
          the writer, so a slow monitor cannot stall the control loop; the depth lets a
          monitor or recorder lag up to 5 s without losing a sample. With depth 16 a
          recorder busy formatting CSV lost truth samples (nothing paces fcs/plant/truth
-         in lockstep). Memory grows only with samples actually outstanding. -->
+         in lockstep). Memory grows only with samples actually outstanding.
+         Data-sharing OFF (Fast DDS turns it on by default whatever the transport):
+         with it on, a participant joining a running set made unrelated readers stop
+         receiving (6 of 11 lockstep runs stalled); off, 0 of 8, at the same speed.
+         Shared memory is still used, as the SHM transport. -->
     <data_writer profile_name="fcs_state_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos>
@@ -57,6 +61,7 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_writer>
     <data_reader profile_name="fcs_state_reader">
@@ -66,6 +71,7 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
   </profiles>

@@ -1,16 +1,10 @@
 # Monitoring and data tools of the DDS node set, each a thin process on fcs::runtime:
 #   fcs_record  every fcs topic to CSV          fcs_echo    print the samples of one topic
 #   fcs_topics  topics, publishers and rates    fcs_replay  recorded fcs/sensors/clean as the sensor source
-# fcs_record is defined here once nodes/CMakeLists.txt no longer defines it inline.
-if(NOT TARGET fcs_record)
-  add_executable(fcs_record record.cpp)
-  target_link_libraries(fcs_record PRIVATE fcs::runtime)
-  set(fcs_record_here fcs_record)
-endif()
-foreach(tool echo topics replay)
+foreach(tool record echo topics replay)
   add_executable(fcs_${tool} ${tool}.cpp)
   target_link_libraries(fcs_${tool} PRIVATE fcs::runtime)
 endforeach()
 # Next to the node executables: the multi-process tests take one --bin-dir.
-set_target_properties(${fcs_record_here} fcs_echo fcs_topics fcs_replay
+set_target_properties(fcs_record fcs_echo fcs_topics fcs_replay
                       PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/..)

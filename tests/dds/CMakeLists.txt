@@ -13,3 +13,6 @@ add_test(NAME dds_launch_scripts
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_launch_scripts.py
                  --bin-dir ${CMAKE_BINARY_DIR}/nodes --repo ${PROJECT_SOURCE_DIR})
 set_tests_properties(dds_launch_scripts PROPERTIES LABELS "dds" TIMEOUT 600 RUN_SERIAL TRUE)
+add_test(NAME dds_tools
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_tools.py --bin-dir ${CMAKE_BINARY_DIR}/nodes)
+set_tests_properties(dds_tools PROPERTIES LABELS "dds" TIMEOUT 600 RUN_SERIAL TRUE)

@@ -12,17 +12,12 @@
 namespace fcs::runtime {
 namespace {
 
-Wakeup* g_wakeup = nullptr;
+// Only an atomic store: async-signal-safe. (Waking the executor through its
+// mutex hung nodes on a second SIGTERM during shutdown.) The executor checks the
+// flag at every deadline, so a stop takes at most one wait (0.5 s in lockstep).
+void onSignal(int) { stopFlag().store(true); }
 
-void onSignal(int) {
-  stopFlag().store(true);
-  // notify() takes a mutex: not async-signal-safe in general, but the executor
-  // also checks the flag at every deadline, so a missed wake only delays the stop.
-  if (g_wakeup) g_wakeup->notify();
-}
-
-void installSignalHandlers(Wakeup& wakeup) {
-  g_wakeup = &wakeup;
+void installSignalHandlers() {
   struct sigaction sa{};
   sa.sa_handler = onSignal;
   sigemptyset(&sa.sa_mask);
@@ -136,7 +131,7 @@ NodeContext::NodeContext(const std::string& node_name, const NodeOptions& node_o
       mode(node_options.mode == "realtime" ? RunMode::kRealtime : RunMode::kLockstep),
       log(makeLogger(node_name, node_options)),
       participant(ddsOptions(node_name, node_options)) {
-  installSignalHandlers(wakeup);
+  installSignalHandlers();
 }
 
 int NodeContext::run(Drive drive, const std::function<bool(Event)>& poll, double lockstep_wait_s) {

@@ -385,23 +385,6 @@ fail() {
   finish 1 "$msg" quiet
 }
 
-# settle: before a lockstep source starts, until every node started so far logged
-# "up:" (its DDS endpoints exist; at most 10 s), then 0.5 s for discovery.
-# The source waits for their READY anyway; this narrows a start-up race in
-# the nodes (a subscriber reports READY when it has matched the writer, not
-# when the writer has matched it, so a first sample can be lost). A node that
-# fails meanwhile is reported at once.
-settle() {
-  local i
-  for ((i = 0; i < 100; i++)); do
-    reap_ended
-    some_not_up || break
-    sleep 0.1
-  done
-  sleep 0.5
-  reap_ended
-}
-
 finish_deadline=""
 on_ended() {  # on_ended PID NAME RC
   local pid=$1 name=$2 rc=$3
@@ -469,7 +452,9 @@ if [[ -n $record ]]; then
   expect+=(fcs_record)
   say "recording to $record"
 fi
-[[ $mode == lockstep ]] && settle  # realtime: no step 0 to lose; --duration already runs
+# No pause before the source: it waits for every expected node's READY, and a
+# lockstep sample written before a subscriber matched still reaches it
+# (TRANSIENT_LOCAL, config/dds/profiles.xml).
 case $sensors in
   plant) start_node fcs_plant_node "$ends" "${common[@]}" --expect "${expect[@]}" ;;
   replay:*) start_node fcs_replay "$ends" "$replay_file" "${common[@]}" --expect "${expect[@]}" ;;

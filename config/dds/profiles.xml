@@ -52,14 +52,21 @@
          Data-sharing OFF (Fast DDS turns it on by default whatever the transport):
          with it on, a participant joining a running set made unrelated readers stop
          receiving (6 of 11 lockstep runs stalled); off, 0 of 8, at the same speed.
-         Shared memory is still used, as the SHM transport. -->
+         Shared memory is still used, as the SHM transport.
+         Writers are TRANSIENT_LOCAL: a reader that asks for it (fcs_lockstep_reader)
+         also gets the samples written before it matched, up to the depth. In lockstep
+         that makes the start race-free: with VOLATILE a node could publish step 0 after
+         one of its subscribers had matched it but before it had matched that subscriber,
+         and the set waited forever (seen in 6 of 30 starts under load). Realtime
+         consumers and monitors read VOLATILE (fcs_state_reader): live samples only, never
+         a burst of old ones. -->
     <data_writer profile_name="fcs_state_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
@@ -71,6 +78,16 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+    <data_reader profile_name="fcs_lockstep_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>

@@ -43,11 +43,16 @@ int main(int argc, char** argv) {
 
     std::int64_t next_step = 0;     // lockstep: the step to compute next
     std::uint64_t seen_driver = 0;  // realtime: samples of the driving input consumed
+    ctx.waiting_for = [&] {
+      return "measurement, estimate and reference of step " + std::to_string(next_step);
+    };
     ctx.log->info("EKF {}", ekf_in ? "in" : "out");
     return ctx.run(Drive::kInput, [&](Event) {
-      const bool ready = measured.matchedWriters() > 0 && estimate.matchedWriters() > 0 &&
-                         reference.matchedWriters() > 0 && command.matchedReaders() > 0;
-      ctx.counters().state = ready ? msg::NODE_READY : msg::NODE_STARTING;
+      if (ctx.counters().steps == 0) {
+        const bool ready =
+            measured.matchedWriters() > 0 && estimate.matchedWriters() > 0 && reference.matchedWriters() > 0;
+        ctx.counters().state = ready ? msg::NODE_READY : msg::NODE_STARTING;
+      }
       const Stamped<SensorSample>& m = measured_box.read();
       const Stamped<AtStep<EkfOutput>>& e = estimate_box.read();
       const Stamped<AtStep<Vec3>>& r = reference_box.read();
@@ -72,10 +77,11 @@ int main(int argc, char** argv) {
       }
       const DtibsOutput& out =
           controller.step(controllerInput(m.value, e.value.value, ctx.config.feed, r.value.value));
-      msg::ActuatorCommand cmd = toCommandMsg(out.delta_cmd, msg::MODE_NOMINAL, k);
+      msg::ActuatorCommand cmd = toCommandMsg(out.delta_cmd, msg::MODE_NOMINAL, simStampNs(m.value.t_s), k);
       command.write(cmd);
       msg::ControllerStatus st = toStatusMsg(out, m.value.t_s, k, msg::MODE_NOMINAL);
       status.write(st);
+      ctx.counters().state = msg::NODE_RUNNING;
       ctx.counters().steps++;
       return !(lockstep && k >= ctx.lastStep());
     });

@@ -15,7 +15,7 @@ int main(int argc, char** argv) {
         ctx.participant, kTopicSensorsMeasured,
         ctx.storeIn<msg::SensorSample>(measured_box, [](const msg::SensorSample& m) { return fromMsg(m); }));
     return ctx.relay(
-        measured_box, [&] { return measured.matchedWriters() > 0 && estimate.matchedReaders() > 0; },
+        measured_box, [&] { return measured.matchedWriters() > 0; },
         [&](const SensorSample& s) {
           msg::StateEstimate out = toMsg(ekf.step(s), s.t_s, s.step);
           estimate.write(out);

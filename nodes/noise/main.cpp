@@ -14,7 +14,7 @@ int main(int argc, char** argv) {
     SensorReader clean(ctx.participant, kTopicSensorsClean,
                        ctx.storeIn<msg::SensorSample>(clean_box, [](const msg::SensorSample& m) { return fromMsg(m); }));
     return ctx.relay(
-        clean_box, [&] { return clean.matchedWriters() > 0 && measured.matchedReaders() >= 2; },
+        clean_box, [&] { return clean.matchedWriters() > 0; },
         [&](const SensorSample& s) {
           // The clean sample carries the plant's step; the output keeps it as its delivery step.
           msg::SensorSample out = toMsg(noise.step(s), s.step);

@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
       return AtStep<double>{m.header().step(), m.t_s()};
     }));
     return ctx.relay(
-        tick_box, [&] { return clock.matchedWriters() > 0 && reference.matchedReaders() > 0; },
+        tick_box, [&] { return clock.matchedWriters() > 0; },
         [&](const AtStep<double>& tick) {
           msg::AttitudeReference out =
               toReferenceMsg(referenceAt(ctx.config.scenario, trim.alpha_rad, tick.value), tick.value, tick.step);

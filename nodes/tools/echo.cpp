@@ -319,13 +319,21 @@ int echo(NodeContext& ctx, const EchoOptions& o) {
     std::fputs((header + '\n').c_str(), stdout);
     std::fflush(stdout);
   }
-  Reader<Msg, PubSubType> reader(ctx.participant, o.topic, [&](const Msg& m) {
-    if (ownSample(m, ctx.name)) return;
-    queue.push(m);
-    ctx.wakeup.notify();
-  });
+  // VOLATILE in both modes: a monitor shows live samples, not the writers' history.
+  Reader<Msg, PubSubType> reader(
+      ctx.participant, o.topic,
+      [&](const Msg& m) {
+        if (ownSample(m, ctx.name)) return;
+        queue.push(m);
+        ctx.wakeup.notify();
+      },
+      "fcs_state_reader");
   std::uint64_t printed = 0;
   bool output_ok = true;
+  LoopOptions loop;
+  loop.lockstep_wait_s = 0.1;
+  loop.stall_watchdog = false;  // a monitor waits for samples as long as it is asked to
+  loop.signal_ends_run = true;
   const int rc = ctx.run(
       Drive::kInput,
       [&](Event) {
@@ -342,7 +350,7 @@ int echo(NodeContext& ctx, const EchoOptions& o) {
         if (!batch.empty() && std::fflush(stdout) != 0) output_ok = false;
         return output_ok && !(o.count && printed >= o.count);
       },
-      0.1);
+      loop);
   if (const std::uint64_t d = queue.dropped()) ctx.log->warn("{} samples dropped: output too slow", d);
   return output_ok ? rc : 1;
 }

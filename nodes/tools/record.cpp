@@ -1,12 +1,16 @@
 // fcs_record --out DIR: every fcs topic to one CSV each (doubles at %.17g, lossless).
-// Stops on SIGINT/SIGTERM, or once every recorded topic has --count N samples
-// (each topic has its own listener, so counting one of them would cut others short).
+// Stops on SIGINT/SIGTERM, or once every topic that has a writer has --count N
+// samples (each topic has its own listener, so counting one of them would cut
+// others short). In lockstep it reads TRANSIENT_LOCAL, so it also gets what was
+// published before it matched (up to the writers' depth).
 #include <algorithm>
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include "fcs/runtime/node.hpp"
 #include "fcs/runtime/topics.hpp"
@@ -134,20 +138,42 @@ int main(int argc, char** argv) {
         health_csv.value(v);
       health_csv.end();
     });
-    // Reports READY on fcs/health once every topic has a writer, so a lockstep
-    // plant started with --expect fcs_record waits for the recording to begin.
+    // Reports READY on fcs/health once every topic of the estimator and controller
+    // side has a writer, so a time source started with --expect fcs_record waits for
+    // the recording to begin. fcs/plant/truth is left out: a replay or an external
+    // sensor set has no plant (the plant waits for its truth reader itself).
+    struct Topic {
+      const Csv& csv;
+      std::function<int()> writers;
+    };
+    const std::vector<Topic> topics{
+        {truth_csv, [&] { return truth.matchedWriters(); }},     {cmd_csv, [&] { return command.matchedWriters(); }},
+        {est_csv, [&] { return estimate.matchedWriters(); }},    {clean_csv, [&] { return clean.matchedWriters(); }},
+        {meas_csv, [&] { return measured.matchedWriters(); }},   {ref_csv, [&] { return reference.matchedWriters(); }},
+        {status_csv, [&] { return status.matchedWriters(); }},
+    };
+    bool was_ready = false;
+    LoopOptions loop;
+    loop.lockstep_wait_s = 0.05;
+    loop.stall_watchdog = false;  // runs until stopped, or until --count
+    loop.signal_ends_run = true;
     return ctx.run(
         Drive::kInput,
         [&](Event) {
-          const bool all = truth.matchedWriters() && command.matchedWriters() && estimate.matchedWriters() &&
-                           clean.matchedWriters() && measured.matchedWriters() && reference.matchedWriters() &&
-                           status.matchedWriters();
-          ctx.counters().state = all ? msg::NODE_READY : msg::NODE_STARTING;
-          long long fewest = truth_csv.rows();
-          for (const Csv* c : {&cmd_csv, &est_csv, &clean_csv, &meas_csv, &ref_csv, &status_csv})
-            fewest = std::min(fewest, c->rows());
-          return !(count > 0 && fewest >= count);
+          bool ready = true;
+          long long most = 0, fewest_written = -1;
+          for (std::size_t i = 0; i < topics.size(); ++i) {
+            const bool has_writer = topics[i].writers() > 0;
+            if (i > 0 && !has_writer) ready = false;
+            const long long rows = topics[i].csv.rows();
+            most = std::max(most, rows);
+            if (has_writer || rows > 0) fewest_written = fewest_written < 0 ? rows : std::min(fewest_written, rows);
+          }
+          was_ready = was_ready || ready;
+          ctx.counters().state = !was_ready ? msg::NODE_STARTING : most > 0 ? msg::NODE_RUNNING : msg::NODE_READY;
+          ctx.counters().steps = static_cast<std::uint64_t>(most);
+          return !(count > 0 && fewest_written >= count);
         },
-        0.05);
+        loop);
   });
 }

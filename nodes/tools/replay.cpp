@@ -13,12 +13,11 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
-#include <mutex>
-#include <set>
 #include <sstream>
 
 #include "fcs/config/load.hpp"
 #include "fcs/runtime/node.hpp"
+#include "fcs/runtime/start_gate.hpp"
 #include "fcs/runtime/topics.hpp"
 
 using namespace fcs;
@@ -124,8 +123,6 @@ int main(int argc, char** argv) {
   std::string file;
   double rate_hz = 200.0;
   std::vector<std::string> expect{"fcs_noise_node", "fcs_ekf_node", "fcs_controller_node", "fcs_reference_node"};
-  double start_timeout_s = 30.0;
-  int clean_readers = 1;
   const auto options = [&](CLI::App& app) {
     // The file is read and checked while the command line is parsed, so a bad
     // file exits 2 with its line and column before any DDS entity exists.
@@ -143,12 +140,6 @@ int main(int argc, char** argv) {
             "FILE"));
     app.add_option("--rate-hz", rate_hz, "realtime: rows published per second")->check(CLI::Range(1.0, 10000.0));
     app.add_option("--expect", expect, "nodes that must report READY before the first row");
-    app.add_option("--start-timeout", start_timeout_s, "lockstep: give up if the set is not ready after this long [s]");
-    // A recorder cannot be awaited by name (fcs_record reports READY only once fcs/plant/truth
-    // has a writer, and a replay set has none): count it among the readers instead.
-    app.add_option("--clean-readers", clean_readers,
-                   "lockstep: wait until fcs/sensors/clean has this many readers (e.g. 2: noise node and fcs_record)")
-        ->check(CLI::Range(1, 64));
   };
   return runNode("fcs_replay", "publish recorded fcs/sensors/clean samples", argc, argv, options, [&](NodeContext& ctx) {
     const bool lockstep = ctx.lockstep();
@@ -163,31 +154,18 @@ int main(int argc, char** argv) {
     ctx.config.plant.Ts_s = 1.0 / rate_hz;
 
     LatestBox<std::int64_t> command_box;  // step of the newest command
-    std::mutex ready_mutex;
-    std::set<std::string> ready_nodes;
     SensorWriter clean(ctx.participant, kTopicSensorsClean);
     TickWriter clock(ctx.participant, kTopicClock);
     CommandReader command(ctx.participant, kTopicCommand,
                           ctx.storeIn<msg::ActuatorCommand>(command_box,
                                                             [](const msg::ActuatorCommand& m) { return m.header().step(); }));
-    HealthReader peers(ctx.participant, kTopicHealth, [&](const msg::NodeHealth& m) {
-      if (m.state() == msg::NODE_READY || m.state() == msg::NODE_RUNNING) {
-        std::lock_guard<std::mutex> lock(ready_mutex);
-        ready_nodes.insert(m.node().to_string());
-      }
-      ctx.wakeup.notify();
-    });
-    if (!lockstep) ctx.log->info("{}", tryRealtimeScheduling(80));
+    const StartGate gate(ctx, expect);
 
     // Ready as the plant is: every expected node READY and, in lockstep, this node's endpoints matched.
     const auto setReady = [&] {
-      const bool mine =
-          clean.matchedReaders() >= clean_readers && clock.matchedReaders() > 0 && command.matchedWriters() > 0;
+      const bool mine = clean.matchedReaders() > 0 && clock.matchedReaders() > 0 && command.matchedWriters() > 0;
       ctx.counters().state = mine ? msg::NODE_READY : msg::NODE_STARTING;
-      std::lock_guard<std::mutex> lock(ready_mutex);
-      for (const std::string& n : expect)
-        if (!ready_nodes.count(n)) return false;
-      return mine || !lockstep;
+      return gate.missing().empty() && (mine || !lockstep);
     };
     const auto publish = [&](msg::SensorSample& m) {
       const std::int64_t k = m.header().step();
@@ -199,16 +177,17 @@ int main(int argc, char** argv) {
       clean.write(m);
     };
 
-    const std::int64_t start_deadline = monotonicNs() + static_cast<std::int64_t>(start_timeout_s * 1e9);
     bool started = false;
     std::size_t next = 0;  // index of the row to publish next
+    ctx.waiting_for = [&] {
+      if (started) return "the command of step " + std::to_string(rows[next - 1].header().step());
+      const std::string missing = gate.missing();
+      return missing.empty() ? std::string("this node's DDS endpoints to match") : "READY from " + missing;
+    };
     ctx.log->info("{}: {} rows, steps {}..{}", file, rows.size(), rows.front().header().step(), rows.back().header().step());
     return ctx.run(lockstep ? Drive::kInput : Drive::kTimer, [&](Event event) {
       if (!started) {
-        if (!setReady()) {
-          if (lockstep && monotonicNs() > start_deadline) throw std::runtime_error("node set not ready in time");
-          return true;
-        }
+        if (!setReady()) return true;  // lockstep: --start-timeout bounds the wait
         started = true;
         ctx.counters().state = msg::NODE_RUNNING;
         ctx.log->info("node set ready: first row");

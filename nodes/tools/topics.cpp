@@ -60,7 +60,8 @@ struct Probe {
 template <class Msg, class PubSubType>
 struct ProbeOf : Probe {
   ProbeOf(Participant& p, const char* name)
-      : reader(p, name, [this](const Msg&) { arrivals.record(monotonicNs()); }) {
+      // VOLATILE: the measured rate is of live samples, not of a writer's history
+      : reader(p, name, [this](const Msg&) { arrivals.record(monotonicNs()); }, "fcs_state_reader") {
     topic = name;
     type = PubSubType().getName();
   }

@@ -105,11 +105,10 @@ def inner_replay_run(run_dir, domain, recording):
         ns.start("fcs_record", "--out", str(run_dir / "rec"), "--count", str(STEPS))
         for node in NODES:
             ns.start_node(node, *(["--ekf", "in"] if node == "controller" else []))
-        # fcs_record reports READY only once fcs/plant/truth has a writer, which a replay set
-        # lacks: the replay waits for it as a second reader of fcs/sensors/clean instead, and
-        # this pause lets it match the four nodes' writers (discovery takes ~0.1 s when idle).
-        time.sleep(2.0)
-        ns.start("fcs_replay", str(recording / "sensors_clean.csv"), "--mode", "lockstep", "--clean-readers", "2")
+        # No pause: the replay waits for every node and the recorder to report READY
+        # (fcs_record does without a fcs/plant/truth writer).
+        ns.start("fcs_replay", str(recording / "sensors_clean.csv"), "--mode", "lockstep",
+                 "--expect", *NODE_NAMES, "fcs_record")
         finish(ns, ["fcs_replay"], timeout=90)
         finish(ns, NODE_NAMES)
         stop_recorder(ns)

@@ -134,9 +134,10 @@ msg::AttitudeReference toReferenceMsg(const Vec3& y_r, double t_s, std::int64_t 
 
 Vec3 fromMsg(const msg::AttitudeReference& m) { return {m.phi_rad(), m.alpha_rad(), m.beta_rad()}; }
 
-msg::ActuatorCommand toCommandMsg(const Vec3& delta_cmd, msg::ControllerMode mode, std::int64_t step) {
+msg::ActuatorCommand toCommandMsg(const Vec3& delta_cmd, msg::ControllerMode mode, std::int64_t sample_stamp_ns,
+                                  std::int64_t step) {
   msg::ActuatorCommand m;
-  stampHeader(m.header(), msg::ACTUATOR_COMMAND_VERSION, 0, step);
+  stampHeader(m.header(), msg::ACTUATOR_COMMAND_VERSION, sample_stamp_ns, step);
   copyOut<3>(m.delta_cmd_rad(), delta_cmd);
   m.mode(mode);
   return m;

@@ -12,7 +12,7 @@ void loadProfiles(const std::filesystem::path& file) {
     throw config::ConfigError(file.string(), "", "not a valid Fast DDS XML profiles file (see the XMLPARSER lines above)");
 }
 
-Participant::Participant(const DdsOptions& o) {
+Participant::Participant(const DdsOptions& o) : reader_profile_(o.reader_profile) {
   loadProfiles(o.profiles_file);
   auto* factory = dds::DomainParticipantFactory::get_instance();
   dds::DomainParticipantQos qos;
@@ -29,6 +29,11 @@ Participant::Participant(const DdsOptions& o) {
     factory->delete_participant(participant_);
     throw std::runtime_error("cannot create DDS publisher/subscriber");
   }
+}
+
+bool Participant::flush(double max_wait_s) {
+  return publisher_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(max_wait_s)) ==
+         eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
 }
 
 Participant::~Participant() {

@@ -15,14 +15,9 @@ namespace {
 // Only an atomic store: async-signal-safe. (Waking the executor through its
 // mutex hung nodes on a second SIGTERM during shutdown.) The executor checks the
 // flag at every deadline, so a stop takes at most one wait (0.5 s in lockstep).
-void onSignal(int) { stopFlag().store(true); }
-
-void installSignalHandlers() {
-  struct sigaction sa{};
-  sa.sa_handler = onSignal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+void onSignal(int sig) {
+  stopSignal().store(sig);
+  stopFlag().store(true);
 }
 
 std::shared_ptr<spdlog::logger> makeLogger(const std::string& node, const NodeOptions& o) {
@@ -48,9 +43,36 @@ DdsOptions ddsOptions(const std::string& node, const NodeOptions& o) {
   d.participant_profile = o.profile;
   d.domain = o.domain;
   d.name = node;
+  // Lockstep readers also get what was written before they matched (no lost step 0).
+  d.reader_profile = o.mode == "lockstep" ? "fcs_lockstep_reader" : "fcs_state_reader";
   loadProfiles(d.profiles_file);
   return d;
 }
+
+/// Lockstep: the time since the step count last moved, against --start-timeout
+/// before the first step and --stall-timeout after it.
+class StallWatch {
+ public:
+  explicit StallWatch(const NodeOptions& o)
+      : start_ns_(static_cast<std::int64_t>(o.start_timeout_s * 1e9)),
+        stall_ns_(static_cast<std::int64_t>(o.stall_timeout_s * 1e9)),
+        since_(monotonicNs()) {}
+  /// The timeout passed without a new step: the seconds waited (0: not stalled).
+  double check(std::uint64_t steps) {
+    const std::int64_t now = monotonicNs();
+    if (steps != steps_) {
+      steps_ = steps;
+      since_ = now;
+      return 0.0;
+    }
+    const std::int64_t limit = steps == 0 ? start_ns_ : stall_ns_;
+    return now - since_ > limit ? static_cast<double>(now - since_) * 1e-9 : 0.0;
+  }
+
+ private:
+  std::int64_t start_ns_, stall_ns_, since_;
+  std::uint64_t steps_ = 0;
+};
 
 /// Realtime runs end after --duration seconds (never, in lockstep or with 0).
 class RunTimer {
@@ -85,11 +107,28 @@ void addNodeOptions(CLI::App& app, NodeOptions& o) {
   app.add_option("--scenario", o.scenario, "scenario name (config/scenarios/NAME.yaml)");
   app.add_option("--duration", o.duration_s, "realtime: run this many seconds (0: until SIGINT/SIGTERM)")
       ->check(CLI::Range(0.0, 86400.0));
+  app.add_option("--start-timeout", o.start_timeout_s, "lockstep: fail if the first step has not come after this long [s]")
+      ->check(CLI::Range(0.1, 86400.0));
+  app.add_option("--stall-timeout", o.stall_timeout_s, "lockstep: fail if no new step comes for this long [s]")
+      ->check(CLI::Range(0.1, 86400.0));
+}
+
+void installSignalHandlers() {
+  struct sigaction sa{};
+  sa.sa_handler = onSignal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
 }
 
 std::atomic<bool>& stopFlag() {
   static std::atomic<bool> flag{false};
   return flag;
+}
+
+std::atomic<int>& stopSignal() {
+  static std::atomic<int> sig{0};
+  return sig;
 }
 
 HealthReporter::HealthReporter(Participant& p, const std::string& node, ExecutorStats& executor)
@@ -108,7 +147,7 @@ void HealthReporter::loop() {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
     const std::int64_t now = monotonicNs();
     const auto steps = static_cast<std::int64_t>(counters_.steps.load());
-    stampHeader(m.header(), msg::NODE_HEALTH_VERSION, now, steps);
+    stampHeader(m.header(), msg::NODE_HEALTH_VERSION, realtimeNs(), steps);
     m.state(static_cast<msg::NodeState>(counters_.state.load()));
     m.steps(static_cast<std::uint64_t>(steps));
     m.overruns(executor_.overruns.load());
@@ -130,27 +169,46 @@ NodeContext::NodeContext(const std::string& node_name, const NodeOptions& node_o
       config(config::loadConfig(node_options.config_dir, node_options.scenario)),
       mode(node_options.mode == "realtime" ? RunMode::kRealtime : RunMode::kLockstep),
       log(makeLogger(node_name, node_options)),
-      participant(ddsOptions(node_name, node_options)) {
-  installSignalHandlers();
-}
+      participant(ddsOptions(node_name, node_options)) {}
 
-int NodeContext::run(Drive drive, const std::function<bool(Event)>& poll, double lockstep_wait_s) {
+int NodeContext::run(Drive drive, const std::function<bool(Event)>& poll, const LoopOptions& loop) {
   ExecutorConfig ec;
   ec.mode = mode;
   ec.drive = drive;
   ec.period_s = config.plant.Ts_s;
-  ec.lockstep_wait_s = lockstep_wait_s;
+  ec.lockstep_wait_s = loop.lockstep_wait_s;
   // Realtime: the executor thread asks for SCHED_FIFO + mlockall (DDS threads stay SCHED_OTHER).
   if (mode == RunMode::kRealtime) log->info("{}", tryRealtimeScheduling(80));
   Executor executor(ec, wakeup, stopFlag());
   health_.emplace(participant, name, executor.stats());
   const RunTimer timer(options);
+  StallWatch stall(options);
+  const bool watch = lockstep() && loop.stall_watchdog;
+  bool ended = false;  // by poll or --duration, not by a signal
   log->info("up: domain {}, {} mode", options.domain, options.mode);
-  executor.run([&](Event e) { return !timer.expired() && poll(e); });
+  executor.run([&](Event e) {
+    ended = timer.expired() || !poll(e);
+    if (watch && !ended) {
+      const std::uint64_t steps = counters().steps.load();
+      if (const double waited = stall.check(steps); waited > 0.0)
+        throw std::runtime_error("lockstep stalled: no new step for " + std::to_string(static_cast<int>(waited)) +
+                                 " s after " + std::to_string(steps) + " steps, waiting for " +
+                                 (waiting_for ? waiting_for() : std::string("input")) + " (--" +
+                                 (steps == 0 ? "start" : "stall") + "-timeout)");
+    }
+    return !ended;
+  });
   if (mode == RunMode::kRealtime && drive == Drive::kTimer)
     log->info("wake-up lateness: {}; overruns {}", executor.lateness().summary(), executor.stats().overruns.load());
-  log->info("stopping after {} steps", health_->counters().steps.load());
+  const std::uint64_t steps = health_->counters().steps.load();
   health_.reset();
+  if (!participant.flush(1.0)) log->warn("some samples were not acknowledged by every reader within 1 s of the end");
+  const int sig = stopSignal().load();
+  if (!ended && sig != 0 && lockstep() && !loop.signal_ends_run) {
+    log->warn("interrupted by signal {} after {} steps, before the end of the lockstep run", sig, steps);
+    return 128 + sig;
+  }
+  log->info("stopping after {} steps", steps);
   return 0;
 }
 
@@ -165,6 +223,7 @@ int runNode(const std::string& name, const std::string& description, int argc, c
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
+  installSignalHandlers();  // before any DDS entity: a stop request is never lost
   try {
     NodeContext ctx(name, options);
     return body(ctx);

@@ -35,7 +35,9 @@ EkfOutput fromMsg(const msg::StateEstimate& m);
 msg::AttitudeReference toReferenceMsg(const Vec3& y_r, double t_s, std::int64_t step);
 Vec3 fromMsg(const msg::AttitudeReference& m);
 
-msg::ActuatorCommand toCommandMsg(const Vec3& delta_cmd_rad, msg::ControllerMode mode, std::int64_t step);
+/// `sample_stamp_ns`: the stamp of the measurement the command was computed from.
+msg::ActuatorCommand toCommandMsg(const Vec3& delta_cmd_rad, msg::ControllerMode mode, std::int64_t sample_stamp_ns,
+                                  std::int64_t step);
 Vec3 fromMsg(const msg::ActuatorCommand& m);
 
 msg::ControllerStatus toStatusMsg(const DtibsOutput& o, double t_s, std::int64_t step, msg::ControllerMode mode);

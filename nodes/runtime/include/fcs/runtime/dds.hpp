@@ -27,6 +27,9 @@ struct DdsOptions {
   std::string participant_profile = "fcs_local";
   int domain = 0;
   std::string name;                      ///< participant name (the node's)
+  /// Reader profile used when a Reader names none: fcs_state_reader (VOLATILE, realtime)
+  /// or fcs_lockstep_reader (TRANSIENT_LOCAL: a sample written before the match still arrives).
+  std::string reader_profile = "fcs_state_reader";
 };
 
 /// Loads and checks an XML profiles file; throws naming the file.
@@ -42,6 +45,12 @@ class Participant {
   dds::DomainParticipant* get() const { return participant_; }
   dds::Publisher* publisher() const { return publisher_; }
   dds::Subscriber* subscriber() const { return subscriber_; }
+  const std::string& readerProfile() const { return reader_profile_; }
+  /// Waits (at most max_wait_s) until every matched reader has acknowledged every
+  /// sample written so far; false on timeout. A node calls it before it exits:
+  /// deleting a RELIABLE writer drops what is not yet delivered (a recorder lost
+  /// the last sample of a node that ended right after writing it).
+  bool flush(double max_wait_s);
 
   /// The topic of that name, created (and its type registered) on first use.
   template <class PubSubType>
@@ -60,6 +69,7 @@ class Participant {
   dds::DomainParticipant* participant_ = nullptr;
   dds::Publisher* publisher_ = nullptr;
   dds::Subscriber* subscriber_ = nullptr;
+  std::string reader_profile_;
   std::map<std::string, dds::Topic*> topics_;
 };
 
@@ -93,16 +103,18 @@ class Writer {
 };
 
 /// Takes every sample as it arrives (listener thread) and hands it to on_sample.
+/// An empty profile means the participant's reader profile.
 template <class Msg, class PubSubType>
 class Reader : public dds::DataReaderListener {
  public:
   using Callback = std::function<void(const Msg&)>;
 
   Reader(Participant& p, const std::string& topic_name, Callback on_sample,
-         const std::string& profile = "fcs_state_reader")
+         const std::string& profile = "")
       : subscriber_(p.subscriber()), on_sample_(std::move(on_sample)) {
-    reader_ = subscriber_->create_datareader_with_profile(p.topic<PubSubType>(topic_name), profile, this);
-    if (!reader_) throw std::runtime_error("cannot create reader for " + topic_name + " (profile " + profile + ")");
+    const std::string& name = profile.empty() ? p.readerProfile() : profile;
+    reader_ = subscriber_->create_datareader_with_profile(p.topic<PubSubType>(topic_name), name, this);
+    if (!reader_) throw std::runtime_error("cannot create reader for " + topic_name + " (profile " + name + ")");
   }
   ~Reader() override {
     reader_->set_listener(nullptr);

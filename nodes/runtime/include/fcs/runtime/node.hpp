@@ -30,6 +30,8 @@ struct NodeOptions {
   std::filesystem::path log_dir;        ///< a log file per node when set
   std::string scenario = "paper";
   double duration_s = 0.0;              ///< realtime: stop after this long (0: until signalled)
+  double start_timeout_s = 60.0;        ///< lockstep: fail if the first step has not come after this long
+  double stall_timeout_s = 10.0;        ///< lockstep: fail if no step comes for this long after the first
 };
 
 /// --config DIR --domain N --profile NAME --mode lockstep|realtime --log-level L (+ a few more).
@@ -37,12 +39,34 @@ void addNodeOptions(CLI::App& app, NodeOptions& options);
 
 /// Set by SIGINT/SIGTERM.
 std::atomic<bool>& stopFlag();
+/// The signal that set stopFlag() (0: none).
+std::atomic<int>& stopSignal();
+
+/// Installs the SIGINT/SIGTERM handlers (runNode does, before any DDS entity exists).
+void installSignalHandlers();
 
 /// A value with the step index of the sample it came from.
 template <class T>
 struct AtStep {
   std::int64_t step = -1;
   T value{};
+};
+
+/// The step index a relayed input carries.
+inline std::int64_t stepOf(const SensorSample& s) { return s.step; }
+template <class T>
+std::int64_t stepOf(const AtStep<T>& s) {
+  return s.step;
+}
+
+/// How NodeContext::run treats the end of the loop.
+struct LoopOptions {
+  double lockstep_wait_s = 0.5;  ///< lockstep: poll(kDeadline) after this long without input
+  /// Lockstep: --start-timeout/--stall-timeout apply (off for a node that waits on
+  /// purpose, like a recorder that runs until it is stopped).
+  bool stall_watchdog = true;
+  /// A signal is this node's normal end (exit 0) even in lockstep.
+  bool signal_ends_run = false;
 };
 
 /// Publishes fcs/health at 10 Hz from a thread of its own.
@@ -84,6 +108,8 @@ class NodeContext {
   /// Index of the last step of a lockstep run.
   std::int64_t lastStep() const { return scenarioSteps(config) - 1; }
   HealthReporter::Counters& counters() { return health_->counters(); }
+  /// What the node is waiting for, for the lockstep stall message (default: its next step).
+  std::function<std::string()> waiting_for;
 
   /// Listener callback: converts each sample, stores it in `box`, and wakes the
   /// executor when `wake` is set.
@@ -95,22 +121,42 @@ class NodeContext {
     };
   }
 
-  /// Runs the executor until poll returns false, a signal, or --duration; returns the exit code.
+  /// Runs the executor until poll returns false, a signal, or --duration; returns the exit code:
+  /// 0 when the run ended (poll, --duration, or a signal in realtime), 128+signal when a
+  /// lockstep run was interrupted before its end. In lockstep a node that gets no new
+  /// step for --stall-timeout (--start-timeout before the first) throws, naming the step.
   /// In realtime timer mode it logs the wake-up lateness percentiles at the end.
-  int run(Drive drive, const std::function<bool(Event)>& poll, double lockstep_wait_s = 0.5);
+  int run(Drive drive, const std::function<bool(Event)>& poll, const LoopOptions& loop = {});
 
   /// The loop of a node that publishes one output per new sample of `box`:
-  /// reports READY while ready() holds, calls on_sample(sample) -> its step
-  /// index, and ends after the last step of a lockstep run.
+  /// reports READY while ready() holds (its inputs have writers: its outputs need
+  /// no check, a late subscriber still gets them in lockstep, TRANSIENT_LOCAL) (RUNNING from the first sample), calls
+  /// on_sample(sample), and ends after the last step of a lockstep run. In
+  /// lockstep the steps must come in order 0, 1, 2, ...: a repeated step is
+  /// dropped (counted as rejected), a skipped one is an error.
   template <class T, class Ready, class OnSample>
   int relay(LatestBox<T>& box, Ready ready, OnSample on_sample) {
     std::uint64_t seen = 0;
+    std::int64_t next = 0;
+    waiting_for = [&] { return "the input of step " + std::to_string(next); };
     return run(Drive::kInput, [&](Event) {
-      counters().state = ready() ? msg::NODE_READY : msg::NODE_STARTING;
+      if (next == 0) counters().state = ready() ? msg::NODE_READY : msg::NODE_STARTING;
       const Stamped<T>& in = box.read();
       if (in.count == seen) return true;
       seen = in.count;
-      const std::int64_t k = on_sample(in.value);
+      const std::int64_t k = stepOf(in.value);
+      if (lockstep()) {
+        if (k < next) {
+          counters().rejected_samples++;
+          return true;
+        }
+        if (k > next)
+          throw std::runtime_error("lockstep: step " + std::to_string(k) + " came before step " +
+                                   std::to_string(next));
+      }
+      next = k + 1;
+      counters().state = msg::NODE_RUNNING;
+      on_sample(in.value);
       counters().steps++;
       return !(lockstep() && k >= lastStep());
     });

@@ -1,6 +1,9 @@
 // The floor for executor lateness: a bare 200 Hz clock_nanosleep(TIMER_ABSTIME)
-// loop, with SCHED_FIFO + mlockall when permitted, as the node executor uses.
-//   fcs_bare_sleep_loop SECONDS   -> prints "bare loop lateness: p50 .. us, p99 .. us, max .. us (n ..)"
+// loop, scheduled as the node executor is (SCHED_FIFO 80 + mlockall when
+// permitted, or SCHED_OTHER), doing nothing else.
+//   fcs_bare_sleep_loop SECONDS [fifo|other] [SAMPLES_FILE]
+//   -> "bare loop lateness: p50 .. us, p99 .. us, max .. us (n .., SCHED_..)";
+//      SAMPLES_FILE gets every lateness in us, one per line.
 #include <sched.h>
 #include <sys/mman.h>
 #include <time.h>
@@ -8,18 +11,23 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <vector>
 
 int main(int argc, char** argv) {
   const double seconds = argc > 1 ? std::atof(argv[1]) : 20.0;
-  if (!(seconds > 0.0 && seconds <= 3600.0)) {
-    std::fprintf(stderr, "usage: fcs_bare_sleep_loop SECONDS (0 < SECONDS <= 3600)\n");
+  const char* sched = argc > 2 ? argv[2] : "fifo";
+  if (!(seconds > 0.0 && seconds <= 3600.0) || (std::strcmp(sched, "fifo") != 0 && std::strcmp(sched, "other") != 0)) {
+    std::fprintf(stderr, "usage: fcs_bare_sleep_loop SECONDS [fifo|other] [SAMPLES_FILE] (0 < SECONDS <= 3600)\n");
     return 2;
   }
-  sched_param p{};
-  p.sched_priority = 80;
-  const bool fifo = sched_setscheduler(0, SCHED_FIFO, &p) == 0;
-  mlockall(MCL_CURRENT | MCL_FUTURE | MCL_ONFAULT);
+  bool fifo = false;
+  if (std::strcmp(sched, "fifo") == 0) {
+    sched_param p{};
+    p.sched_priority = 80;
+    fifo = sched_setscheduler(0, SCHED_FIFO, &p) == 0;
+    mlockall(MCL_CURRENT | MCL_FUTURE | MCL_ONFAULT);
+  }
   const long period = 5000000;
   const auto n = static_cast<std::size_t>(seconds * 200.0);
   std::vector<long> lateness(n);
@@ -35,6 +43,15 @@ int main(int argc, char** argv) {
     timespec now{};
     clock_gettime(CLOCK_MONOTONIC, &now);
     lateness[i] = (now.tv_sec - next.tv_sec) * 1000000000L + (now.tv_nsec - next.tv_nsec);
+  }
+  if (argc > 3) {
+    std::FILE* f = std::fopen(argv[3], "w");
+    if (!f) {
+      std::fprintf(stderr, "fcs_bare_sleep_loop: cannot write %s\n", argv[3]);
+      return 1;
+    }
+    for (long v : lateness) std::fprintf(f, "%.3f\n", static_cast<double>(v) * 1e-3);
+    std::fclose(f);
   }
   std::sort(lateness.begin(), lateness.end());
   const auto at = [&](double q) { return static_cast<double>(lateness[static_cast<std::size_t>(q * static_cast<double>(n - 1))]) * 1e-3; };

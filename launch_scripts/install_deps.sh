@@ -8,7 +8,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libyaml-cpp-dev libcli11-dev libspdlog-dev
   libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev
-  python3
+  python3 python3-matplotlib
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools libssl-dev openssl iproute2
 )
 if (($#)); then

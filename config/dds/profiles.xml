@@ -23,6 +23,10 @@
       </transport_descriptor>
     </transport_descriptors>
 
+    <!-- No defaultUnicastLocatorList: with one (UDP 127.0.0.1) all user data went over UDP and
+         the SHM transport carried nothing. Without it, SHM and the whitelisted UDP transport
+         each make their own locators: data between local participants goes over shared
+         memory, UDP stays on 127.0.0.1. -->
     <participant profile_name="fcs_local" is_default_profile="true">
       <rtps>
         <useBuiltinTransports>false</useBuiltinTransports>
@@ -38,9 +42,6 @@
             <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
           </initialPeersList>
         </builtin>
-        <defaultUnicastLocatorList>
-          <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
-        </defaultUnicastLocatorList>
       </rtps>
     </participant>
 
@@ -63,7 +64,15 @@
     <data_writer profile_name="fcs_state_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos>
+        <!-- the whole history allocated up front: no payload-pool growth while flying -->
+        <resourceLimitsQos>
+          <max_samples>1000</max_samples>
+          <max_instances>1</max_instances>
+          <max_samples_per_instance>1000</max_samples_per_instance>
+          <allocated_samples>1000</allocated_samples>
+        </resourceLimitsQos>
       </topic>
+      <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>

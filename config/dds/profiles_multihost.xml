@@ -1,6 +1,7 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!-- Opt-in profile for a node set spread over several hosts:
-       --profiles-file config/dds/profiles_multihost.xml --profile fcs_multihost
+     (select it with the node options profiles-file config/dds/profiles_multihost.xml
+     and profile fcs_multihost; XML comments cannot hold their two dashes)
      UDPv4 only (no shared memory: peers are on other machines), standard SPDP
      multicast discovery on every interface (add an initialPeersList under
      <builtin> if multicast is not routed between your hosts).
@@ -28,7 +29,15 @@
     <data_writer profile_name="fcs_state_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos>
+        <!-- the whole history allocated up front: no payload-pool growth while flying -->
+        <resourceLimitsQos>
+          <max_samples>1000</max_samples>
+          <max_instances>1</max_instances>
+          <max_samples_per_instance>1000</max_samples_per_instance>
+          <allocated_samples>1000</allocated_samples>
+        </resourceLimitsQos>
       </topic>
+      <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>

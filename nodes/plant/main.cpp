@@ -94,7 +94,10 @@ int main(int argc, char** argv) {
       publishSample(plant.truth());
       return true;
     });
-    if (!lockstep) ctx.log->info("chain latency sensor sample -> command at the plant: {}", chain_latency.summary());
+    if (!lockstep) {
+      ctx.log->info("chain latency sensor sample -> command at the plant: {}", chain_latency.summary());
+      ctx.writeLatency("chain", chain_latency);
+    }
     return rc;
   });
 }

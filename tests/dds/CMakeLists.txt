@@ -19,3 +19,8 @@ set_tests_properties(dds_tools PROPERTIES LABELS "dds" TIMEOUT 600 RUN_SERIAL TR
 add_test(NAME dds_lockstep_start
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_lockstep_start.py --bin-dir ${CMAKE_BINARY_DIR}/nodes)
 set_tests_properties(dds_lockstep_start PROPERTIES LABELS "dds" TIMEOUT 900 RUN_SERIAL TRUE)
+# Both XML profiles files are well-formed XML (Fast DDS's own parser is lenient about some errors).
+add_test(NAME dds_profiles_are_well_formed_xml
+         COMMAND ${Python3_EXECUTABLE} -c "import sys, xml.etree.ElementTree as E; [E.parse(f) for f in sys.argv[1:]]"
+                 ${PROJECT_SOURCE_DIR}/config/dds/profiles.xml ${PROJECT_SOURCE_DIR}/config/dds/profiles_multihost.xml)
+set_tests_properties(dds_profiles_are_well_formed_xml PROPERTIES LABELS "unit")

@@ -6,6 +6,8 @@
 
 #include <chrono>
 
+#include "fcs/runtime/alloc_count.hpp"
+
 namespace fcs::runtime {
 namespace {
 
@@ -37,6 +39,15 @@ const char* tryRealtimeScheduling(int fifo_priority) {
 Executor::Executor(const ExecutorConfig& config, Wakeup& wakeup, const std::atomic<bool>& stop)
     : config_(config), wakeup_(wakeup), stop_(stop) {}
 
+bool Executor::counted(const std::function<bool(Event)>& poll, Event e) {
+  if (stats_.wakeups.load(std::memory_order_relaxed) <= config_.warmup_iterations) return poll(e);
+  const std::uint64_t before = threadAllocations(), dds_before = threadDdsAllocations();
+  const bool go_on = poll(e);
+  stats_.loop_allocations.fetch_add(threadAllocations() - before, std::memory_order_relaxed);
+  stats_.loop_dds_allocations.fetch_add(threadDdsAllocations() - dds_before, std::memory_order_relaxed);
+  return go_on;
+}
+
 void Executor::run(const std::function<bool(Event)>& poll) {
   if (config_.mode == RunMode::kRealtime && config_.drive == Drive::kTimer) runTimer(poll);
   else runInput(poll);
@@ -54,7 +65,7 @@ void Executor::runTimer(const std::function<bool(Event)>& poll) {
     stats_.recordLateness(now - next);
     lateness_.record(now - next);
     stats_.wakeups.fetch_add(1, std::memory_order_relaxed);
-    if (!poll(Event::kDeadline)) return;
+    if (!counted(poll, Event::kDeadline)) return;
     next += period;
     const std::int64_t after = nowNs();
     if (after > next) {  // overran one or more periods: count them and skip ahead
@@ -69,11 +80,14 @@ void Executor::runInput(const std::function<bool(Event)>& poll) {
   const double wait_s = config_.mode == RunMode::kRealtime ? config_.period_s : config_.lockstep_wait_s;
   const auto wait = std::chrono::nanoseconds(static_cast<std::int64_t>(wait_s * 1e9));
   auto deadline = std::chrono::steady_clock::now() + wait;
+  const bool realtime = config_.mode == RunMode::kRealtime;
   while (!stop_.load(std::memory_order_relaxed)) {
-    const bool input = wakeup_.waitUntil(deadline);
+    std::int64_t notified_ns = 0;
+    const bool input = wakeup_.waitUntil(deadline, &notified_ns);
+    if (input && realtime) lateness_.record(nowNs() - notified_ns);
     stats_.wakeups.fetch_add(1, std::memory_order_relaxed);
     if (!input) stats_.deadlines.fetch_add(1, std::memory_order_relaxed);
-    if (!poll(input ? Event::kInput : Event::kDeadline)) return;
+    if (!counted(poll, input ? Event::kInput : Event::kDeadline)) return;
     if (!input || config_.mode == RunMode::kLockstep) deadline = std::chrono::steady_clock::now() + wait;
     else deadline += wait;  // realtime watchdog stays on the period grid
     if (deadline < std::chrono::steady_clock::now()) deadline = std::chrono::steady_clock::now() + wait;

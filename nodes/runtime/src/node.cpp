@@ -111,6 +111,9 @@ void addNodeOptions(CLI::App& app, NodeOptions& o) {
       ->check(CLI::Range(0.1, 86400.0));
   app.add_option("--stall-timeout", o.stall_timeout_s, "lockstep: fail if no new step comes for this long [s]")
       ->check(CLI::Range(0.1, 86400.0));
+  app.add_option("--sched", o.sched, "realtime: fifo (SCHED_FIFO 80 + mlockall when permitted) or other (SCHED_OTHER)")
+      ->check(CLI::IsMember({"fifo", "other"}));
+  app.add_option("--latency-dir", o.latency_dir, "realtime: write latency samples (us, one per line) there at the end");
 }
 
 void installSignalHandlers() {
@@ -178,7 +181,8 @@ int NodeContext::run(Drive drive, const std::function<bool(Event)>& poll, const 
   ec.period_s = config.plant.Ts_s;
   ec.lockstep_wait_s = loop.lockstep_wait_s;
   // Realtime: the executor thread asks for SCHED_FIFO + mlockall (DDS threads stay SCHED_OTHER).
-  if (mode == RunMode::kRealtime) log->info("{}", tryRealtimeScheduling(80));
+  if (mode == RunMode::kRealtime)
+    log->info("{}", options.sched == "fifo" ? tryRealtimeScheduling(80) : "SCHED_OTHER as asked (--sched other)");
   Executor executor(ec, wakeup, stopFlag());
   health_.emplace(participant, name, executor.stats());
   const RunTimer timer(options);
@@ -198,8 +202,19 @@ int NodeContext::run(Drive drive, const std::function<bool(Event)>& poll, const 
     }
     return !ended;
   });
-  if (mode == RunMode::kRealtime && drive == Drive::kTimer)
-    log->info("wake-up lateness: {}; overruns {}", executor.lateness().summary(), executor.stats().overruns.load());
+  if (mode == RunMode::kRealtime) {
+    log->info("wake-up lateness ({}): {}; overruns {}", drive == Drive::kTimer ? "timer" : "input",
+              executor.lateness().summary(), executor.stats().overruns.load());
+    writeLatency("lateness", executor.lateness());
+  }
+  {
+    const ExecutorStats& s = executor.stats();
+    const std::uint64_t all = s.loop_allocations.load(), in_dds = s.loop_dds_allocations.load();
+    const std::uint64_t counted = s.wakeups.load() > ec.warmup_iterations ? s.wakeups.load() - ec.warmup_iterations : 0;
+    log->info("heap allocations in the loop after {} warm-up iterations: {} of this node's, {} inside Fast DDS "
+              "DataWriter::write, in {} iterations",
+              ec.warmup_iterations, all - in_dds, in_dds, counted);
+  }
   const std::uint64_t steps = health_->counters().steps.load();
   health_.reset();
   if (!participant.flush(1.0)) log->warn("some samples were not acknowledged by every reader within 1 s of the end");
@@ -210,6 +225,13 @@ int NodeContext::run(Drive drive, const std::function<bool(Event)>& poll, const 
   }
   log->info("stopping after {} steps", steps);
   return 0;
+}
+
+void NodeContext::writeLatency(const std::string& what, const LatencyLog& samples) const {
+  if (options.latency_dir.empty()) return;
+  std::filesystem::create_directories(options.latency_dir);
+  const std::filesystem::path file = options.latency_dir / (name + "." + what + "_us.txt");
+  if (!samples.write(file.string())) log->warn("cannot write {}", file.string());
 }
 
 int runNode(const std::string& name, const std::string& description, int argc, char** argv,

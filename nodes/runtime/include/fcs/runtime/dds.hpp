@@ -18,6 +18,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "fcs/runtime/alloc_count.hpp"
+
 namespace fcs::runtime {
 
 namespace dds = eprosima::fastdds::dds;
@@ -88,6 +90,7 @@ class Writer {
   /// Stamps header.seq and publishes. Returns false if DDS refused the sample.
   bool write(Msg& msg) {
     msg.header().seq(++seq_);
+    const DdsSection dds_call;
     return writer_->write(&msg);
   }
   int matchedReaders() const {

@@ -23,12 +23,18 @@ struct ExecutorConfig {
   Drive drive = Drive::kInput;
   double period_s = 0.005;
   double lockstep_wait_s = 0.5;  ///< poll(kDeadline) after this long without input in lockstep
+  /// Loop iterations before heap allocations inside poll() are counted.
+  std::uint64_t warmup_iterations = 200;
 };
 
 enum class Event { kInput, kDeadline };
 
 struct ExecutorStats {
   std::atomic<std::uint64_t> wakeups{0}, overruns{0}, deadlines{0};
+  /// Heap allocations inside poll() after warm-up (operator new on the executor thread).
+  std::atomic<std::uint64_t> loop_allocations{0};
+  /// Of loop_allocations, those inside Fast DDS calls (DataWriter::write).
+  std::atomic<std::uint64_t> loop_dds_allocations{0};
   /// Worst timer wake-up lateness since takeMaxLateness() was last called.
   std::atomic<std::int64_t> max_lateness_ns{0};
 
@@ -50,12 +56,15 @@ class Executor {
   /// Runs until poll returns false or stop is set.
   void run(const std::function<bool(Event)>& poll);
   ExecutorStats& stats() { return stats_; }
-  /// Wake-up lateness of every timer deadline (realtime timer mode; the first 10 min at 200 Hz).
+  /// Realtime wake-up lateness (the first 10 min at 200 Hz): timer mode, wake time minus
+  /// the deadline; input mode, wake time minus the arrival (notify) of the input.
   const LatencyLog& lateness() const { return lateness_; }
 
  private:
   void runTimer(const std::function<bool(Event)>& poll);
   void runInput(const std::function<bool(Event)>& poll);
+  /// poll(e), counting its heap allocations once warmed up.
+  bool counted(const std::function<bool(Event)>& poll, Event e);
 
   ExecutorConfig config_;
   Wakeup& wakeup_;

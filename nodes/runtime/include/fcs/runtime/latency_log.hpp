@@ -26,6 +26,15 @@ class LatencyLog {
     }
   }
 
+  /// Writes the stored samples, one per line in microseconds, for histograms (bench/);
+  /// call after the writer stopped. Returns false if the file cannot be written.
+  bool write(const std::string& path) const {
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    if (!f) return false;
+    for (std::size_t i = 0; i < n_.load(); ++i) std::fprintf(f, "%.3f\n", static_cast<double>(samples_[i]) * 1e-3);
+    return std::fclose(f) == 0;
+  }
+
   /// "p50 12.3 us, p99 45.6 us, max 78.9 us (n 4000)"; call after the writer stopped.
   std::string summary() const {
     std::vector<std::int64_t> v(samples_.begin(), samples_.begin() + static_cast<std::ptrdiff_t>(n_.load()));

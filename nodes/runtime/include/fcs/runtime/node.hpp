@@ -32,6 +32,8 @@ struct NodeOptions {
   double duration_s = 0.0;              ///< realtime: stop after this long (0: until signalled)
   double start_timeout_s = 60.0;        ///< lockstep: fail if the first step has not come after this long
   double stall_timeout_s = 10.0;        ///< lockstep: fail if no step comes for this long after the first
+  std::string sched = "fifo";           ///< realtime: fifo (SCHED_FIFO + mlockall when permitted) or other
+  std::filesystem::path latency_dir;    ///< realtime: write the latency samples there at the end (bench/)
 };
 
 /// --config DIR --domain N --profile NAME --mode lockstep|realtime --log-level L (+ a few more).
@@ -127,6 +129,9 @@ class NodeContext {
   /// step for --stall-timeout (--start-timeout before the first) throws, naming the step.
   /// In realtime timer mode it logs the wake-up lateness percentiles at the end.
   int run(Drive drive, const std::function<bool(Event)>& poll, const LoopOptions& loop = {});
+
+  /// With --latency-dir: writes samples to <dir>/<node>.<what>_us.txt (after the run).
+  void writeLatency(const std::string& what, const LatencyLog& samples) const;
 
   /// The loop of a node that publishes one output per new sample of `box`:
   /// reports READY while ready() holds (its inputs have writers: its outputs need

@@ -1,0 +1,406 @@
+#!/usr/bin/env python3
+"""The performance harness: every figure of the node set beside its floor,
+measured in the same run on the same machine (bench/run_all.sh drives it).
+
+    python3 bench/perf_harness.py --build build --out DIR [--quick]
+
+Writes DIR/perf.json and DIR/samples/*.txt (latencies in us, one per line, for
+bench/plot_histograms.py). The DDS parts run inside a private network
+namespace when root. Timings are reported, never asserted: --quick only
+shortens every run (the test suite uses it to check that each figure comes out).
+"""
+import argparse
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(REPO / "tests" / "dds"))
+from netns import run_isolated  # noqa: E402
+from nodeset import NODES, NodeSet  # noqa: E402
+
+NODE_NAMES = [f"fcs_{n}_node" for n in NODES] + ["fcs_plant_node"]
+PAPER_STEPS = 12000
+HOPS_PER_STEP = 4  # plant -> noise -> EKF -> controller -> plant
+
+
+# ------------------------------------------------------------------ helpers
+def percentiles(values):
+    """p50/p90/p99/p99.9/max of a list of numbers (nearest rank), and n."""
+    v = sorted(values)
+    if not v:
+        return {"n": 0}
+    at = lambda q: v[min(len(v) - 1, int(q * (len(v) - 1)))]  # noqa: E731
+    return {"n": len(v), "p50": at(0.5), "p90": at(0.9), "p99": at(0.99), "p999": at(0.999), "max": v[-1]}
+
+
+def read_samples(path):
+    return [float(x) for x in Path(path).read_text().split()] if Path(path).exists() else []
+
+
+def peak_rss_mb(procs, stop, peaks):
+    """Samples VmHWM (peak resident set) of every process until stop is set."""
+    while not stop.is_set():
+        for name, p in list(procs.items()):
+            try:
+                kb = int(re.search(r"VmHWM:\s+(\d+)", Path(f"/proc/{p.pid}/status").read_text()).group(1))
+                peaks[name] = max(peaks.get(name, 0.0), kb / 1024)
+            except (FileNotFoundError, AttributeError, ProcessLookupError):
+                pass
+        time.sleep(0.2)
+
+
+def allocations(ns, name):
+    """(this node's, inside Fast DDS, iterations) from the node's end-of-run log line."""
+    m = re.search(r"heap allocations in the loop .*?: (\d+) of this node's, (\d+) inside Fast DDS .*?in (\d+) iterations",
+                  ns.log(name))
+    return tuple(int(x) for x in m.groups()) if m else None
+
+
+# ------------------------------------------------------------------ inner parts (in the namespace)
+def core_figures(bench_dir, quick):
+    args = [str(bench_dir / "fcs_core_bench"), "--benchmark_format=json"]
+    args += (["--benchmark_min_time=0.01"] if quick else
+             ["--benchmark_repetitions=5", "--benchmark_report_aggregates_only=true"])
+    out = json.loads(subprocess.run(args, check=True, capture_output=True, text=True).stdout)
+    med = {}
+    for b in out["benchmarks"]:
+        name = b.get("run_name", b["name"]).split("/")[0]
+        if quick or b.get("aggregate_name") == "median":
+            scale = {"ns": 1e-3, "us": 1.0, "ms": 1e3}[b["time_unit"]]
+            med[name] = b["cpu_time"] * scale  # us
+    parts = sum(med[k] for k in ("BM_PlantStep", "BM_NoiseStep", "BM_EkfStep", "BM_ControllerStep"))
+    return {"closed_loop_step_us": med["BM_ClosedLoopStep"], "components_sum_us": parts,
+            "paper_both_runs_ms": med["BM_PaperScenarioBothRuns"] / 1e3,
+            "paper_both_runs_floor_ms": 2 * PAPER_STEPS * med["BM_ClosedLoopStep"] / 1e3}
+
+
+def pingpong(bench_dir, domain, samples, work, variant):
+    name = "_".join(f"{k}-{v}" for k, v in variant.items())
+    out_file = work / "samples" / f"bare_hop_{name}.txt"
+    args = [str(bench_dir / "fcs_dds_pingpong"), "--samples", str(samples), "--domain", str(domain), "--json",
+            "--samples-out", str(out_file)]
+    for k, v in variant.items():
+        args += [f"--{k}", str(v)]
+    r = subprocess.run(args, capture_output=True, text=True, timeout=300)
+    if r.returncode != 0:
+        raise RuntimeError(f"fcs_dds_pingpong {variant} failed: {r.stderr.strip()}")
+    figures = percentiles(read_samples(out_file))
+    figures.update(variant)
+    return figures
+
+
+def lockstep_run(bin_dir, work, domain):
+    peaks = {}
+    with NodeSet(bin_dir, work / "lockstep", domain) as ns:
+        for n in NODES:
+            ns.start_node(n)
+        ns.start_node("plant", "--expect", *[f"fcs_{n}_node" for n in NODES])
+        stop = threading.Event()
+        sampler = threading.Thread(target=peak_rss_mb, args=(ns.procs, stop, peaks))
+        sampler.start()
+        rc = ns.wait("fcs_plant_node", 300)
+        stop.set()
+        sampler.join()
+        assert rc == 0, ns.log("fcs_plant_node")
+        for name in NODE_NAMES[:-1]:
+            assert ns.wait(name, 30) == 0, ns.log(name)
+        # Wall time from "node set ready" to the plant's end, from its log stamps.
+        stamps = re.findall(r"\[\d{4}-\d\d-\d\d (\d\d:\d\d:\d\d\.\d+)\].*(node set ready|stopping after)",
+                            ns.log("fcs_plant_node"))
+        t = [sum(float(x) * m for x, m in zip(s.split(":"), (3600, 60, 1))) for s, _ in stamps]
+        allocs = {name: allocations(ns, name) for name in NODE_NAMES}
+    return {"wall_s": t[-1] - t[0], "rss_mb": peaks, "allocations": allocs}
+
+
+def realtime_run(bin_dir, bench_dir, work, domain, seconds, sched):
+    """The node set in realtime with the hop probe and a bare clock_nanosleep loop alongside."""
+    tag = f"realtime_{sched}"
+    lat_dir = work / tag / "latency"
+    lat_dir.mkdir(parents=True, exist_ok=True)
+    peaks = {}
+    with NodeSet(bin_dir, work / tag, domain, mode="realtime") as ns:
+        common = ["--sched", sched, "--latency-dir", str(lat_dir)]
+        for n in NODES:
+            ns.start_node(n, "--duration", str(seconds + 4), *common)
+        probe = subprocess.Popen([str(bench_dir / "fcs_hop_probe"), "--mode", "realtime", "--domain", str(domain),
+                                  "--duration", str(seconds + 2), *common],
+                                 stdout=open(work / tag / "fcs_hop_probe.log", "w"), stderr=subprocess.STDOUT)
+        ns.procs["fcs_hop_probe"] = probe
+        bare = subprocess.Popen([str(bench_dir / "fcs_bare_sleep_loop"), str(seconds), sched,
+                                 str(lat_dir / "bare_loop.lateness_us.txt")], stdout=subprocess.PIPE, text=True)
+        ns.start_node("plant", "--duration", str(seconds), "--expect", *[f"fcs_{n}_node" for n in NODES], *common)
+        stop = threading.Event()
+        sampler = threading.Thread(target=peak_rss_mb, args=(ns.procs, stop, peaks))
+        sampler.start()
+        rc = ns.wait("fcs_plant_node", seconds + 90)
+        for name in NODE_NAMES[:-1] + ["fcs_hop_probe"]:
+            ns.wait(name, 30)
+        stop.set()
+        sampler.join()
+        bare.communicate(timeout=seconds + 30)
+        assert rc == 0, ns.log("fcs_plant_node")
+        sched_lines = {name: next((l.split("] ")[-1] for l in ns.log(name).splitlines()
+                                   if "SCHED" in l or "mlockall" in l), "") for name in NODE_NAMES}
+        overruns = {name: int(m.group(1)) for name in NODE_NAMES
+                    if (m := re.search(r"overruns (\d+)", ns.log(name)))}
+        allocs = {name: allocations(ns, name) for name in NODE_NAMES}
+    dest = work / "samples"
+    for f in lat_dir.glob("*.txt"):
+        shutil.copy(f, dest / f"{tag}.{f.name}")
+    lateness = {name: percentiles(read_samples(lat_dir / f"{name}.lateness_us.txt")) for name in NODE_NAMES}
+    return {"sched": sched, "seconds": seconds, "scheduling": sched_lines, "overruns": overruns,
+            "lateness_us": lateness,
+            "bare_loop_lateness_us": percentiles(read_samples(lat_dir / "bare_loop.lateness_us.txt")),
+            "chain_us": percentiles(read_samples(lat_dir / "fcs_plant_node.chain_us.txt")),
+            "hop_us": percentiles(read_samples(lat_dir / "fcs_hop_probe.hop_us.txt")),
+            "rss_mb": peaks, "allocations": allocs}
+
+
+def inner(build, work, quick):
+    bin_dir, bench_dir = build / "nodes", build / "bench"
+    (work / "samples").mkdir(parents=True, exist_ok=True)
+    samples = 500 if quick else 5000
+    rt_s = 4 if quick else 20
+    result = {"machine": {"cpus": os.cpu_count(), "kernel": os.uname().release}, "quick": quick}
+    print("core benchmarks ...", flush=True)
+    result["core"] = core_figures(bench_dir, quick)
+    print("bare Fast DDS ping-pong ...", flush=True)
+    # The first is the floor of the realtime hop: paced at the node set's 200 Hz, so both
+    # processes sleep between samples as the nodes do. The others run back to back.
+    variants = [{"reliability": "reliable", "transport": "shm", "receive": "listener", "period-us": 5000},
+                {"reliability": "reliable", "transport": "shm", "receive": "listener"},
+                {"reliability": "best_effort", "transport": "shm", "receive": "listener"},
+                {"reliability": "reliable", "transport": "udp", "receive": "listener"},
+                {"reliability": "reliable", "transport": "shm", "receive": "waitset"},
+                {"reliability": "reliable", "transport": "shm", "receive": "listener", "depth": 1}]
+    result["bare_hop_us"] = [pingpong(bench_dir, 70 + i, samples if i else max(samples // 5, 200), work, v)
+                             for i, v in enumerate(variants)]
+    print("lockstep paper scenario through the node set ...", flush=True)
+    result["lockstep"] = lockstep_run(bin_dir, work, 80)
+    for sched in ("fifo", "other"):
+        print(f"realtime {rt_s} s, --sched {sched} ...", flush=True)
+        result[f"realtime_{sched}"] = realtime_run(bin_dir, bench_dir, work, 81 if sched == "fifo" else 82, rt_s,
+                                                   sched)
+    (work / "inner.json").write_text(json.dumps(result, indent=1))
+
+
+# ------------------------------------------------------------------ figures (outside)
+def ratio(a, b):
+    return a / b if b else float("nan")
+
+
+def summarize(r):
+    """The table rows: (group, figure, value, floor, ratio, target) from the raw results."""
+    rows = []
+    c = r["core"]
+    rows.append(("core", "closed-loop step (RK4 plant + noise + EKF + controller), CPU median",
+                 f"{c['closed_loop_step_us']:.2f} us", f"{c['components_sum_us']:.2f} us (sum of the components)",
+                 ratio(c["closed_loop_step_us"], c["components_sum_us"]), ""))
+    rows.append(("core", "60 s paper scenario, EKF in + EKF out (2 x 12000 steps)", f"{c['paper_both_runs_ms']:.1f} ms",
+                 f"{c['paper_both_runs_floor_ms']:.1f} ms (24000 x one step)",
+                 ratio(c["paper_both_runs_ms"], c["paper_both_runs_floor_ms"]), ""))
+    bare = r["bare_hop_us"][0]  # paced at 200 Hz
+    b2b = bare_variant(r)       # back to back
+    for sched in ("fifo", "other"):
+        rt = r[f"realtime_{sched}"]
+        hop = rt["hop_us"]
+        tag = "SCHED_FIFO" if sched == "fifo" else "SCHED_OTHER"
+        for q in ("p50", "p99", "p999", "max"):
+            rows.append((f"DDS hop ({tag})", f"measured -> EKF -> estimate, {q}", f"{hop.get(q, float('nan')):.1f} us",
+                         f"{bare[q]:.1f} us (bare ping-pong at 200 Hz, one way; back to back {b2b[q]:.1f})",
+                         ratio(hop.get(q, 0), bare[q]), "<= 1.5x (p50)" if q == "p50" else ""))
+        ch = rt["chain_us"]
+        for q in ("p50", "p99", "max"):
+            rows.append((f"chain ({tag})", f"sensor sample -> command at the plant, {q}",
+                         f"{ch.get(q, float('nan')):.1f} us", f"{3 * bare[q]:.1f} us (3 x bare hop at 200 Hz)",
+                         ratio(ch.get(q, 0), 3 * bare[q]), "p99 <= 2000 us" if q == "p99" else ""))
+        bl = rt["bare_loop_lateness_us"]
+        for name in NODE_NAMES:
+            lt = rt["lateness_us"][name]
+            kind = "timer" if name == "fcs_plant_node" else "input wake"
+            rows.append((f"executor ({tag})", f"{name} {kind} lateness p50 / p99 / max",
+                         f"{lt.get('p50', 0):.1f} / {lt.get('p99', 0):.1f} / {lt.get('max', 0):.1f} us",
+                         f"{bl['p50']:.1f} / {bl['p99']:.1f} / {bl['max']:.1f} us (bare loop)",
+                         ratio(lt.get("p99", 0), bl["p99"]), "p99 <= 1.3x" if name == "fcs_plant_node" else ""))
+    ls = r["lockstep"]
+    speed = 60.0 / ls["wall_s"]
+    # Lockstep runs back to back: its floor is the back-to-back bare hop.
+    floor_wall = PAPER_STEPS * HOPS_PER_STEP * b2b["p50"] * 1e-6
+    rows.append(("lockstep", "paper scenario through the node set, simulated s per wall s", f"{speed:.1f}x",
+                 f"{60.0 / floor_wall:.1f}x (4 back-to-back bare hops per step)", ratio(floor_wall, ls["wall_s"]),
+                 ">= 15x"))
+    per_hop = ls["wall_s"] / PAPER_STEPS / HOPS_PER_STEP * 1e6
+    rows.append(("lockstep", "wall time per hop", f"{per_hop:.1f} us", f"{b2b['p50']:.1f} us (back-to-back bare hop p50)",
+                 ratio(per_hop, b2b["p50"]), ""))
+    for name in NODE_NAMES:
+        a = ls["allocations"].get(name)
+        if a:
+            rows.append(("memory", f"{name} heap allocations per step after warm-up: own / inside Fast DDS write",
+                         f"{a[0] / max(a[2], 1):.2f} / {a[1] / max(a[2], 1):.2f}", "0", float("nan"), "0 (own)"))
+    for name in NODE_NAMES:
+        rss = max(ls["rss_mb"].get(name, 0), r["realtime_fifo"]["rss_mb"].get(name, 0))
+        rows.append(("memory", f"{name} peak RSS", f"{rss:.1f} MB", "", float("nan"), "<= 40 MB"))
+    if "scale" in r:
+        s = r["scale"]
+        for row in s.get("rows", []):
+            rows.append(("scale", f"N = {row['n']} vehicles: plant rate min / worst p99 lateness / CPU per vehicle-step",
+                         f"{row.get('rate_hz_min', float('nan')):.1f} Hz / {row.get('lateness_p99_us_max', float('nan')):.0f} us"
+                         f" / {row.get('cpu_us_per_vehicle_step', float('nan')):.0f} us",
+                         "200 Hz / 5000 us", float("nan"), "holds" if row.get("holds") else "does not hold"))
+        rows.append(("scale", "largest N holding 200 Hz with p99 lateness < 1 period", str(s.get("largest_n_holding")),
+                     "", float("nan"), ""))
+    return rows
+
+
+def print_table(rows):
+    w = max(len(r[1]) for r in rows)
+    group = None
+    for g, fig, val, floor, rat, target in rows:
+        if g != group:
+            print(f"\n[{g}]")
+            group = g
+        rtxt = f"{rat:.2f}x" if rat == rat else ""
+        print(f"  {fig:<{w}}  {val:>24}  floor {floor:<42} {rtxt:>7}  {target}")
+
+
+def bare_variant(r, **want):
+    """The back-to-back bare hop with these options (default: reliable, shm, listener, profile depth)."""
+    base = {"reliability": "reliable", "transport": "shm", "receive": "listener"}
+    base.update(want)
+    for v in r["bare_hop_us"]:
+        if (all(str(v.get(k)) == str(x) for k, x in base.items()) and ("depth" in want) == ("depth" in v)
+                and "period-us" not in v):
+            return v
+    raise KeyError(want)
+
+
+def write_markdown(r, rows, path):
+    """docs/PERFORMANCE.md: the table, the histograms, and the QoS choices with the figures that decided them."""
+    rel, be = bare_variant(r), bare_variant(r, reliability="best_effort")
+    paced = r["bare_hop_us"][0]
+    udp, ws, d1 = bare_variant(r, transport="udp"), bare_variant(r, receive="waitset"), bare_variant(r, depth=1)
+    ls = r["lockstep"]
+    per_hop = ls["wall_s"] / PAPER_STEPS / HOPS_PER_STEP * 1e6
+    dds_allocs = [a[1] / max(a[2], 1) for a in ls["allocations"].values() if a]
+    own_allocs = sum(a[0] for a in ls["allocations"].values() if a)
+    q = lambda v: f"p50 {v['p50']:.0f} us, p99 {v['p99']:.0f} us, p99.9 {v['p999']:.0f} us, max {v['max']:.0f} us"  # noqa: E731
+    lines = [
+        "# Performance of the fcs node set",
+        "",
+        "Generated by `bench/run_all.sh` (`bench/perf_harness.py`); every figure is beside its floor, measured in",
+        f"the same run on the same machine ({r['machine']['cpus']} CPUs, Linux {r['machine']['kernel']}, a shared VM:",
+        "the tails are the VM's). Medians and ratios are what to compare; no test asserts a timing.",
+        "",
+        "| group | figure | value | floor (same run) | ratio | target |",
+        "|---|---|---|---|---|---|",
+    ]
+    for row in rows:
+        g, fig, val, floor, rat, target = row
+        lines.append(f"| {g} | {fig} | {val} | {floor} | {f'{rat:.2f}x' if rat == rat else ''} | {target} |")
+    lines += [
+        "",
+        "Histograms (log counts): `docs/perf/hop_fifo.png`, `chain_fifo.png`, `lateness_fifo.png` and the",
+        "`_other` (SCHED_OTHER) ones.",
+        "",
+        "![hop](perf/hop_fifo.png)",
+        "![chain](perf/chain_fifo.png)",
+        "![lateness](perf/lateness_fifo.png)",
+        "",
+        "## What is measured, and how",
+        "",
+        "- **Bare hop** (`bench/fcs_dds_pingpong`): two processes, our `SensorSample` type and our XML profiles,",
+        "  one sample in flight; one way = round trip / 2. Back to back (the floor of lockstep, and of the QoS",
+        f"  comparisons below) it is {q(rel)}; paced at 200 Hz like the node set, so both sides sleep between",
+        f"  samples and wake from idle, it is {q(paced)}: the floor of the realtime hop and chain.",
+        "- **Node-set hop** (`bench/fcs_hop_probe`): a subscriber of both `fcs/sensors/measured` and `fcs/estimate`",
+        "  in the running set; arrival of estimate k minus arrival of measurement k: one delivery plus the EKF",
+        "  node's wake-up, step and write.",
+        "- **Chain**: the plant stamps clean sample k when it publishes it and records when command k arrives",
+        "  (three hops: plant -> noise -> EKF -> controller -> plant, the noise and EKF steps included).",
+        "- **Executor lateness**: the plant's timer wake-up minus its absolute deadline; for the input-driven",
+        "  nodes, wake-up minus the arrival of the driving input. The bare `clock_nanosleep` loop runs at the same",
+        "  time with the same scheduling.",
+        "- **Allocations**: the node runtime replaces the global `operator new` with a per-thread counter",
+        "  (`nodes/runtime/src/alloc_count.cpp`); the executor counts what each loop iteration allocates after",
+        "  200 warm-up iterations, and tells the node's own allocations from those inside Fast DDS calls.",
+        "- **Scale**: N complete node sets, one DDS domain each, realtime, on this machine (`bench/scale_bench.py`).",
+        "",
+        "## QoS and transport choices, and the figures that decided them",
+        "",
+        f"- **RELIABLE on every topic.** Bare hop RELIABLE: {q(rel)}; BEST_EFFORT: {q(be)}. In lockstep a lost",
+        "  sample stalls the whole set, so lockstep must be reliable; in realtime the difference per hop is",
+        f"  {rel['p50'] - be['p50']:+.0f} us at p50 and {rel['p99'] - be['p99']:+.0f} us at p99, small against the 5 ms",
+        "  period, and one QoS for both modes keeps the bit-identical lockstep and the realtime set on the same",
+        "  code path. Monitoring topics could be BEST_EFFORT without harm; they are not, for the recorder's sake.",
+        f"- **Listener + latest-value box, not a WaitSet.** Listener: {q(rel)}; WaitSet: {q(ws)}. The listener",
+        "  hands each sample to a wait-free box and wakes the executor; a WaitSet would put the DDS wait on the",
+        "  executor thread itself, which must never block on DDS.",
+        f"- **Shared memory (plus UDP on 127.0.0.1 for tools).** SHM: {q(rel)}; UDPv4 only: {q(udp)}. Data-sharing",
+        "  stays off (a late joiner stalled unrelated data-sharing readers, see config/dds/profiles.xml).",
+        f"- **History KEEP_LAST 1000.** Depth 1000: {q(rel)}; depth 1: {q(d1)}. The depth costs nothing per sample",
+        "  (it is memory, allocated up front: `historyMemoryPolicy PREALLOCATED`) and lets a recorder lag 5 s, and",
+        "  lockstep readers use it as TRANSIENT_LOCAL history so a late subscriber still gets step 0.",
+        f"- **Publishing inline on the executor thread.** Lockstep costs {per_hop:.0f} us per hop against a bare",
+        f"  hop of {rel['p50']:.0f} us; a publisher thread would add one more thread wake-up per hop. The price:",
+        f"  Fast DDS 2.9's `DataWriter::write` allocates inside (about {max(dds_allocs) if dds_allocs else 0:.0f} per",
+        "  sample with one RELIABLE writer: `std::function` captures in `StatefulWriter::unsent_change_added_to_history`),",
+        f"  while the nodes' own code allocates {own_allocs} times in all their loops after warm-up.",
+        "",
+    ]
+    Path(path).write_text("\n".join(lines))
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--build", default=str(REPO / "build"))
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--quick", action="store_true", help="short runs: checks that every figure comes out")
+    ap.add_argument("--inner", action="store_true", help=argparse.SUPPRESS)
+    ap.add_argument("--scale-n", nargs="+", type=int, default=None, help="vehicle counts (default 1 2 4 8; quick 1 2)")
+    ap.add_argument("--docs", default=None, help="also write this markdown file (docs/PERFORMANCE.md)")
+    a = ap.parse_args()
+    build, out = Path(a.build).resolve(), Path(a.out).resolve()
+    if a.inner:
+        inner(build, out, a.quick)
+        return 0
+    for exe in ("bench/fcs_core_bench", "bench/fcs_dds_pingpong", "bench/fcs_hop_probe", "bench/fcs_bare_sleep_loop",
+                *[f"nodes/{n}" for n in NODE_NAMES]):
+        if not (build / exe).exists():
+            print(f"perf_harness: missing {build / exe} (build with launch_scripts/build.sh)", file=sys.stderr)
+            return 2
+    out.mkdir(parents=True, exist_ok=True)
+    argv = [sys.executable, __file__, "--build", str(build), "--out", str(out), "--inner"] + (["--quick"] if a.quick else [])
+    if run_isolated(argv, timeout=1800) != 0:
+        print("perf_harness: the measurement run failed (see above)", file=sys.stderr)
+        return 1
+    result = json.loads((out / "inner.json").read_text())
+    scale_n = a.scale_n or ([1, 2] if a.quick else [1, 2, 4, 8])
+    print(f"scale: N = {' '.join(map(str, scale_n))} vehicles ...", flush=True)
+    scale_json = out / "scale.json"
+    rc = subprocess.run([sys.executable, str(REPO / "bench" / "scale_bench.py"), "--build", str(build), "--n",
+                         *map(str, scale_n), "--seconds", "3" if a.quick else "10", "--json", str(scale_json)],
+                        timeout=1800).returncode
+    if rc != 0:
+        print("perf_harness: scale_bench.py failed", file=sys.stderr)
+        return 1
+    result["scale"] = json.loads(scale_json.read_text())
+    result["rows"] = [dict(zip(("group", "figure", "value", "floor", "ratio", "target"),
+                               (*r[:4], r[4] if r[4] == r[4] else None, r[5]))) for r in summarize(result)]
+    (out / "perf.json").write_text(json.dumps(result, indent=1))
+    print_table(summarize(result))
+    if a.docs:
+        write_markdown(result, summarize(result), a.docs)
+        print(f"wrote {a.docs}")
+    print(f"\nperf.json and samples in {out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -41,7 +41,7 @@ if(FCS_BUILD_DDS)
     DEPENDS fcs_core_bench fcs_dds_pingpong fcs_hop_probe fcs_bare_sleep_loop fcs_plant_node fcs_noise_node
             fcs_ekf_node fcs_controller_node fcs_reference_node
     USES_TERMINAL
-    COMMENT "performance harness (about 6 minutes)")
+    COMMENT "performance harness (about 3 minutes)")
   # Smoke test: the harness runs in --quick mode and every figure comes out (nothing timed is asserted).
   if(FCS_BUILD_TESTS)
     add_test(NAME bench_harness_quick

@@ -288,7 +288,8 @@ def write_markdown(r, rows, path):
     udp, ws, d1 = bare_variant(r, transport="udp"), bare_variant(r, receive="waitset"), bare_variant(r, depth=1)
     ls = r["lockstep"]
     per_hop = ls["wall_s"] / PAPER_STEPS / HOPS_PER_STEP * 1e6
-    dds_allocs = [a[1] / max(a[2], 1) for a in ls["allocations"].values() if a]
+    ekf_alloc = ls["allocations"].get("fcs_ekf_node") or (0, 0, 1)
+    plant_alloc = ls["allocations"].get("fcs_plant_node") or (0, 0, 1)
     own_allocs = sum(a[0] for a in ls["allocations"].values() if a)
     q = lambda v: f"p50 {v['p50']:.0f} us, p99 {v['p99']:.0f} us, p99.9 {v['p999']:.0f} us, max {v['max']:.0f} us"  # noqa: E731
     lines = [
@@ -319,6 +320,9 @@ def write_markdown(r, rows, path):
         "  one sample in flight; one way = round trip / 2. Back to back (the floor of lockstep, and of the QoS",
         f"  comparisons below) it is {q(rel)}; paced at 200 Hz like the node set, so both sides sleep between",
         f"  samples and wake from idle, it is {q(paced)}: the floor of the realtime hop and chain.",
+        "  The node-set hop can come out below the paced floor: its executors run SCHED_FIFO and its",
+        "  processes are kept awake by the other 200 Hz topics, so they pay the wake-up from idle less often",
+        "  than the two ping-pong processes; the back-to-back figure is the hard floor.",
         "- **Node-set hop** (`bench/fcs_hop_probe`): a subscriber of both `fcs/sensors/measured` and `fcs/estimate`",
         "  in the running set; arrival of estimate k minus arrival of measurement k: one delivery plus the EKF",
         "  node's wake-up, step and write.",
@@ -349,11 +353,17 @@ def write_markdown(r, rows, path):
         "  lockstep readers use it as TRANSIENT_LOCAL history so a late subscriber still gets step 0.",
         f"- **Publishing inline on the executor thread.** Lockstep costs {per_hop:.0f} us per hop against a bare",
         f"  hop of {rel['p50']:.0f} us; a publisher thread would add one more thread wake-up per hop. The price:",
-        f"  Fast DDS 2.9's `DataWriter::write` allocates inside (about {max(dds_allocs) if dds_allocs else 0:.0f} per",
-        "  sample with one RELIABLE writer: `std::function` captures in `StatefulWriter::unsent_change_added_to_history`),",
-        f"  while the nodes' own code allocates {own_allocs} times in all their loops after warm-up.",
+        "  Fast DDS 2.9's `DataWriter::write` allocates inside: "
+        f"{ekf_alloc[1] / max(ekf_alloc[2], 1):.0f} per sample in the EKF node (one RELIABLE writer),",
+        f"  {plant_alloc[1] / max(plant_alloc[2], 1):.0f} per step in the plant (three writers): `std::function`"
+        " captures in `StatefulWriter::unsent_change_added_to_history`",
+        "  and the shared-memory send path. The nodes' own code allocates "
+        f"{own_allocs} times in all their loops after warm-up.",
+        "  Zero allocations on the loop thread would need the writes moved to a publisher thread, at the price",
+        "  of that extra wake-up per hop: not done (lockstep speed is the tighter target).",
         "",
     ]
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
     Path(path).write_text("\n".join(lines))
 
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The performance harness in one command:
-#   bench/run_all.sh           full run (about 6 minutes on 2 cores): build/perf/perf.json,
+#   bench/run_all.sh           full run (about 3 minutes on 2 cores): build/perf/perf.json,
 #                              build/perf/samples/, docs/perf/*.png, docs/PERFORMANCE.md
 #   bench/run_all.sh --quick   short runs into build/perf-quick (docs untouched): checks that
 #                              every figure comes out

@@ -47,8 +47,8 @@ CLK_TCK = os.sysconf("SC_CLK_TCK")
 
 STAMP = re.compile(r"^\[(\d{4}-\d\d-\d\d \d\d:\d\d:\d\d\.\d+)\]")
 STEPS = re.compile(r"stopping after (\d+) steps")
-# Newer builds name the executor's drive: "wake-up lateness (timer): p50 ...".
-LATENESS = re.compile(r"wake-up lateness(?: \(\w+\))?: p50 ([\d.]+) us, p99 ([\d.]+) us, max ([\d.]+) us "
+# The plant's end-of-run line: "wake-up lateness (timer): p50 ...".
+LATENESS = re.compile(r"wake-up lateness \(timer\): p50 ([\d.]+) us, p99 ([\d.]+) us, max ([\d.]+) us "
                       r"\(n \d+[^)]*\); overruns (\d+)")
 CHAIN = re.compile(r"chain latency sensor sample -> command at the plant: p50 ([\d.]+) us, p99 ([\d.]+) us, "
                    r"max ([\d.]+) us")

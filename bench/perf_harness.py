@@ -31,6 +31,13 @@ HOPS_PER_STEP = 4  # plant -> noise -> EKF -> controller -> plant
 
 
 # ------------------------------------------------------------------ helpers
+def cpu_times():
+    """The machine's (steal, total) CPU ticks from /proc/stat: on a VM the hypervisor's steal
+    explains runs that come out slow, so the table says how much there was."""
+    f = [int(x) for x in Path("/proc/stat").read_text().split("\n")[0].split()[1:]]
+    return f[7], sum(f)
+
+
 def percentiles(values):
     """p50/p90/p99/p99.9/max of a list of numbers (nearest rank), and n."""
     v = sorted(values)
@@ -119,14 +126,14 @@ def lockstep_run(bin_dir, work, domain):
     return {"wall_s": t[-1] - t[0], "rss_mb": peaks, "allocations": allocs}
 
 
-def realtime_run(bin_dir, bench_dir, work, domain, seconds, sched):
+def realtime_run(bin_dir, bench_dir, work, domain, seconds, sched, publish="inline"):
     """The node set in realtime with the hop probe and a bare clock_nanosleep loop alongside."""
-    tag = f"realtime_{sched}"
+    tag = f"realtime_{sched}" + ("_publish_thread" if publish == "thread" else "")
     lat_dir = work / tag / "latency"
     lat_dir.mkdir(parents=True, exist_ok=True)
     peaks = {}
     with NodeSet(bin_dir, work / tag, domain, mode="realtime") as ns:
-        common = ["--sched", sched, "--latency-dir", str(lat_dir)]
+        common = ["--sched", sched, "--latency-dir", str(lat_dir), "--publish", publish]
         for n in NODES:
             ns.start_node(n, "--duration", str(seconds + 4), *common)
         probe = subprocess.Popen([str(bench_dir / "fcs_hop_probe"), "--mode", "realtime", "--domain", str(domain),
@@ -155,7 +162,7 @@ def realtime_run(bin_dir, bench_dir, work, domain, seconds, sched):
     for f in lat_dir.glob("*.txt"):
         shutil.copy(f, dest / f"{tag}.{f.name}")
     lateness = {name: percentiles(read_samples(lat_dir / f"{name}.lateness_us.txt")) for name in NODE_NAMES}
-    return {"sched": sched, "seconds": seconds, "scheduling": sched_lines, "overruns": overruns,
+    return {"sched": sched, "publish": publish, "seconds": seconds, "scheduling": sched_lines, "overruns": overruns,
             "lateness_us": lateness,
             "bare_loop_lateness_us": percentiles(read_samples(lat_dir / "bare_loop.lateness_us.txt")),
             "chain_us": percentiles(read_samples(lat_dir / "fcs_plant_node.chain_us.txt")),
@@ -188,6 +195,8 @@ def inner(build, work, quick):
         print(f"realtime {rt_s} s, --sched {sched} ...", flush=True)
         result[f"realtime_{sched}"] = realtime_run(bin_dir, bench_dir, work, 81 if sched == "fifo" else 82, rt_s,
                                                    sched)
+    print(f"realtime {rt_s} s, --sched fifo --publish thread ...", flush=True)
+    result["realtime_fifo_publish_thread"] = realtime_run(bin_dir, bench_dir, work, 83, rt_s, "fifo", "thread")
     (work / "inner.json").write_text(json.dumps(result, indent=1))
 
 
@@ -208,10 +217,10 @@ def summarize(r):
                  ratio(c["paper_both_runs_ms"], c["paper_both_runs_floor_ms"]), ""))
     bare = r["bare_hop_us"][0]  # paced at 200 Hz
     b2b = bare_variant(r)       # back to back
-    for sched in ("fifo", "other"):
-        rt = r[f"realtime_{sched}"]
+    for key, tag in (("realtime_fifo", "SCHED_FIFO"), ("realtime_other", "SCHED_OTHER"),
+                     ("realtime_fifo_publish_thread", "SCHED_FIFO, --publish thread")):
+        rt = r[key]
         hop = rt["hop_us"]
-        tag = "SCHED_FIFO" if sched == "fifo" else "SCHED_OTHER"
         for q in ("p50", "p99", "p999", "max"):
             rows.append((f"DDS hop ({tag})", f"measured -> EKF -> estimate, {q}", f"{hop.get(q, float('nan')):.1f} us",
                          f"{bare[q]:.1f} us (bare ping-pong at 200 Hz, one way; back to back {b2b[q]:.1f})",
@@ -239,11 +248,14 @@ def summarize(r):
     per_hop = ls["wall_s"] / PAPER_STEPS / HOPS_PER_STEP * 1e6
     rows.append(("lockstep", "wall time per hop", f"{per_hop:.1f} us", f"{b2b['p50']:.1f} us (back-to-back bare hop p50)",
                  ratio(per_hop, b2b["p50"]), ""))
-    for name in NODE_NAMES:
-        a = ls["allocations"].get(name)
-        if a:
-            rows.append(("memory", f"{name} heap allocations per step after warm-up: own / inside Fast DDS write",
-                         f"{a[0] / max(a[2], 1):.2f} / {a[1] / max(a[2], 1):.2f}", "0", float("nan"), "0 (own)"))
+    for key, how in (("lockstep", "lockstep, inline writes"), ("realtime_fifo", "realtime, inline writes"),
+                     ("realtime_fifo_publish_thread", "realtime, --publish thread")):
+        for name in NODE_NAMES:
+            a = r[key]["allocations"].get(name)
+            if a:
+                rows.append(("memory", f"{name} heap allocations per loop iteration ({how}): own / inside Fast DDS",
+                             f"{a[0] / max(a[2], 1):.2f} / {a[1] / max(a[2], 1):.2f}", "0", float("nan"),
+                             "0 on the loop thread"))
     for name in NODE_NAMES:
         rss = max(ls["rss_mb"].get(name, 0), r["realtime_fifo"]["rss_mb"].get(name, 0))
         rows.append(("memory", f"{name} peak RSS", f"{rss:.1f} MB", "", float("nan"), "<= 40 MB"))
@@ -288,6 +300,8 @@ def write_markdown(r, rows, path):
     udp, ws, d1 = bare_variant(r, transport="udp"), bare_variant(r, receive="waitset"), bare_variant(r, depth=1)
     ls = r["lockstep"]
     per_hop = ls["wall_s"] / PAPER_STEPS / HOPS_PER_STEP * 1e6
+    inl, thr = r["realtime_fifo"], r["realtime_fifo_publish_thread"]
+    thr_allocs = sum(a[0] + a[1] for a in thr["allocations"].values() if a)
     ekf_alloc = ls["allocations"].get("fcs_ekf_node") or (0, 0, 1)
     plant_alloc = ls["allocations"].get("fcs_plant_node") or (0, 0, 1)
     own_allocs = sum(a[0] for a in ls["allocations"].values() if a)
@@ -297,7 +311,8 @@ def write_markdown(r, rows, path):
         "",
         "Generated by `bench/run_all.sh` (`bench/perf_harness.py`); every figure is beside its floor, measured in",
         f"the same run on the same machine ({r['machine']['cpus']} CPUs, Linux {r['machine']['kernel']}, a shared VM:",
-        "the tails are the VM's). Medians and ratios are what to compare; no test asserts a timing.",
+        f"the hypervisor took {r['machine'].get('steal_percent', float('nan')):.0f} % of the CPU time during the DDS runs,",
+        "and the tails are the VM's). Medians and ratios are what to compare; no test asserts a timing.",
         "",
         "| group | figure | value | floor (same run) | ratio | target |",
         "|---|---|---|---|---|---|",
@@ -351,7 +366,7 @@ def write_markdown(r, rows, path):
         f"- **History KEEP_LAST 1000.** Depth 1000: {q(rel)}; depth 1: {q(d1)}. The depth costs nothing per sample",
         "  (it is memory, allocated up front: `historyMemoryPolicy PREALLOCATED`) and lets a recorder lag 5 s, and",
         "  lockstep readers use it as TRANSIENT_LOCAL history so a late subscriber still gets step 0.",
-        f"- **Publishing inline on the executor thread.** Lockstep costs {per_hop:.0f} us per hop against a bare",
+        f"- **Publishing inline on the executor thread (the default).** Lockstep costs {per_hop:.0f} us per hop against a bare",
         f"  hop of {rel['p50']:.0f} us; a publisher thread would add one more thread wake-up per hop. The price:",
         "  Fast DDS 2.9's `DataWriter::write` allocates inside: "
         f"{ekf_alloc[1] / max(ekf_alloc[2], 1):.0f} per sample in the EKF node (one RELIABLE writer),",
@@ -359,8 +374,11 @@ def write_markdown(r, rows, path):
         " captures in `StatefulWriter::unsent_change_added_to_history`",
         "  and the shared-memory send path. The nodes' own code allocates "
         f"{own_allocs} times in all their loops after warm-up.",
-        "  Zero allocations on the loop thread would need the writes moved to a publisher thread, at the price",
-        "  of that extra wake-up per hop: not done (lockstep speed is the tighter target).",
+        "  `--publish thread` (realtime) moves the writes to a publisher thread per topic: the loop thread",
+        f"  then allocates {thr_allocs} times in all nodes, but the chain is {q(thr['chain_us'])} against",
+        f"  {q(inl['chain_us'])} inline, and the hop {thr['hop_us']['p50']:.0f} us against {inl['hop_us']['p50']:.0f} us",
+        "  at p50. Inline stays the default; the thread is there for a deployment that must keep the",
+        "  control thread free of any allocation.",
         "",
     ]
     Path(path).parent.mkdir(parents=True, exist_ok=True)
@@ -387,10 +405,13 @@ def main():
             return 2
     out.mkdir(parents=True, exist_ok=True)
     argv = [sys.executable, __file__, "--build", str(build), "--out", str(out), "--inner"] + (["--quick"] if a.quick else [])
+    steal0, total0 = cpu_times()
     if run_isolated(argv, timeout=1800) != 0:
         print("perf_harness: the measurement run failed (see above)", file=sys.stderr)
         return 1
     result = json.loads((out / "inner.json").read_text())
+    steal1, total1 = cpu_times()
+    result["machine"]["steal_percent"] = 100.0 * (steal1 - steal0) / max(total1 - total0, 1)
     scale_n = a.scale_n or ([1, 2] if a.quick else [1, 2, 4, 8])
     print(f"scale: N = {' '.join(map(str, scale_n))} vehicles ...", flush=True)
     scale_json = out / "scale.json"
@@ -405,6 +426,7 @@ def main():
                                (*r[:4], r[4] if r[4] == r[4] else None, r[5]))) for r in summarize(result)]
     (out / "perf.json").write_text(json.dumps(result, indent=1))
     print_table(summarize(result))
+    print(f"\nCPU steal by the hypervisor during the DDS runs: {result['machine']['steal_percent']:.0f} %")
     if a.docs:
         write_markdown(result, summarize(result), a.docs)
         print(f"wrote {a.docs}")

@@ -49,14 +49,22 @@ class PerfHarness(unittest.TestCase):
             self.assertGreater(v["n"], 0, v)
             self.assertTrue(all(finite(v[q]) for q in ("p50", "p99", "p999", "max")), v)
 
-    def test_realtime_figures_exist_for_both_schedulers(self):
-        for sched in ("fifo", "other"):
-            rt = self.result[f"realtime_{sched}"]
+    def test_realtime_figures_exist_for_both_schedulers_and_the_publisher_thread(self):
+        for key in ("realtime_fifo", "realtime_other", "realtime_fifo_publish_thread"):
+            rt = self.result[key]
+            sched = key
             for what in ("hop_us", "chain_us", "bare_loop_lateness_us"):
                 self.assertGreater(rt[what]["n"], 0, f"{sched} {what}")
             for node in NODES:
                 self.assertGreater(rt["lateness_us"][node]["n"], 0, f"{sched} lateness of {node}")
                 self.assertIsNotNone(rt["allocations"][node], f"{sched} allocations of {node}")
+
+    def test_publisher_thread_leaves_the_loop_thread_allocation_free(self):
+        # Not a timing: a count. With --publish thread no Fast DDS call is made on the loop thread.
+        for node in NODES:
+            own, in_dds, iterations = self.result["realtime_fifo_publish_thread"]["allocations"][node]
+            self.assertGreater(iterations, 0, node)
+            self.assertEqual((own, in_dds), (0, 0), f"{node} allocated on its loop thread")
 
     def test_lockstep_memory_and_scale_figures(self):
         ls = self.result["lockstep"]
@@ -64,6 +72,7 @@ class PerfHarness(unittest.TestCase):
         for node in NODES:
             own, in_dds, iterations = ls["allocations"][node]
             self.assertGreater(iterations, 0, node)
+            self.assertEqual(own, 0, f"{node}'s own code allocated in its lockstep loop")
             self.assertGreater(ls["rss_mb"][node], 0, node)
         rows = self.result["scale"]["rows"]
         self.assertEqual([r["n"] for r in rows], [1, 2])

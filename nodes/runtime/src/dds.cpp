@@ -12,7 +12,10 @@ void loadProfiles(const std::filesystem::path& file) {
     throw config::ConfigError(file.string(), "", "not a valid Fast DDS XML profiles file (see the XMLPARSER lines above)");
 }
 
-Participant::Participant(const DdsOptions& o) : reader_profile_(o.reader_profile) {
+Participant::Participant(const DdsOptions& o)
+    : reader_profile_(o.reader_profile),
+      publish_thread_(o.publish_thread),
+      publisher_fifo_priority_(o.publisher_fifo_priority) {
   loadProfiles(o.profiles_file);
   auto* factory = dds::DomainParticipantFactory::get_instance();
   dds::DomainParticipantQos qos;

@@ -45,6 +45,8 @@ DdsOptions ddsOptions(const std::string& node, const NodeOptions& o) {
   d.name = node;
   // Lockstep readers also get what was written before they matched (no lost step 0).
   d.reader_profile = o.mode == "lockstep" ? "fcs_lockstep_reader" : "fcs_state_reader";
+  d.publish_thread = o.mode == "realtime" && o.publish == "thread";
+  d.publisher_fifo_priority = o.sched == "fifo" ? 79 : 0;
   loadProfiles(d.profiles_file);
   return d;
 }
@@ -113,6 +115,9 @@ void addNodeOptions(CLI::App& app, NodeOptions& o) {
       ->check(CLI::Range(0.1, 86400.0));
   app.add_option("--sched", o.sched, "realtime: fifo (SCHED_FIFO 80 + mlockall when permitted) or other (SCHED_OTHER)")
       ->check(CLI::IsMember({"fifo", "other"}));
+  app.add_option("--publish", o.publish,
+                 "realtime: inline (the executor thread writes to DDS) or thread (a publisher thread per topic does)")
+      ->check(CLI::IsMember({"inline", "thread"}));
   app.add_option("--latency-dir", o.latency_dir, "realtime: write latency samples (us, one per line) there at the end");
 }
 

@@ -32,6 +32,10 @@ struct DdsOptions {
   /// Reader profile used when a Reader names none: fcs_state_reader (VOLATILE, realtime)
   /// or fcs_lockstep_reader (TRANSIENT_LOCAL: a sample written before the match still arrives).
   std::string reader_profile = "fcs_state_reader";
+  /// QueuedWriters publish from a thread of their own (queued_writer.hpp) ...
+  bool publish_thread = false;
+  /// ... with this SCHED_FIFO priority when permitted (0: SCHED_OTHER).
+  int publisher_fifo_priority = 0;
 };
 
 /// Loads and checks an XML profiles file; throws naming the file.
@@ -48,6 +52,8 @@ class Participant {
   dds::Publisher* publisher() const { return publisher_; }
   dds::Subscriber* subscriber() const { return subscriber_; }
   const std::string& readerProfile() const { return reader_profile_; }
+  bool publishThread() const { return publish_thread_; }
+  int publisherFifoPriority() const { return publisher_fifo_priority_; }
   /// Waits (at most max_wait_s) until every matched reader has acknowledged every
   /// sample written so far; false on timeout. A node calls it before it exits:
   /// deleting a RELIABLE writer drops what is not yet delivered (a recorder lost
@@ -72,6 +78,8 @@ class Participant {
   dds::Publisher* publisher_ = nullptr;
   dds::Subscriber* subscriber_ = nullptr;
   std::string reader_profile_;
+  bool publish_thread_;
+  int publisher_fifo_priority_;
   std::map<std::string, dds::Topic*> topics_;
 };
 

@@ -34,6 +34,7 @@ struct NodeOptions {
   double stall_timeout_s = 10.0;        ///< lockstep: fail if no step comes for this long after the first
   std::string sched = "fifo";           ///< realtime: fifo (SCHED_FIFO + mlockall when permitted) or other
   std::filesystem::path latency_dir;    ///< realtime: write the latency samples there at the end (bench/)
+  std::string publish = "inline";       ///< realtime: inline (the executor writes) or thread (queued_writer.hpp)
 };
 
 /// --config DIR --domain N --profile NAME --mode lockstep|realtime --log-level L (+ a few more).

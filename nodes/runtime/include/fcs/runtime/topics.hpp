@@ -2,6 +2,7 @@
 // Topic names of DESIGN.md, and the typed endpoints of each.
 #include "fcs/runtime/convert.hpp"
 #include "fcs/runtime/dds.hpp"
+#include "fcs/runtime/queued_writer.hpp"
 
 namespace fcs::runtime {
 
@@ -15,18 +16,18 @@ inline constexpr const char* kTopicCommand = "fcs/actuators/command";
 inline constexpr const char* kTopicControllerStatus = "fcs/controller/status";
 inline constexpr const char* kTopicHealth = "fcs/health";
 
-using SensorWriter = Writer<msg::SensorSample, msg::SensorSamplePubSubType>;
+using SensorWriter = QueuedWriter<msg::SensorSample, msg::SensorSamplePubSubType>;
 using SensorReader = Reader<msg::SensorSample, msg::SensorSamplePubSubType>;
-using TruthWriter = Writer<msg::PlantTruth, msg::PlantTruthPubSubType>;
-using TickWriter = Writer<msg::SimTick, msg::SimTickPubSubType>;
+using TruthWriter = QueuedWriter<msg::PlantTruth, msg::PlantTruthPubSubType>;
+using TickWriter = QueuedWriter<msg::SimTick, msg::SimTickPubSubType>;
 using TickReader = Reader<msg::SimTick, msg::SimTickPubSubType>;
-using EstimateWriter = Writer<msg::StateEstimate, msg::StateEstimatePubSubType>;
+using EstimateWriter = QueuedWriter<msg::StateEstimate, msg::StateEstimatePubSubType>;
 using EstimateReader = Reader<msg::StateEstimate, msg::StateEstimatePubSubType>;
-using ReferenceWriter = Writer<msg::AttitudeReference, msg::AttitudeReferencePubSubType>;
+using ReferenceWriter = QueuedWriter<msg::AttitudeReference, msg::AttitudeReferencePubSubType>;
 using ReferenceReader = Reader<msg::AttitudeReference, msg::AttitudeReferencePubSubType>;
-using CommandWriter = Writer<msg::ActuatorCommand, msg::ActuatorCommandPubSubType>;
+using CommandWriter = QueuedWriter<msg::ActuatorCommand, msg::ActuatorCommandPubSubType>;
 using CommandReader = Reader<msg::ActuatorCommand, msg::ActuatorCommandPubSubType>;
-using StatusWriter = Writer<msg::ControllerStatus, msg::ControllerStatusPubSubType>;
+using StatusWriter = QueuedWriter<msg::ControllerStatus, msg::ControllerStatusPubSubType>;
 using HealthReader = Reader<msg::NodeHealth, msg::NodeHealthPubSubType>;
 
 }  // namespace fcs::runtime

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The README's main job: installs what is missing, builds, then
-#  1. flies the paper scenario in-process (fcs_sim), EKF in and out, and prints the metrics table;
+#  1. flies the paper scenario in-process (fcs_sim), EKF in and out, prints the metrics table
+#     and draws the paper's figures (launch_scripts/plot.sh);
 #  2. flies it through the DDS node set in lockstep, EKF in and out, and prints the
 #     same table computed from the recordings;
 #  3. runs the node set 10 s in realtime and prints its rates and latencies.
@@ -17,6 +18,8 @@ mkdir -p "$out"
 echo
 echo "== 1. in-process (fcs_sim)"
 "$build/nodes/sim/fcs_sim" run --scenario paper --ekf both --out "$out/sim"
+./launch_scripts/plot.sh "$out/sim" "$out/plots" >/dev/null
+echo "the paper's figures (attitude tracking, EKF estimates, beta error, surfaces): $out/plots/*.png"
 
 echo
 echo "== 2. DDS node set, lockstep (five processes; each run ~5 s)"

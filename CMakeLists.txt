@@ -23,11 +23,37 @@ endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
+# Install layout (cmake --install BUILD --prefix P): P/lib (libraries and
+# lib/cmake/fcs), P/include, P/bin (fcs_sim, the nodes, the tools), P/share/fcs/config.
+include(GNUInstallDirs)
+set(FCS_INSTALL_CONFIGDIR ${CMAKE_INSTALL_DATADIR}/fcs/config)
+set(FCS_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/fcs)
+if(NOT DEFINED CMAKE_INSTALL_RPATH)
+  set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")  # for -DBUILD_SHARED_LIBS=ON
+endif()
+
 add_subdirectory(core)
 if(FCS_BUILD_DDS)
   add_subdirectory(idl)
 endif()
 add_subdirectory(nodes)
+if(FCS_BUILD_DDS)
+  add_subdirectory(examples)  # examples/sensor_publisher: a real-sensor publisher
+endif()
+
+# The CMake package: find_package(fcs CONFIG) gives fcs::core, fcs::config and,
+# with the DDS node set, fcs::idl and fcs::runtime.
+include(CMakePackageConfigHelpers)
+install(DIRECTORY config/ DESTINATION ${FCS_INSTALL_CONFIGDIR})
+install(EXPORT fcsTargets NAMESPACE fcs:: DESTINATION ${FCS_INSTALL_CMAKEDIR})
+configure_package_config_file(core/cmake/fcsConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/fcsConfig.cmake
+  INSTALL_DESTINATION ${FCS_INSTALL_CMAKEDIR}
+  PATH_VARS FCS_INSTALL_CONFIGDIR)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/fcsConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/fcsConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/fcsConfigVersion.cmake
+  DESTINATION ${FCS_INSTALL_CMAKEDIR})
+
 if(FCS_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -21,3 +21,6 @@ target_include_directories(fcs_core PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(fcs_core PUBLIC Eigen3::Eigen)
 target_compile_features(fcs_core PUBLIC cxx_std_17)
+set_target_properties(fcs_core PROPERTIES EXPORT_NAME core)
+install(TARGETS fcs_core EXPORT fcsTargets)
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

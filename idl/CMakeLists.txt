@@ -34,5 +34,13 @@ add_library(fcs::idl ALIAS fcs_idl)
 set_source_files_properties(${gen_sources} PROPERTIES COMPILE_OPTIONS "-w")
 target_include_directories(fcs_idl PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
-  $<BUILD_INTERFACE:${gen_dir}>)
+  $<BUILD_INTERFACE:${gen_dir}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/fcs/msg>)
 target_link_libraries(fcs_idl PUBLIC fastrtps fastcdr)
+# Installed as include/fcs/msg/*.h (included as "sensorsPubSubTypes.h" or "fcs/msg/sensorsPubSubTypes.h");
+# the IDL sources go to share/fcs/idl.
+set_target_properties(fcs_idl PROPERTIES EXPORT_NAME idl)
+install(TARGETS fcs_idl EXPORT fcsTargets)
+install(FILES ${gen_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/fcs/msg)
+install(FILES ${idl_paths} DESTINATION ${CMAKE_INSTALL_DATADIR}/fcs/idl)

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The paper's figures as PNG from an fcs_sim run directory:
 #   launch_scripts/plot.sh RUN_DIR [OUT_DIR]     (default OUT_DIR: RUN_DIR/plots)
-# RUN_DIR is what `fcs_sim run --ekf both --out RUN_DIR` writes (demo.sh: runs/demo/sim).
+# RUN_DIR is what `fcs_sim run --ekf both --out RUN_DIR` writes (demo.sh: runs/demo/sim),
+# or a Monte Carlo campaign's (`fcs_sim montecarlo --out RUN_DIR`: histograms).
 # Needs python3-matplotlib (launch_scripts/install_deps.sh installs it).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)

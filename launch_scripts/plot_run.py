@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 """The paper's figures, as PNG, from an fcs_sim run directory
 (trace_ekf_in.csv and trace_ekf_out.csv, as `fcs_sim run --ekf both --out DIR`
-writes them). Called by launch_scripts/plot.sh; needs Debian's
-python3-matplotlib (hence /usr/bin/python3).
+writes them), or the histograms of a Monte Carlo campaign (runs.csv, as
+`fcs_sim montecarlo --out DIR` writes it). Called by launch_scripts/plot.sh;
+needs Debian's python3-matplotlib (hence /usr/bin/python3).
 
     /usr/bin/python3 launch_scripts/plot_run.py RUN_DIR [OUT_DIR]
 
@@ -11,6 +12,8 @@ Figures (degrees, time in s):
   ekf_estimates.png      alpha beta p q r: truth, measurement, EKF estimate (EKF-in run)
   beta_error.png         beta - beta_r, EKF in vs out
   surfaces.png           aileron, elevator, rudder deflections, EKF in vs out
+or, for a campaign:
+  montecarlo.png         histograms of every metric over the runs, EKF in vs out, with the targets
 """
 import csv
 import math
@@ -117,13 +120,45 @@ def surfaces(tin, tout, out):
     save(fig, out / "surfaces.png")
 
 
+MC_METRICS = (("rms_post_phi_deg", "tracking RMS phi, t >= 12 s [deg]", 0.5),
+              ("rms_post_alpha_deg", "tracking RMS alpha, t >= 12 s [deg]", 0.6),
+              ("rms_post_beta_deg", "tracking RMS beta, t >= 12 s [deg]", 0.6),
+              ("roll_settle_s", "first roll step: 2 % settling [s]", 1.0),
+              ("roll_overshoot_pct", "first roll step: overshoot [%]", 5.0),
+              ("max_surface_deg", "max |surface| [deg]", 25.0))
+
+
+def montecarlo(run, out):
+    with open(run / "runs.csv") as f:
+        rows = list(csv.DictReader(f))
+    if not rows or any(m not in rows[0] for m, _, _ in MC_METRICS) or "feed" not in rows[0]:
+        fail(f"{run / 'runs.csv'} is not an fcs_sim montecarlo table")
+    fig, axes = plt.subplots(2, 3, figsize=(13, 7))
+    for ax, (key, title, target) in zip(axes.flat, MC_METRICS):
+        for feed, label in (("ekf_in", "EKF in"), ("ekf_out", "EKF out")):
+            values = [float(r[key]) for r in rows if r["feed"] == feed and math.isfinite(float(r[key]))]
+            if values:
+                ax.hist(values, bins=40, histtype="step", linewidth=1.4, label=f"{label} ({len(values)})")
+        ax.axvline(target, color="k", linestyle="--", linewidth=1, label=f"target {target:g}")
+        ax.set_title(title, fontsize=9)
+        ax.set_ylabel("runs")
+        ax.legend(fontsize=7)
+    runs = len({r["run"] for r in rows})
+    fig.suptitle(f"Monte Carlo: {runs} runs (config/montecarlo.yaml ranges)")
+    save(fig, out / "montecarlo.png")
+
+
 def main():
     if len(sys.argv) not in (2, 3):
-        print("usage: plot_run.py RUN_DIR [OUT_DIR]  (RUN_DIR: written by fcs_sim run --ekf both --out RUN_DIR)",
+        print("usage: plot_run.py RUN_DIR [OUT_DIR]  (RUN_DIR: written by fcs_sim run --ekf both or fcs_sim montecarlo)",
               file=sys.stderr)
         return 2
     run = Path(sys.argv[1])
     out = Path(sys.argv[2]) if len(sys.argv) == 3 else run / "plots"
+    if (run / "runs.csv").is_file():
+        out.mkdir(parents=True, exist_ok=True)
+        montecarlo(run, out)
+        return 0
     missing = [n for n in ("trace_ekf_in.csv", "trace_ekf_out.csv") if not (run / n).is_file()]
     if missing:
         print(f"plot_run.py: {run} has no {' and no '.join(missing)} (run fcs_sim run --ekf both --out {run})",

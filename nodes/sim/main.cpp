@@ -3,12 +3,15 @@
 //   fcs_sim trim --speed V [--uncertainty F] [--config DIR]
 //   fcs_sim linearize --speed V [--uncertainty F] [--config DIR]
 //   fcs_sim metrics --ekf-in REC_DIR [--ekf-out REC_DIR] [--json FILE]   (node-set recordings)
+//   fcs_sim montecarlo --runs N --jobs J --seed S --out DIR [--ekf in|out|both] [--campaign FILE]
 // Exit codes: 0 success, 1 runtime failure, 2 bad configuration or usage.
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <optional>
 
+#include "fcs/config/default_dir.hpp"
 #include "fcs/config/load.hpp"
+#include "montecarlo.hpp"
 #include "sim_commands.hpp"
 
 namespace {
@@ -23,7 +26,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   CommonOptions common;
-  common.config_dir = FCS_DEFAULT_CONFIG_DIR;
+  common.config_dir = fcs::config::defaultConfigDir();
   std::optional<double> uncertainty;
   const auto add_common = [&](CLI::App* sub) {
     sub->add_option("--config", common.config_dir, "config directory")->check(CLI::ExistingDirectory);
@@ -50,6 +53,21 @@ int main(int argc, char** argv) {
   metrics_cmd->add_option("--ekf-out", metrics.ekf_out_dir, "recording of the EKF-out run")->check(CLI::ExistingDirectory);
   metrics_cmd->add_option("--json", metrics.json_path, "write metrics.json here");
 
+  MonteCarloOptions mc;
+  CLI::App* mc_cmd = app.add_subcommand("montecarlo", "many runs over the ranges of config/montecarlo.yaml");
+  add_common(mc_cmd);
+  mc_cmd->add_option("--scenario", mc.scenario, "scenario name (config/scenarios/NAME.yaml)");
+  mc_cmd->add_option("--runs", mc.runs, "number of runs")->check(CLI::Range(1, 1000000));
+  mc_cmd->add_option("--jobs", mc.jobs, "threads (0: one per hardware thread)")->check(CLI::Range(0, 256));
+  mc_cmd->add_option("--seed", mc.seed, "campaign seed: run i draws from (seed, i)");
+  mc_cmd->add_option("--ekf", mc.ekf, "fly each run with the EKF in, out, or both")
+      ->check(CLI::IsMember({"in", "out", "both"}));
+  mc_cmd->add_option("--out", mc.out_dir, "output directory for summary.json and runs.csv")->required();
+  mc_cmd->add_option("--campaign", mc.campaign_file, "campaign ranges (default <config>/montecarlo.yaml)");
+  mc_cmd->add_option("--duration", mc.duration_s, "simulated seconds per run (overrides the scenario)")
+      ->check(CLI::Range(0.005, 3600.0));
+  mc_cmd->add_flag("!--no-progress", mc.progress, "no progress bar");
+
   double speed = 22.0;
   CLI::App* trim_cmd = app.add_subcommand("trim", "level trim at a speed, as JSON");
   add_common(trim_cmd);
@@ -69,6 +87,7 @@ int main(int argc, char** argv) {
   try {
     if (run_cmd->parsed()) return runCommand(common, run, std::cout);
     if (metrics_cmd->parsed()) return metricsCommand(common, metrics, std::cout);
+    if (mc_cmd->parsed()) return monteCarloCommand(common, mc, std::cout);
     if (trim_cmd->parsed()) return trimCommand(common, speed, false, std::cout);
     return trimCommand(common, speed, true, std::cout);
   } catch (const fcs::config::ConfigError& e) {

@@ -8,3 +8,4 @@ endforeach()
 # Next to the node executables: the multi-process tests take one --bin-dir.
 set_target_properties(fcs_record fcs_echo fcs_topics fcs_replay
                       PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/..)
+install(TARGETS fcs_record fcs_echo fcs_topics fcs_replay)

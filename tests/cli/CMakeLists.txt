@@ -7,3 +7,6 @@ set_tests_properties(fcs_sim_cli PROPERTIES LABELS "cli" TIMEOUT 300)
 add_test(NAME plot_script
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_plot.py --fcs-sim $<TARGET_FILE:fcs_sim>)
 set_tests_properties(plot_script PROPERTIES LABELS "cli" TIMEOUT 300)
+add_test(NAME fcs_sim_montecarlo
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_montecarlo.py --fcs-sim $<TARGET_FILE:fcs_sim>)
+set_tests_properties(fcs_sim_montecarlo PROPERTIES LABELS "cli" TIMEOUT 300)

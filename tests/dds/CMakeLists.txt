@@ -24,3 +24,9 @@ add_test(NAME dds_profiles_are_well_formed_xml
          COMMAND ${Python3_EXECUTABLE} -c "import sys, xml.etree.ElementTree as E; [E.parse(f) for f in sys.argv[1:]]"
                  ${PROJECT_SOURCE_DIR}/config/dds/profiles.xml ${PROJECT_SOURCE_DIR}/config/dds/profiles_multihost.xml)
 set_tests_properties(dds_profiles_are_well_formed_xml PROPERTIES LABELS "unit")
+# The real-sensor publisher example (examples/sensor_publisher) feeding the node set without a plant, realtime.
+add_test(NAME dds_sensor_publisher
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_sensor_publisher.py --bin-dir ${CMAKE_BINARY_DIR}/nodes
+                 --publisher ${CMAKE_BINARY_DIR}/examples/sensor_publisher/fcs_example_sensor_publisher
+                 --csv ${PROJECT_SOURCE_DIR}/examples/sensor_publisher/sample_flight.csv)
+set_tests_properties(dds_sensor_publisher PROPERTIES LABELS "dds" TIMEOUT 300 RUN_SERIAL TRUE)

@@ -6,6 +6,7 @@
 #include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 
+#include "fcs/config/default_dir.hpp"
 #include "fcs/config/load.hpp"
 #include "fcs/runtime/convert.hpp"
 
@@ -97,7 +98,7 @@ struct HealthWriter {
 };
 
 void addNodeOptions(CLI::App& app, NodeOptions& o) {
-  o.config_dir = FCS_DEFAULT_CONFIG_DIR;
+  o.config_dir = config::defaultConfigDir();
   app.add_option("--config", o.config_dir, "config directory")->check(CLI::ExistingDirectory);
   app.add_option("--domain", o.domain, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--profile", o.profile, "participant profile in the XML profiles file");

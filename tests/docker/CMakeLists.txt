@@ -1,0 +1,18 @@
+# Static checks of the Docker deployment (docker/): no Docker engine needed, quick.
+#  - fcs_docker_compose_check parses docker/compose.yaml with yaml-cpp and checks
+#    the services, the shared namespaces, the plant's --expect and the profiles;
+#  - test_docker_static.py checks docker/Dockerfile and its ignore file (Python
+#    standard library), and that every check of both can fail: it mutates copies
+#    and expects each mutation to be caught.
+find_package(yaml-cpp REQUIRED)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+add_executable(fcs_docker_compose_check compose_check.cpp)
+target_link_libraries(fcs_docker_compose_check PRIVATE yaml-cpp)
+
+add_test(NAME docker_compose_static
+         COMMAND fcs_docker_compose_check --repo ${PROJECT_SOURCE_DIR})
+add_test(NAME docker_static
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_docker_static.py
+                 --repo ${PROJECT_SOURCE_DIR} --compose-check $<TARGET_FILE:fcs_docker_compose_check>)
+set_tests_properties(docker_compose_static docker_static PROPERTIES LABELS "unit" TIMEOUT 60)

@@ -43,9 +43,7 @@ int main(int argc, char** argv) {
     const std::int64_t n_steps = scenarioSteps(ctx.config);
     bool started = false;
     ctx.waiting_for = [&] {
-      if (started) return "the command of step " + std::to_string(plant.truth().step);
-      const std::string missing = gate.missing();
-      return missing.empty() ? std::string("this node's DDS endpoints to match") : "READY from " + missing;
+      return started ? "the command of step " + std::to_string(plant.truth().step) : gate.waitingFor();
     };
     const auto publishSample = [&](const PlantTruth& t) {
       msg::PlantTruth tm = toMsg(t);

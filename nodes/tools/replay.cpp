@@ -180,9 +180,7 @@ int main(int argc, char** argv) {
     bool started = false;
     std::size_t next = 0;  // index of the row to publish next
     ctx.waiting_for = [&] {
-      if (started) return "the command of step " + std::to_string(rows[next - 1].header().step());
-      const std::string missing = gate.missing();
-      return missing.empty() ? std::string("this node's DDS endpoints to match") : "READY from " + missing;
+      return started ? "the command of step " + std::to_string(rows[next - 1].header().step()) : gate.waitingFor();
     };
     ctx.log->info("{}: {} rows, steps {}..{}", file, rows.size(), rows.front().header().step(), rows.back().header().step());
     return ctx.run(lockstep ? Drive::kInput : Drive::kTimer, [&](Event event) {

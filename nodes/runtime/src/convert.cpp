@@ -1,15 +1,7 @@
 #include "fcs/runtime/convert.hpp"
 
-#include <time.h>
-
 namespace fcs::runtime {
 namespace {
-
-std::int64_t clockNs(clockid_t id) {
-  timespec ts{};
-  clock_gettime(id, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
-}
 
 template <int N, class Array, class Vec>
 void copyOut(Array& a, const Vec& v) {
@@ -21,9 +13,6 @@ void copyIn(Vec& v, const Array& a) {
 }
 
 }  // namespace
-
-std::int64_t realtimeNs() { return clockNs(CLOCK_REALTIME); }
-std::int64_t monotonicNs() { return clockNs(CLOCK_MONOTONIC); }
 
 void stampHeader(msg::Header& h, std::uint16_t version, std::int64_t sample_stamp_ns, std::int64_t step) {
   h.version(version);

@@ -7,6 +7,7 @@
 #include <chrono>
 
 #include "fcs/runtime/alloc_count.hpp"
+#include "fcs/runtime/clock.hpp"
 
 namespace fcs::runtime {
 namespace {
@@ -14,12 +15,6 @@ namespace {
 constexpr std::int64_t kNsPerS = 1000000000LL;
 
 timespec toTimespec(std::int64_t ns) { return {static_cast<time_t>(ns / kNsPerS), static_cast<long>(ns % kNsPerS)}; }
-
-std::int64_t nowNs() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * kNsPerS + ts.tv_nsec;
-}
 
 }  // namespace
 
@@ -55,19 +50,19 @@ void Executor::run(const std::function<bool(Event)>& poll) {
 
 void Executor::runTimer(const std::function<bool(Event)>& poll) {
   const auto period = static_cast<std::int64_t>(config_.period_s * 1e9);
-  std::int64_t next = nowNs() + period;
+  std::int64_t next = monotonicNs() + period;
   while (!stop_.load(std::memory_order_relaxed)) {
     const timespec deadline = toTimespec(next);
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr) != 0) {
       if (stop_.load(std::memory_order_relaxed)) return;
     }
-    const std::int64_t now = nowNs();
+    const std::int64_t now = monotonicNs();
     stats_.recordLateness(now - next);
     lateness_.record(now - next);
     stats_.wakeups.fetch_add(1, std::memory_order_relaxed);
     if (!counted(poll, Event::kDeadline)) return;
     next += period;
-    const std::int64_t after = nowNs();
+    const std::int64_t after = monotonicNs();
     if (after > next) {  // overran one or more periods: count them and skip ahead
       const std::int64_t missed = (after - next) / period + 1;
       stats_.overruns.fetch_add(static_cast<std::uint64_t>(missed), std::memory_order_relaxed);
@@ -84,7 +79,7 @@ void Executor::runInput(const std::function<bool(Event)>& poll) {
   while (!stop_.load(std::memory_order_relaxed)) {
     std::int64_t notified_ns = 0;
     const bool input = wakeup_.waitUntil(deadline, &notified_ns);
-    if (input && realtime) lateness_.record(nowNs() - notified_ns);
+    if (input && realtime) lateness_.record(monotonicNs() - notified_ns);
     stats_.wakeups.fetch_add(1, std::memory_order_relaxed);
     if (!input) stats_.deadlines.fetch_add(1, std::memory_order_relaxed);
     if (!counted(poll, input ? Event::kInput : Event::kDeadline)) return;

@@ -25,4 +25,9 @@ std::string StartGate::missing() const {
   return out;
 }
 
+std::string StartGate::waitingFor() const {
+  const std::string m = missing();
+  return m.empty() ? "this node's DDS endpoints to match" : "READY from " + m;
+}
+
 }  // namespace fcs::runtime

@@ -7,6 +7,7 @@
 #include "actuatorsPubSubTypes.h"
 #include "estimatePubSubTypes.h"
 #include "fcs/core/closed_loop.hpp"
+#include "fcs/runtime/clock.hpp"
 #include "healthPubSubTypes.h"
 #include "plantPubSubTypes.h"
 #include "referencePubSubTypes.h"
@@ -14,9 +15,6 @@
 
 namespace fcs::runtime {
 
-/// CLOCK_REALTIME in ns (header stamps) and CLOCK_MONOTONIC in ns (ages).
-std::int64_t realtimeNs();
-std::int64_t monotonicNs();
 
 /// Fills a header: version, stamp_ns = now, sample stamp, step (seq is set by the Writer).
 void stampHeader(msg::Header& h, std::uint16_t version, std::int64_t sample_stamp_ns, std::int64_t step);

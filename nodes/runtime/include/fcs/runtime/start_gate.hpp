@@ -21,6 +21,8 @@ class StartGate {
   bool expects(const std::string& node) const;
   /// The expected nodes that have not reported READY yet, comma-separated ("" when all have).
   std::string missing() const;
+  /// What the source waits for before step 0, for its stall message.
+  std::string waitingFor() const;
 
  private:
   const std::vector<std::string> expect_;

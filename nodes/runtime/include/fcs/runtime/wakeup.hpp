@@ -6,7 +6,8 @@
 #include <condition_variable>
 #include <cstdint>
 #include <mutex>
-#include <time.h>
+
+#include "fcs/runtime/clock.hpp"
 
 namespace fcs::runtime {
 
@@ -15,7 +16,7 @@ class Wakeup {
   void notify() {
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      if (pending_++ == 0) first_ns_ = nowNs();
+      if (pending_++ == 0) first_ns_ = monotonicNs();
     }
     cv_.notify_one();
   }
@@ -34,12 +35,6 @@ class Wakeup {
   std::condition_variable cv_;
   std::uint64_t pending_ = 0;
   std::int64_t first_ns_ = 0;
-
-  static std::int64_t nowNs() {
-    timespec ts{};
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
-  }
 };
 
 }  // namespace fcs::runtime

@@ -28,13 +28,12 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
 from netns import run_isolated  # noqa: E402
-from nodeset import NODES, NodeSet  # noqa: E402
+from nodeset import NODES, NodeSet, exe_name, remove_leaked_shm, shm_files, shm_holders  # noqa: E402
 
 ARGS = None
 STEPS = 12000
 OUR_BINARIES = {"fcs_reference_node", "fcs_noise_node", "fcs_ekf_node", "fcs_controller_node", "fcs_plant_node",
                 "fcs_record", "fcs_replay"}
-SHM_PREFIXES = ("fastrtps_", "fast_datasharing_")
 # Domain ids of this run: 9 in a row (one per case), apart from those of
 # test_lockstep_matches_sim.py (40..149).
 DOMAIN_BASE = 150 + (os.getpid() % 9) * 9
@@ -60,13 +59,6 @@ def start_ticks(pid):
     except (OSError, IndexError):
         return None
     return None if rest[0] in ("Z", "X") else rest[19]
-
-
-def exe_name(pid):
-    try:
-        return os.path.basename(Path(f"/proc/{pid}/cmdline").read_bytes().split(b"\0")[0].decode())
-    except (OSError, IndexError):
-        return ""
 
 
 def read_pids(run_dir):
@@ -150,34 +142,6 @@ def csv_steps(path):
         return [int(row["step"]) for row in csv.DictReader(f)]
 
 
-def shm_files():
-    try:
-        return {n for n in os.listdir("/dev/shm") if n.startswith(SHM_PREFIXES)}
-    except OSError:
-        return set()
-
-
-def shm_holders():
-    """{/dev/shm file name: [(pid, exe)]} of the files live processes map or hold open (root sees every process)."""
-    held = {}
-    for pid in filter(str.isdigit, os.listdir("/proc")):
-        names = set()
-        try:
-            for line in open(f"/proc/{pid}/maps"):
-                i = line.find("/dev/shm/")
-                if i >= 0:
-                    names.add(line[i + 9:].split()[0])
-            for fd in os.listdir(f"/proc/{pid}/fd"):
-                target = os.readlink(f"/proc/{pid}/fd/{fd}")
-                if target.startswith("/dev/shm/"):
-                    names.add(target[9:].split()[0])
-        except OSError:
-            continue
-        for n in names:
-            held.setdefault(n, []).append((int(pid), exe_name(pid)))
-    return held
-
-
 def wait_running(script, run_dir, n_nodes, timeout=30):
     """Until the script says it runs, its n_nodes processes are up and each logged "up:" (its
     signal handlers and DDS endpoints exist)."""
@@ -254,15 +218,8 @@ def case_node_dies(work, domain):
     out, err = s.text()
     result = {"rc": rc, "out": out, "err": err, "up": up, "killed": killed, "react_s": time.monotonic() - t_kill,
               "leftovers": leftovers(run_dir)}
-    # The killed node could not remove its shared-memory files (Fast DDS SHM
-    # segments, data-sharing segments): remove the new ones no live process holds.
-    leaked = sorted(shm_files() - shm_before - set(shm_holders()))
-    for name in leaked:
-        try:
-            os.unlink(f"/dev/shm/{name}")
-        except OSError:
-            pass
-    result["shm_removed"] = leaked
+    # The killed node could not remove its shared-memory files.
+    result["shm_removed"] = remove_leaked_shm(shm_before)
     return result
 
 

@@ -25,7 +25,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
 from netns import run_isolated  # noqa: E402
-from nodeset import NODES, NodeSet  # noqa: E402
+from nodeset import NODES, NodeSet, remove_leaked_shm, shm_files  # noqa: E402
 
 ARGS = None
 SCENARIO = "roll_step"  # 10 s: 2000 steps
@@ -108,6 +108,14 @@ def inner_missing_node(work, domain):
 
 def inner_dying_node(work, domain):
     """The controller is killed mid-run: the plant fails within --stall-timeout 2 s, naming the command it waits for."""
+    shm_before = shm_files()
+    try:
+        dying_node_run(work, domain)
+    finally:
+        remove_leaked_shm(shm_before)  # the killed controller's own segment
+
+
+def dying_node_run(work, domain):
     with NodeSet(ARGS.bin_dir, work, domain) as ns:
         for n in NODES:
             ns.start_node(n)  # the paper scenario: 60 s, long enough to kill the controller mid-run

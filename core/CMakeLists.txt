@@ -14,6 +14,7 @@ add_library(fcs_core
   src/scenario.cpp
   src/closed_loop.cpp
   src/metrics.cpp
+  src/validation.cpp
 )
 add_library(fcs::core ALIAS fcs_core)
 target_include_directories(fcs_core PUBLIC

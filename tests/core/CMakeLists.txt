@@ -10,6 +10,7 @@ add_executable(fcs_core_tests
   test_command_filter.cpp
   test_dtibs_controller.cpp
   test_scenario.cpp
+  test_validation.cpp
 )
 target_include_directories(fcs_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fcs_core_tests PRIVATE fcs::core GTest::gtest_main)

@@ -33,3 +33,14 @@ bias:
   servo_r_deg: 0.0          # rudder servo position
 delay_samples: 1            # every measurement reaches its consumer this many samples late ("one sample late"), 0..64
 seed: 1                     # RNG seed; the EKF-in and EKF-out runs see the same noise sequence
+# Fault modes (sensor_faults.hpp), none by default; switchable while running with fcs_fault.
+# Each: kind (dropout | stuck | spike | delay | bias), channels (alpha beta p q r phi theta psi V h
+# servo_a servo_e servo_r), start_s, end_s (.inf: to the end) of sample time, and per kind:
+#   dropout: probability (a burst starts at a sample), burst_samples (samples lost per burst)
+#   spike:   probability (per sample), magnitude (deg, deg/s, m/s or m; random sign)
+#   bias:    magnitude (a step added from start_s)
+#   delay:   delay_samples (added to delay_samples above; their sum at most 64)
+#   stuck:   nothing more (the channel keeps its value at start_s)
+# A dropped channel reads NaN: consumers reject the whole sample and fall back.
+# e.g. - {kind: dropout, channels: [alpha, beta, p, q, r], start_s: 20, end_s: 22, probability: 0.2, burst_samples: 5}
+faults: []

@@ -6,6 +6,7 @@ add_library(fcs_core
   src/plant.cpp
   src/trim.cpp
   src/sensors.cpp
+  src/sensor_faults.cpp
   src/attitude_model.cpp
   src/kalman.cpp
   src/ekf.cpp
@@ -13,6 +14,7 @@ add_library(fcs_core
   src/dtibs_controller.cpp
   src/scenario.cpp
   src/closed_loop.cpp
+  src/failsafe.cpp
   src/metrics.cpp
   src/validation.cpp
 )

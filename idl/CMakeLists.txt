@@ -5,7 +5,7 @@ find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
-set(FCS_IDL_FILES header sensors plant estimate reference actuators health)
+set(FCS_IDL_FILES header sensors plant estimate reference actuators health faults)
 set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/generated/fcs/msg)
 file(MAKE_DIRECTORY ${gen_dir})
 

@@ -30,8 +30,14 @@ ClosedLoop::ClosedLoop(const ClosedLoopConfig& config)
       trim_(trimActualPlant(config.plant, config.scenario.trim)),
       plant_(config.plant, trimPlantState(trim_, config.plant.actuator), trim_.thrust_N),
       noise_(config.noise),
-      ekf_(config.ekf, config.plant.airframe),
-      controller_(config.controller, config.plant.airframe) {}
+      ekf_(config.ekf, config.plant.airframe, config.validation),
+      controller_(config.controller, config.plant.airframe, config.feed == ControllerFeed::kEkf,
+                  nominalTrimSurfaces(config), config.validation, config.failsafe),
+      surfaces_(config.plant.Ts_s, plant_.truth().servo_rad, config.validation, config.failsafe) {}
+
+Vec3 nominalTrimSurfaces(const ClosedLoopConfig& config) {
+  return trimLevel(Airframe(config.plant.airframe), config.scenario.trim).surface_rad;
+}
 
 std::int64_t scenarioSteps(const ClosedLoopConfig& c) {
   return static_cast<std::int64_t>(std::llround(c.scenario.duration_s / c.plant.Ts_s));
@@ -43,11 +49,30 @@ const ClosedLoopSample& ClosedLoop::step() {
   sample_.truth = plant_.truth();
   sample_.clean = measureClean(sample_.truth);
   sample_.measured = noise_.step(sample_.clean);
-  sample_.estimate = ekf_.step(sample_.measured);
-  sample_.y_r = referenceAt(config_.scenario, trim_.alpha_rad, sample_.truth.t_s);
-  sample_.controller_input = controllerInput(sample_.measured, sample_.estimate, config_.feed, sample_.y_r);
-  sample_.control = controller_.step(sample_.controller_input);
-  plant_.step(sample_.control.delta_cmd);
+  const double t = sample_.truth.t_s;  // every consumer's clock: sample time
+  sample_.estimate = ekf_.step(&sample_.measured);
+  sample_.rejected = ekf_.lastVerdict().ok() ? 0 : 1;
+  sample_.y_r = referenceAt(config_.scenario, trim_.alpha_rad, t);
+  SupervisorInput in;
+  in.now_s = t;
+  in.measurement = &sample_.measured;
+  in.estimate = &sample_.estimate;
+  in.estimate_t_s = sample_.measured.t_s;
+  in.reference = &sample_.y_r;
+  in.reference_t_s = t;
+  const SupervisorOutput& c = controller_.step(in);
+  sample_.rejected += c.rejected;
+  sample_.mode = c.mode;
+  sample_.delta_cmd = c.delta_cmd;
+  if (c.control) {
+    sample_.controller_input = controller_.lastInput();
+    sample_.control = *c.control;
+  }
+  const SurfaceFailsafeOutput& u = surfaces_.step(t, &sample_.delta_cmd);
+  sample_.rejected += u.rejection.ok() ? 0 : 1;
+  sample_.surfaces = u.state;
+  sample_.delta_applied = u.delta_cmd;
+  plant_.step(u.delta_cmd);
   ++k_;
   return sample_;
 }

@@ -10,33 +10,64 @@ Ekf::Ekf(const EkfConfig& config, const AirframeConfig& nominal) : config_(confi
   Qu_ = Mat3::Identity() * config.qu_sigma_rad * config.qu_sigma_rad;
 }
 
+void Ekf::propagate() {
+  const double Ts = config_.Ts_s;
+  const KnownInputs k{prev_.V(), prev_.euler()[0], prev_.euler()[1], prev_.thrust_N};
+  const Vec3 u = prev_.servo();
+  // Predict with the nonlinear model (spec: Phi x + G u would drop affine terms).
+  const AttitudeModelJacobian jac = model_.jacobian(out_.x_hat, u, k);
+  const Mat5 Phi = Mat5::Identity() + jac.F * Ts;
+  Mat53 G = Mat53::Zero();
+  G.bottomRows<3>() = jac.Gu.bottomRows<3>() * Ts;  // G = [0; M_CA] Ts
+  out_.x_hat += Ts * model_.f(out_.x_hat, u, k);
+  P_ = propagateCovariance(P_, Phi, G, Qu_, Qx_);
+}
+
 const EkfOutput& Ekf::step(const SensorSample& meas) {
   const Vec5 y = meas.xF();
-  if (!out_.valid) {
+  out_.updated = true;
+  out_.outlier = false;
+  if (!out_.valid || outliers_in_row_ >= config_.nis_reset_after) {
     out_.x_hat = y;
     P_ = R_;
     out_.innovation.setZero();
     out_.nis = 0.0;
     out_.valid = true;
+    outliers_in_row_ = 0;
   } else {
-    const double Ts = config_.Ts_s;
-    const KnownInputs k{prev_.V(), prev_.euler()[0], prev_.euler()[1], prev_.thrust_N};
-    const Vec3 u = prev_.servo();
-    // Predict with the nonlinear model (spec: Phi x + G u would drop affine terms).
-    const AttitudeModelJacobian jac = model_.jacobian(out_.x_hat, u, k);
-    const Vec5 x_prior = out_.x_hat + Ts * model_.f(out_.x_hat, u, k);
-    const Mat5 Phi = Mat5::Identity() + jac.F * Ts;
-    Mat53 G = Mat53::Zero();
-    G.bottomRows<3>() = jac.Gu.bottomRows<3>() * Ts;  // G = [0; M_CA] Ts
-    const Mat5 P_prior = propagateCovariance(P_, Phi, G, Qu_, Qx_);
-    const KalmanUpdate upd = kalmanUpdate(x_prior, P_prior, y, R_, config_.joseph_form);
-    out_.x_hat = upd.x;
-    P_ = upd.P;
+    propagate();
+    const KalmanUpdate upd = kalmanUpdate(out_.x_hat, P_, y, R_, config_.joseph_form);
     out_.innovation = upd.innovation;
     out_.nis = upd.nis;
+    if (upd.nis > config_.nis_gate) {  // an outlier: keep the prediction
+      out_.updated = false;
+      out_.outlier = true;
+      ++out_.outliers;
+      ++outliers_in_row_;
+    } else {
+      out_.x_hat = upd.x;
+      P_ = upd.P;
+      outliers_in_row_ = 0;
+    }
   }
+  out_.since_update_s = out_.updated ? 0.0 : out_.since_update_s + config_.Ts_s;
   out_.P_diag = P_.diagonal();
   prev_ = meas;
+  return out_;
+}
+
+const EkfOutput& Ekf::predict() {
+  out_.updated = false;
+  out_.outlier = false;
+  if (!out_.valid) return out_;  // nothing to predict from yet, or already given up
+  out_.since_update_s += config_.Ts_s;
+  if (out_.since_update_s <= config_.max_predict_s + 1e-9) {
+    propagate();
+  } else {
+    out_.valid = false;  // x held; the covariance keeps growing to say so
+    P_ += Qx_;
+  }
+  out_.P_diag = P_.diagonal();
   return out_;
 }
 

@@ -1,6 +1,8 @@
 #include "fcs/core/sensors.hpp"
 
+#include <algorithm>
 #include <stdexcept>
+#include <string>
 
 namespace fcs {
 
@@ -19,9 +21,17 @@ SensorSample measureClean(const PlantTruth& truth) {
   return s;
 }
 
-NoiseInjector::NoiseInjector(const NoiseConfig& config) : config_(config), rng_(config.seed) {
+NoiseInjector::NoiseInjector(const NoiseConfig& config)
+    : config_(config), rng_(config.seed), faults_(config.seed) {
   if (config.delay_samples < 0 || config.delay_samples > kMaxDelay)
     throw std::invalid_argument("NoiseInjector: delay_samples out of range [0, 64]");
+  for (int s = 0; s < FaultTable::kSlots; ++s) {
+    const auto i = static_cast<std::size_t>(s);
+    if (!config.faults.used[i]) continue;
+    if (const char* why = faultProblem(config.faults.fault[i], ch::kCount, maxFaultDelay()))
+      throw std::invalid_argument("NoiseInjector: fault " + std::to_string(s) + ": " + why);
+    faults_.set(s, &config.faults.fault[i]);
+  }
 }
 
 SensorSample NoiseInjector::step(const SensorSample& clean) {
@@ -37,6 +47,10 @@ SensorSample NoiseInjector::step(const SensorSample& clean) {
     const double w = rng_.normal();
     if (on) out.y[i] += config_.bias[i] + config_.sigma[i] * w;
   }
+  // A delay fault adds at most maxFaultDelay() samples, so the line still holds the sample.
+  faults_.apply(clean.t_s, out.y, [&](int extra, int c) {
+    return line_[static_cast<std::size_t>(std::max<std::int64_t>(0, src - extra) % n)].y[c];
+  });
   return out;
 }
 

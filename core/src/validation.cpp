@@ -28,6 +28,7 @@ const char* describe(Rejection why) {
     case Rejection::kSeqRegress: return "sequence number went back";
     case Rejection::kFromFuture: return "stamped in the future";
     case Rejection::kTooOld: return "stamped too long ago";
+    case Rejection::kOutlier: return "outlier (NIS above the gate)";
   }
   return "unknown";
 }
@@ -66,7 +67,6 @@ Verdict checkSensor(const SensorSample& s, const ValidationConfig& c) {
     if (!within(y[i], c.rate_max_radps)) return {Rejection::kOutOfRange, i};
   if (!within(y[ch::kPhi], c.phi_max_rad)) return {Rejection::kOutOfRange, ch::kPhi};
   if (!within(y[ch::kTheta], c.theta_max_rad)) return {Rejection::kOutOfRange, ch::kTheta};
-  if (!within(y[ch::kPsi], c.psi_max_rad)) return {Rejection::kOutOfRange, ch::kPsi};
   if (!within(y[ch::kV], c.V_min_mps, c.V_max_mps)) return {Rejection::kOutOfRange, ch::kV};
   if (!within(y[ch::kH], c.h_min_m, c.h_max_m)) return {Rejection::kOutOfRange, ch::kH};
   for (int i : {ch::kServoA, ch::kServoE, ch::kServoR})

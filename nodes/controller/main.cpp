@@ -1,12 +1,26 @@
 // fcs_controller_node: (fcs/estimate | fcs/sensors/measured) + fcs/reference
-// -> DtibsController -> fcs/actuators/command (+ fcs/controller/status).
-// EKF in: x1/x2 from the estimate; EKF out (--ekf out): from the raw
-// measurement, the EKF still running for monitoring.
+// -> ControllerSupervisor (DTIBS + failsafe modes) -> fcs/actuators/command
+// (+ fcs/controller/status). EKF in: x1/x2 from the estimate; EKF out (--ekf
+// out): from the raw measurement, the EKF still running for monitoring.
+// Modes (failsafe.hpp): nominal; degraded on raw measurements when the
+// estimate is stale or invalid; hold trim when the measurements are stale too.
 #include "fcs/runtime/node.hpp"
 #include "fcs/runtime/topics.hpp"
 
 using namespace fcs;
 using namespace fcs::runtime;
+
+namespace {
+
+/// A sample with its step index and sample time.
+template <class T>
+struct Timed {
+  std::int64_t step = -1;
+  double t_s = 0.0;
+  T value{};
+};
+
+}  // namespace
 
 int main(int argc, char** argv) {
   std::string ekf_feed;
@@ -17,32 +31,37 @@ int main(int argc, char** argv) {
   return runNode("fcs_controller_node", "DTIBS attitude controller", argc, argv, options, [&](NodeContext& ctx) {
     if (!ekf_feed.empty()) ctx.config.feed = ekf_feed == "in" ? ControllerFeed::kEkf : ControllerFeed::kRaw;
     const bool ekf_in = ctx.config.feed == ControllerFeed::kEkf;
-    DtibsController controller(ctx.config.controller, ctx.config.plant.airframe);
+    ControllerSupervisor supervisor(ctx.config.controller, ctx.config.plant.airframe, ekf_in,
+                                    nominalTrimSurfaces(ctx.config), ctx.config.validation, ctx.config.failsafe);
     LatestBox<SensorSample> measured_box;
-    LatestBox<AtStep<EkfOutput>> estimate_box;
-    LatestBox<AtStep<Vec3>> reference_box;
+    LatestBox<Timed<EkfOutput>> estimate_box;
+    LatestBox<Timed<Vec3>> reference_box;
 
     CommandWriter command(ctx.participant, kTopicCommand);
     StatusWriter status(ctx.participant, kTopicControllerStatus);
-    // Realtime: wake on the driving input only (the estimate with EKF in, the
-    // measurement with EKF out). Lockstep: on every input, all three must be there for step k.
+    // Realtime: wake on the driving input (the estimate with EKF in, the
+    // measurement with EKF out or when degraded), with a watchdog step when it
+    // is overdue. Lockstep: on every input, all three must be there for step k.
     const bool lockstep = ctx.lockstep();
     SensorReader measured(ctx.participant, kTopicSensorsMeasured,
-                          ctx.storeIn<msg::SensorSample>(
-                              measured_box, [](const msg::SensorSample& m) { return fromMsg(m); }, lockstep || !ekf_in));
+                          ctx.storeIn<msg::SensorSample>(kTopicSensorsMeasured, measured_box,
+                                                         [](const msg::SensorSample& m) { return fromMsg(m); }));
     EstimateReader estimate(ctx.participant, kTopicEstimate,
-                            ctx.storeIn<msg::StateEstimate>(
-                                estimate_box,
-                                [](const msg::StateEstimate& m) { return AtStep<EkfOutput>{m.header().step(), fromMsg(m)}; },
-                                lockstep || ekf_in));
-    ReferenceReader reference(ctx.participant, kTopicReference,
-                              ctx.storeIn<msg::AttitudeReference>(
-                                  reference_box,
-                                  [](const msg::AttitudeReference& m) { return AtStep<Vec3>{m.header().step(), fromMsg(m)}; },
-                                  lockstep));
+                            ctx.storeIn<msg::StateEstimate>(kTopicEstimate, estimate_box, [](const msg::StateEstimate& m) {
+                              return Timed<EkfOutput>{m.header().step(), m.t_s(), fromMsg(m)};
+                            }));
+    ReferenceReader reference(
+        ctx.participant, kTopicReference,
+        ctx.storeIn<msg::AttitudeReference>(
+            kTopicReference, reference_box,
+            [](const msg::AttitudeReference& m) { return Timed<Vec3>{m.header().step(), m.t_s(), fromMsg(m)}; },
+            lockstep));
 
-    std::int64_t next_step = 0;     // lockstep: the step to compute next
-    std::uint64_t seen_driver = 0;  // realtime: samples of the driving input consumed
+    const double Ts = ctx.config.plant.Ts_s;
+    const auto period_ns = static_cast<std::int64_t>(Ts * 1e9);
+    std::int64_t next_step = 0;  // lockstep: the step to compute next
+    std::uint64_t seen_m = 0, seen_e = 0, seen_r = 0;
+    std::int64_t last_k = -1, last_step_ns = 0;
     ctx.waiting_for = [&] {
       return "measurement, estimate and reference of step " + std::to_string(next_step);
     };
@@ -54,34 +73,63 @@ int main(int argc, char** argv) {
         ctx.counters().state = ready ? msg::NODE_READY : msg::NODE_STARTING;
       }
       const Stamped<SensorSample>& m = measured_box.read();
-      const Stamped<AtStep<EkfOutput>>& e = estimate_box.read();
-      const Stamped<AtStep<Vec3>>& r = reference_box.read();
+      const Stamped<Timed<EkfOutput>>& e = estimate_box.read();
+      const Stamped<Timed<Vec3>>& r = reference_box.read();
+      const bool new_m = m.count != seen_m, new_e = e.count != seen_e, new_r = r.count != seen_r;
       std::int64_t k = 0;
+      double now_s = 0.0;
       if (lockstep) {
         // Step k needs measurement, reference and estimate k, the estimate even with EKF out:
         // the whole set advances in unison, so no node can fall behind and miss a sample.
         const auto at = [&](std::uint64_t count, std::int64_t step) { return count > 0 && step == next_step; };
         if (!at(m.count, m.value.step) || !at(r.count, r.value.step) || !at(e.count, e.value.step)) return true;
         k = next_step++;
+        now_s = static_cast<double>(k) * Ts;  // = the plant's t_k: the failsafes run on sample time
       } else {
-        const std::uint64_t driver = ekf_in ? e.count : m.count;
-        if (driver == seen_driver || m.count == 0 || r.count == 0 || (ekf_in && e.count == 0)) return true;
-        seen_driver = driver;
-        k = m.value.step;
-        // Inputs held longer than two periods are used, but counted on fcs/health
-        // (the failsafes that act on them come with the fault-tolerance work).
-        const std::int64_t max_age_ns = static_cast<std::int64_t>(2e9 * ctx.config.plant.Ts_s);
-        const std::int64_t now = monotonicNs();
-        for (std::int64_t rx : {m.receive_ns, r.receive_ns, ekf_in ? e.receive_ns : now})
-          if (now - rx > max_age_ns) ctx.counters().stale_inputs++;
+        if (m.count == 0 && last_k < 0) return true;  // nothing to fly on yet
+        const std::int64_t now_ns = monotonicNs();
+        const bool driven_by_estimate = ekf_in && supervisor.output().mode == ControllerMode::kNominal;
+        const bool driver = driven_by_estimate ? new_e : new_m;
+        if (!driver && now_ns - last_step_ns < period_ns + period_ns / 2) return true;  // watchdog step when overdue
+        last_step_ns = now_ns;
+        k = new_m ? m.value.step : last_k + 1;
+        now_s = static_cast<double>(now_ns) * 1e-9;
       }
-      const DtibsOutput& out =
-          controller.step(controllerInput(m.value, e.value.value, ctx.config.feed, r.value.value));
-      msg::ActuatorCommand cmd = toCommandMsg(out.delta_cmd, msg::MODE_NOMINAL, simStampNs(m.value.t_s), k);
+      last_k = k;
+      SupervisorInput in;
+      in.now_s = now_s;
+      if (new_m) in.measurement = &m.value;
+      if (new_e) {
+        in.estimate = &e.value.value;
+        in.estimate_t_s = e.value.t_s;
+      }
+      if (new_r) {
+        in.reference = &r.value.value;
+        in.reference_t_s = r.value.t_s;
+      }
+      seen_m = m.count;
+      seen_e = e.count;
+      seen_r = r.count;
+      const ControllerMode before = supervisor.output().mode;
+      const SupervisorOutput& out = supervisor.step(in);
+      if (out.rejected > 0) {
+        static const char* const kTopics[] = {kTopicSensorsMeasured, kTopicEstimate, kTopicReference};
+        const int which = out.last_rejected_input;
+        const char* field = which == 0   ? sensorFieldName(out.last_rejection.field)
+                            : which == 1 ? estimateFieldName(out.last_rejection.field)
+                                         : referenceFieldName(out.last_rejection.field);
+        for (int i = 0; i < out.rejected; ++i) ctx.reject(kTopics[which], out.last_rejection, field);
+      }
+      if (out.mode_changed && ctx.counters().steps > 0)
+        ctx.events().changed("controller mode", modeName(before), modeName(out.mode), now_s);
+      if (out.mode != ControllerMode::kNominal || out.reference_stale) ctx.counters().stale_inputs++;
+      const auto mode = static_cast<msg::ControllerMode>(static_cast<std::uint8_t>(out.mode));
+      const double t_sample = lockstep || new_m ? m.value.t_s : static_cast<double>(k) * Ts;
+      msg::ActuatorCommand cmd = toCommandMsg(out.delta_cmd, mode, simStampNs(t_sample), k);
       command.write(cmd);
-      msg::ControllerStatus st = toStatusMsg(out, m.value.t_s, k, msg::MODE_NOMINAL);
+      msg::ControllerStatus st = toStatusMsg(supervisor.controller().output(), t_sample, k, mode);
       status.write(st);
-      ctx.counters().state = msg::NODE_RUNNING;
+      ctx.counters().state = out.mode == ControllerMode::kNominal ? msg::NODE_RUNNING : msg::NODE_DEGRADED;
       ctx.counters().steps++;
       return !(lockstep && k >= ctx.lastStep());
     });

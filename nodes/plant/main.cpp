@@ -2,6 +2,8 @@
 // fcs/plant/truth, fcs/sensors/clean and fcs/clock for step k, then
 //  - lockstep: waits for fcs/actuators/command of step k (bounded, reported) and integrates k -> k+1;
 //  - realtime: integrates on its 200 Hz deadline with the newest command (sample-and-hold).
+// The command passes the actuator-side failsafe first (failsafe.hpp SurfaceFailsafe):
+// a stale or rejected command is held, then the surfaces ramp to trim.
 #include <array>
 #include <atomic>
 
@@ -20,7 +22,10 @@ int main(int argc, char** argv) {
   return runNode("fcs_plant_node", "6-DOF plant simulator", argc, argv, options, [&](NodeContext& ctx) {
     const ClosedLoop initial(ctx.config);  // trims the actual plant exactly as fcs_sim does
     Plant plant = initial.plant();
+    SurfaceFailsafe surfaces(ctx.config.plant.Ts_s, initial.plant().truth().servo_rad, ctx.config.validation,
+                             ctx.config.failsafe);
     LatestBox<AtStep<Vec3>> command_box;
+    std::uint64_t seen_command = 0;
     // Realtime chain latency: publish stamp of clean sample k -> command k received here.
     std::array<std::atomic<std::int64_t>, 256> clean_stamp_ns{};
     LatencyLog chain_latency(200 * 600);
@@ -28,10 +33,11 @@ int main(int argc, char** argv) {
     TruthWriter truth(ctx.participant, kTopicTruth);
     SensorWriter clean(ctx.participant, kTopicSensorsClean);
     TickWriter clock(ctx.participant, kTopicClock);
+    const auto storeCommand = ctx.storeIn<msg::ActuatorCommand>(
+        kTopicCommand, command_box, [](const msg::ActuatorCommand& m) { return AtStep<Vec3>{m.header().step(), fromMsg(m)}; });
     CommandReader command(ctx.participant, kTopicCommand, [&](const msg::ActuatorCommand& m) {
+      storeCommand(m);
       const std::int64_t k = m.header().step();
-      command_box.write({k, fromMsg(m)}, monotonicNs());
-      ctx.wakeup.notify();
       const std::int64_t sent = clean_stamp_ns[static_cast<std::size_t>(k) % clean_stamp_ns.size()].load();
       if (!ctx.lockstep() && sent > 0) chain_latency.record(realtimeNs() - sent);
     });
@@ -78,16 +84,20 @@ int main(int argc, char** argv) {
       }
       const std::int64_t k = plant.truth().step;
       const Stamped<AtStep<Vec3>>& c = command_box.read();
-      if (lockstep) {
-        if (c.count == 0 || c.value.step != k) {
-          if (event == Event::kDeadline) ctx.log->warn("waiting for the command of step {}", k);
-          return true;  // --stall-timeout bounds the wait
-        }
-        plant.step(c.value.value);
-      } else {
-        // Sample-and-hold; until the first command, the trimmed servo positions.
-        plant.step(c.count ? c.value.value : initial.plant().truth().servo_rad);
+      if (lockstep && (c.count == 0 || c.value.step != k)) {
+        if (event == Event::kDeadline) ctx.log->warn("waiting for the command of step {}", k);
+        return true;  // --stall-timeout bounds the wait
       }
+      // Lockstep: on sample time, as fcs_sim; realtime: sample-and-hold of the newest command, on the clock.
+      const double now_s = lockstep ? plant.truth().t_s : ctx.monotonicS();
+      const bool fresh = c.count != seen_command;
+      seen_command = c.count;
+      const SurfaceState before = surfaces.output().state;
+      const SurfaceFailsafeOutput& u = surfaces.step(now_s, fresh ? &c.value.value : nullptr);
+      if (!u.rejection.ok()) ctx.reject(kTopicCommand, u.rejection, commandFieldName(u.rejection.field));
+      if (u.state_changed) ctx.events().changed("surfaces", surfaceStateName(before), surfaceStateName(u.state), plant.truth().t_s);
+      if (u.state != SurfaceState::kCommanded && c.count > 0) ctx.counters().stale_inputs++;
+      plant.step(u.delta_cmd);
       if (lockstep && plant.truth().step >= n_steps) return false;
       publishSample(plant.truth());
       return true;

@@ -157,7 +157,7 @@ int main(int argc, char** argv) {
     SensorWriter clean(ctx.participant, kTopicSensorsClean);
     TickWriter clock(ctx.participant, kTopicClock);
     CommandReader command(ctx.participant, kTopicCommand,
-                          ctx.storeIn<msg::ActuatorCommand>(command_box,
+                          ctx.storeIn<msg::ActuatorCommand>(kTopicCommand, command_box,
                                                             [](const msg::ActuatorCommand& m) { return m.header().step(); }));
     const StartGate gate(ctx, expect);
 

@@ -20,7 +20,7 @@ using fcs::config::loadConfig;
 
 const fs::path kShipped = fs::path(FCS_SOURCE_DIR) / "config";
 const std::vector<std::string> kFiles = {"airframe.yaml", "actuators.yaml", "plant.yaml",          "noise.yaml",
-                                         "ekf.yaml",      "controller.yaml", "scenarios/paper.yaml"};
+                                         "ekf.yaml",      "controller.yaml", "failsafe.yaml", "scenarios/paper.yaml"};
 
 // A new field in a core config struct must reach the YAML, the loader and the
 // field-by-field comparison below; these sizes make that impossible to miss.
@@ -29,12 +29,15 @@ static_assert(sizeof(fcs::AirframeConfig) == 40 * sizeof(double), "AirframeConfi
 static_assert(sizeof(fcs::AeroScale) == 6 * sizeof(double), "AeroScale changed");
 static_assert(sizeof(fcs::ActuatorConfig) == 5 * sizeof(double), "ActuatorConfig changed");
 static_assert(sizeof(fcs::PlantConfig) == 448, "PlantConfig changed");
-static_assert(sizeof(fcs::NoiseConfig) == 232, "NoiseConfig changed");
-static_assert(sizeof(fcs::EkfConfig) == 72, "EkfConfig changed");
+static_assert(sizeof(fcs::NoiseConfig) == 688, "NoiseConfig changed");
+static_assert(sizeof(fcs::SensorFault) == 56, "SensorFault changed");
+static_assert(sizeof(fcs::EkfConfig) == 96, "EkfConfig changed");
+static_assert(sizeof(fcs::ValidationConfig) == 12 * sizeof(double), "ValidationConfig changed");
+static_assert(sizeof(fcs::FailsafeConfig) == 7 * sizeof(double), "FailsafeConfig changed");
 static_assert(sizeof(fcs::CommandFilterConfig) == 11 * sizeof(double), "CommandFilterConfig changed");
 static_assert(sizeof(fcs::DtibsConfig) == 43 * sizeof(double), "DtibsConfig changed");
 static_assert(sizeof(fcs::ScenarioConfig) == 800, "ScenarioConfig changed");
-static_assert(sizeof(fcs::ClosedLoopConfig) == 1904, "ClosedLoopConfig changed");
+static_assert(sizeof(fcs::ClosedLoopConfig) == 2536, "ClosedLoopConfig changed");
 
 bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
@@ -233,12 +236,38 @@ TEST(ConfigLoader, ShippedConfigEqualsSpecDefaults) {
   }
   EXPECT_EQ(c.noise.delay_samples, d.noise.delay_samples);
   EXPECT_EQ(c.noise.seed, d.noise.seed);
+  EXPECT_EQ(c.noise.faults.count(), 0);
 
   EXPECT_EQ(c.ekf.Ts_s, d.ekf.Ts_s);
   expectRad(c.ekf.sigma_meas, d.ekf.sigma_meas, "sigma_meas");
   EXPECT_EQ(c.ekf.qx_factor, d.ekf.qx_factor);
   expectRad(c.ekf.qu_sigma_rad, d.ekf.qu_sigma_rad, "qu_sigma");
   EXPECT_EQ(c.ekf.joseph_form, d.ekf.joseph_form);
+  EXPECT_EQ(c.ekf.nis_gate, d.ekf.nis_gate);
+  EXPECT_EQ(c.ekf.nis_reset_after, d.ekf.nis_reset_after);
+  EXPECT_EQ(c.ekf.max_predict_s, d.ekf.max_predict_s);
+
+  const fcs::ValidationConfig &v = c.validation, &dv = d.validation;
+  expectRad(v.alpha_beta_max_rad, dv.alpha_beta_max_rad, "alpha_beta_max");
+  EXPECT_EQ(v.rate_max_radps, dv.rate_max_radps);
+  expectRad(v.phi_max_rad, dv.phi_max_rad, "phi_max");
+  expectRad(v.theta_max_rad, dv.theta_max_rad, "theta_max");
+  EXPECT_EQ(v.V_min_mps, dv.V_min_mps);
+  EXPECT_EQ(v.V_max_mps, dv.V_max_mps);
+  EXPECT_EQ(v.h_min_m, dv.h_min_m);
+  EXPECT_EQ(v.h_max_m, dv.h_max_m);
+  expectRad(v.surface_max_rad, dv.surface_max_rad, "surface_max");
+  EXPECT_EQ(v.thrust_max_N, dv.thrust_max_N);
+  EXPECT_EQ(v.max_future_s, dv.max_future_s);
+  EXPECT_EQ(v.max_age_s, dv.max_age_s);
+  const fcs::FailsafeConfig &f = c.failsafe, &df = d.failsafe;
+  EXPECT_EQ(f.measurement_max_age_s, df.measurement_max_age_s);
+  EXPECT_EQ(f.estimate_max_age_s, df.estimate_max_age_s);
+  EXPECT_EQ(f.reference_max_age_s, df.reference_max_age_s);
+  EXPECT_EQ(f.command_max_age_s, df.command_max_age_s);
+  EXPECT_EQ(f.recover_s, df.recover_s);
+  EXPECT_EQ(f.hold_s, df.hold_s);
+  expectRad(f.ramp_rate_radps, df.ramp_rate_radps, "ramp_rate");
 
   const fcs::DtibsConfig &t = c.controller, &dt = d.controller;
   EXPECT_EQ(t.Ts_s, dt.Ts_s);
@@ -533,3 +562,64 @@ TEST(ConfigLoader, UnknownScenarioListsAvailable) {
 }
 
 }  // namespace
+
+TEST(ConfigLoader, NoiseFaultsAreReadInChannelUnits) {
+  ConfigCopy copy;
+  copy.replace("noise.yaml", "faults: []",
+               "faults:\n"
+               "  - {kind: dropout, channels: [alpha, q], start_s: 20, end_s: 22, probability: 0.2, burst_samples: 5}\n"
+               "  - {kind: spike, channels: [p], start_s: 30, end_s: .inf, probability: 0.01, magnitude: 90}\n"
+               "  - {kind: bias, channels: [V], start_s: 5, end_s: 6, magnitude: -3}\n"
+               "  - {kind: delay, channels: [beta], start_s: 1, end_s: 2, delay_samples: 10}\n"
+               "  - {kind: stuck, channels: [servo_e], start_s: 1, end_s: 2}\n");
+  const fcs::ClosedLoopConfig c = loadConfig(copy.dir());
+  ASSERT_EQ(c.noise.faults.count(), 5);
+  const fcs::SensorFault& d = c.noise.faults.fault[0];
+  EXPECT_EQ(d.kind, fcs::FaultKind::kDropout);
+  EXPECT_EQ(d.channels, (1u << fcs::ch::kAlpha) | (1u << fcs::ch::kQ));
+  EXPECT_EQ(d.burst_samples, 5);
+  EXPECT_TRUE(std::isinf(c.noise.faults.fault[1].end_s));
+  expectRad(c.noise.faults.fault[1].magnitude, fcs::deg2rad(90), "spike magnitude");
+  EXPECT_EQ(c.noise.faults.fault[2].magnitude, -3.0);  // m/s: not converted
+  EXPECT_EQ(c.noise.faults.fault[3].delay_samples, 10);
+  EXPECT_EQ(c.noise.faults.fault[4].kind, fcs::FaultKind::kStuck);
+}
+
+TEST(ConfigLoader, BadNoiseFaultsNameTheFaultAndWhatIsAllowed) {
+  struct Case {
+    const char* fault;
+    const char* key;
+    const char* reason_part;
+  };
+  const Case cases[] = {
+      {"{kind: drop, channels: [alpha], start_s: 0, end_s: 1}", "faults[0].kind", "must be one of dropout, stuck"},
+      {"{kind: stuck, channels: [gamma], start_s: 0, end_s: 1}", "faults[0].channels[0]", "unknown channel 'gamma'"},
+      {"{kind: stuck, channels: [], start_s: 0, end_s: 1}", "faults[0].channels", "non-empty sequence"},
+      {"{kind: stuck, channels: [alpha], start_s: 2, end_s: 1}", "faults[0].end_s", "must be in (2, inf]"},
+      {"{kind: bias, channels: [alpha, h], start_s: 0, end_s: 1, magnitude: 1}", "faults[0].magnitude",
+       "must share a unit"},
+      {"{kind: delay, channels: [alpha], start_s: 0, end_s: 1, delay_samples: 64}", "faults[0].delay_samples",
+       "must be in [1, 63]"},
+      {"{kind: stuck, channels: [alpha], start_s: 0, end_s: 1, magnitude: 3}", "faults[0].magnitude",
+       "unknown key"},
+      {"{kind: dropout, channels: [alpha], start_s: 0, end_s: 1, probability: 1.5, burst_samples: 1}",
+       "faults[0].probability", "must be in [0, 1]"},
+  };
+  for (const Case& k : cases) {
+    ConfigCopy copy;
+    copy.replace("noise.yaml", "faults: []", std::string("faults: [") + k.fault + "]");
+    const ConfigError e = loadError(copy.dir());
+    EXPECT_EQ(e.file, copy.file("noise.yaml")) << k.fault;
+    EXPECT_EQ(e.key, k.key) << k.fault << ": " << e.what();
+    EXPECT_TRUE(contains(e.reason, k.reason_part)) << e.what();
+  }
+}
+
+TEST(ConfigLoader, ValidationMustAcceptSaturatedCommands) {
+  ConfigCopy copy;
+  copy.replace("failsafe.yaml", "surface_max_deg: 25.0", "surface_max_deg: 20.0");
+  const ConfigError e = loadError(copy.dir());
+  EXPECT_EQ(e.file, copy.file("failsafe.yaml"));
+  EXPECT_EQ(e.key, "validation.surface_max_deg");
+  EXPECT_TRUE(contains(e.reason, "at least controller.yaml surface_limit_deg (25)")) << e.what();
+}

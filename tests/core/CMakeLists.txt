@@ -11,6 +11,8 @@ add_executable(fcs_core_tests
   test_dtibs_controller.cpp
   test_scenario.cpp
   test_validation.cpp
+  test_failsafe.cpp
+  test_sensor_faults.cpp
 )
 target_include_directories(fcs_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fcs_core_tests PRIVATE fcs::core GTest::gtest_main)

@@ -206,6 +206,54 @@ ActuatorConfig loadActuators(const fs::path& file) {
   return a;
 }
 
+/// Channel names of a fault's "channels" list, in ch::Index order.
+const std::vector<std::string>& faultChannelNames() {
+  static const std::vector<std::string> names = {"alpha", "beta",  "p", "q", "r",       "phi",    "theta",
+                                                 "psi",   "V",     "h", "servo_a", "servo_e", "servo_r"};
+  return names;
+}
+
+/// One entry of noise.yaml "faults" (sensor_faults.hpp). Keys: kind, channels,
+/// start_s, end_s, and those of the kind: dropout probability + burst_samples,
+/// spike probability + magnitude, bias magnitude, delay delay_samples, stuck none.
+/// magnitude is in the channels' file units (deg, deg/s, m/s, m).
+SensorFault readFault(Map m, int max_delay_samples) {
+  SensorFault f;
+  f.kind = static_cast<FaultKind>(m.choice("kind", {"dropout", "stuck", "spike", "delay", "bias"}));
+  const Value channels = m.at("channels");
+  if (!channels.node.IsSequence() || channels.node.size() == 0)
+    channels.fail("expected a non-empty sequence of channel names (" + joined(faultChannelNames()) + "), got " +
+                  describe(channels.node));
+  bool si_units = false, degree_units = false;
+  for (std::size_t i = 0; i < channels.node.size(); ++i) {
+    const Value c = channels.element(i);
+    const std::string name = read<std::string>(c);
+    const auto& names = faultChannelNames();
+    const auto it = std::find(names.begin(), names.end(), name);
+    if (it == names.end()) c.fail("unknown channel '" + name + "'; allowed: " + joined(names));
+    const int index = static_cast<int>(it - names.begin());
+    f.channels |= 1u << index;
+    (index == ch::kV || index == ch::kH ? si_units : degree_units) = true;
+  }
+  f.start_s = m.get<double>("start_s", closed(0, 86400));
+  f.end_s = m.get<double>("end_s", leftOpen(f.start_s, kInf));
+  if (std::isinf(f.end_s)) f.end_s = kInf;
+  if (f.kind == FaultKind::kDropout || f.kind == FaultKind::kSpike)
+    f.probability = m.get<double>("probability", closed(0, 1));
+  if (f.kind == FaultKind::kDropout) f.burst_samples = m.get<int>("burst_samples", closed(1, 100000));
+  if (f.kind == FaultKind::kSpike || f.kind == FaultKind::kBias) {
+    if (si_units && degree_units)
+      m.fail("magnitude", "the channels of one fault must share a unit: angles and rates (deg, deg/s) or V and h "
+                          "(m/s, m); split the fault in two");
+    const double v = m.get<double>("magnitude", closed(-1e4, 1e4));
+    f.magnitude = degree_units ? deg2rad(v) : v;
+  }
+  if (f.kind == FaultKind::kDelay)
+    f.delay_samples = m.get<int>("delay_samples", closed(1, max_delay_samples));
+  m.finish();
+  return f;
+}
+
 NoiseConfig loadNoise(const fs::path& file) {
   struct Channel {
     const char* key;
@@ -232,6 +280,16 @@ NoiseConfig loadNoise(const fs::path& file) {
   }
   n.delay_samples = m.get<int>("delay_samples", closed(0, NoiseInjector::kMaxDelay));
   n.seed = m.get<std::uint64_t>("seed");
+  const Value faults = m.at("faults");
+  if (!faults.node.IsSequence()) faults.fail("expected a sequence of faults (or []), got " + describe(faults.node));
+  if (faults.node.size() > static_cast<std::size_t>(FaultTable::kSlots))
+    faults.fail("at most " + std::to_string(FaultTable::kSlots) + " faults allowed, got " +
+                std::to_string(faults.node.size()));
+  for (std::size_t i = 0; i < faults.node.size(); ++i) {
+    const auto slot = static_cast<std::size_t>(i);
+    n.faults.fault[slot] = readFault(Map(faults.element(i)), NoiseInjector::kMaxDelay - n.delay_samples);
+    n.faults.used[slot] = true;
+  }
   m.finish();
   return n;
 }
@@ -247,6 +305,9 @@ EkfConfig loadEkf(const fs::path& file, double Ts_s) {
   e.qx_factor = m.get<double>("qx_factor", closed(0, 100));
   e.qu_sigma_rad = deg2rad(m.get<double>("qu_sigma_deg", closed(0, 25)));
   e.joseph_form = m.get<bool>("joseph_form");
+  e.nis_gate = m.get<double>("nis_gate", leftOpen(0, kInf));
+  e.nis_reset_after = m.get<int>("nis_reset_after", closed(1, 100000));
+  e.max_predict_s = m.get<double>("max_predict_s", closed(0, 10));
   m.finish();
   return e;
 }
@@ -289,6 +350,37 @@ DtibsConfig loadController(const fs::path& file, double Ts_s, ControllerFeed& fe
   feed = m.choice("feed", {"ekf", "raw"}) == 0 ? ControllerFeed::kEkf : ControllerFeed::kRaw;
   m.finish();
   return c;
+}
+
+void loadFailsafe(const fs::path& file, ValidationConfig& v, FailsafeConfig& f) {
+  Map m = openFile(file);
+  Map val = m.map("validation");
+  v.alpha_beta_max_rad = deg2rad(val.get<double>("alpha_beta_max_deg", leftOpen(0, 180)));
+  v.rate_max_radps = val.get<double>("rate_max_radps", leftOpen(0, 1000));
+  v.phi_max_rad = deg2rad(val.get<double>("phi_max_deg", leftOpen(0, 180)));
+  v.theta_max_rad = deg2rad(val.get<double>("theta_max_deg", leftOpen(0, 90)));
+  v.V_min_mps = val.get<double>("V_min_mps", closed(0, 1000));
+  v.V_max_mps = val.get<double>("V_max_mps", leftOpen(v.V_min_mps, 1000));
+  v.h_min_m = val.get<double>("h_min_m", closed(-1e4, 1e5));
+  v.h_max_m = val.get<double>("h_max_m", leftOpen(v.h_min_m, 1e5));
+  v.surface_max_rad = deg2rad(val.get<double>("surface_max_deg", leftOpen(0, 90)));
+  v.thrust_max_N = val.get<double>("thrust_max_N", leftOpen(0, 1e6));
+  v.max_future_s = val.get<double>("max_future_s", closed(0, 3600));
+  v.max_age_s = val.get<double>("max_age_s", leftOpen(0, 3600));
+  val.finish();
+  Map st = m.map("staleness");
+  const Range kAge = leftOpen(0, 10);
+  f.measurement_max_age_s = st.get<double>("measurement_max_age_s", kAge);
+  f.estimate_max_age_s = st.get<double>("estimate_max_age_s", kAge);
+  f.reference_max_age_s = st.get<double>("reference_max_age_s", kAge);
+  f.command_max_age_s = st.get<double>("command_max_age_s", kAge);
+  f.recover_s = st.get<double>("recover_s", closed(0, 10));
+  st.finish();
+  Map act = m.map("actuators");
+  f.hold_s = act.get<double>("hold_s", closed(0, 60));
+  f.ramp_rate_radps = deg2rad(act.get<double>("ramp_rate_degps", leftOpen(0, 2000)));
+  act.finish();
+  m.finish();
 }
 
 }  // namespace
@@ -400,6 +492,14 @@ ClosedLoopConfig loadConfig(const fs::path& dir, const std::string& scenario_nam
   c.noise = loadNoise(dir / "noise.yaml");
   c.ekf = loadEkf(dir / "ekf.yaml", c.plant.Ts_s);
   c.controller = loadController(dir / "controller.yaml", c.plant.Ts_s, c.feed);
+  const fs::path failsafe = dir / "failsafe.yaml";
+  loadFailsafe(failsafe, c.validation, c.failsafe);
+  // The plant must accept what the controller commands at its saturation.
+  if (c.validation.surface_max_rad < c.controller.surface_limit_rad)
+    throw ConfigError(failsafe.string(), "validation.surface_max_deg",
+                      "must be at least controller.yaml surface_limit_deg (" +
+                          num(rad2deg(c.controller.surface_limit_rad)) + "), got " +
+                          num(rad2deg(c.validation.surface_max_rad)));
 
   const fs::path scenario = dir / "scenarios" / (scenario_name + ".yaml");
   const std::vector<std::string> names = availableScenarios(dir);

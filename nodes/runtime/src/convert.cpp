@@ -98,6 +98,9 @@ msg::StateEstimate toMsg(const EkfOutput& e, double t_s, std::int64_t step) {
   copyOut<5>(m.innovation(), e.innovation);
   m.nis(e.nis);
   m.valid(e.valid);
+  m.updated(e.updated);
+  m.outlier(e.outlier);
+  m.outliers(e.outliers);
   return m;
 }
 
@@ -108,6 +111,9 @@ EkfOutput fromMsg(const msg::StateEstimate& m) {
   copyIn<5>(e.innovation, m.innovation());
   e.nis = m.nis();
   e.valid = m.valid();
+  e.updated = m.updated();
+  e.outlier = m.outlier();
+  e.outliers = m.outliers();
   return e;
 }
 
@@ -151,6 +157,33 @@ msg::ControllerStatus toStatusMsg(const DtibsOutput& o, double t_s, std::int64_t
   copyOut<3>(m.zeta2(), o.zeta2);
   m.saturated(o.saturated);
   m.mode(mode);
+  return m;
+}
+
+SensorFault fromMsg(const msg::SensorFaultMsg& m) {
+  SensorFault f;
+  f.kind = static_cast<FaultKind>(static_cast<std::uint8_t>(m.kind()));
+  f.channels = m.channels();
+  f.start_s = m.start_s();
+  f.end_s = m.end_s();
+  f.probability = m.probability();
+  f.burst_samples = m.burst_samples();
+  f.magnitude = m.magnitude();
+  f.delay_samples = m.delay_samples();
+  return f;
+}
+
+msg::SensorFaultMsg toMsg(const SensorFault& f, bool relative) {
+  msg::SensorFaultMsg m;
+  m.kind(static_cast<msg::FaultKindMsg>(static_cast<std::uint8_t>(f.kind)));
+  m.channels(f.channels);
+  m.start_s(f.start_s);
+  m.end_s(f.end_s);
+  m.relative(relative);
+  m.probability(f.probability);
+  m.burst_samples(f.burst_samples);
+  m.magnitude(f.magnitude);
+  m.delay_samples(f.delay_samples);
   return m;
 }
 

@@ -140,12 +140,19 @@ std::atomic<int>& stopSignal() {
   return sig;
 }
 
-HealthReporter::HealthReporter(Participant& p, const std::string& node, ExecutorStats& executor)
-    : node_(node), executor_(executor), writer_(std::make_unique<HealthWriter>(p)), thread_([this] { loop(); }) {}
+HealthReporter::HealthReporter(Participant& p, const std::string& node, ExecutorStats& executor, EventLog& events,
+                               spdlog::logger& log)
+    : node_(node),
+      executor_(executor),
+      events_(events),
+      log_(log),
+      writer_(std::make_unique<HealthWriter>(p)),
+      thread_([this] { loop(); }) {}
 
 HealthReporter::~HealthReporter() {
   quit_.store(true);
   thread_.join();
+  events_.flush(log_, monotonicNs() + 1'000'000'000'000);  // what is left, whenever last logged
 }
 
 void HealthReporter::loop() {
@@ -167,6 +174,7 @@ void HealthReporter::loop() {
                         : 0.0);
     m.lateness_max_s(static_cast<double>(executor_.takeMaxLateness()) * 1e-9);
     writer_->writer.write(m);
+    events_.flush(log_, now);
     last_steps = steps;
     last_t = now;
   }
@@ -190,7 +198,7 @@ int NodeContext::run(Drive drive, const std::function<bool(Event)>& poll, const 
   if (mode == RunMode::kRealtime)
     log->info("{}", options.sched == "fifo" ? tryRealtimeScheduling(80) : "SCHED_OTHER as asked (--sched other)");
   Executor executor(ec, wakeup, stopFlag());
-  health_.emplace(participant, name, executor.stats());
+  health_.emplace(participant, name, executor.stats(), events_, *log);
   const RunTimer timer(options);
   StallWatch stall(options);
   const bool watch = lockstep() && loop.stall_watchdog;

@@ -1,9 +1,12 @@
 #pragma once
 // In-process wiring of the components, in the order the node set runs them:
 // plant truth(k) -> sensors -> noise (delay) -> EKF -> reference -> controller
-// -> plant step k -> k+1. The reference result and what fcs_sim runs.
+// -> plant step k -> k+1. The reference result and what fcs_sim runs. Every
+// consumer validates its inputs and falls back as the nodes do (failsafe.hpp),
+// on sample time: a fault run in fcs_sim is the lockstep node set's run.
 #include "fcs/core/dtibs_controller.hpp"
 #include "fcs/core/ekf.hpp"
+#include "fcs/core/failsafe.hpp"
 #include "fcs/core/plant.hpp"
 #include "fcs/core/scenario.hpp"
 #include "fcs/core/sensors.hpp"
@@ -21,6 +24,8 @@ struct ClosedLoopConfig {
   DtibsConfig controller;
   ScenarioConfig scenario = paperScenario();
   ControllerFeed feed = ControllerFeed::kEkf;
+  ValidationConfig validation;
+  FailsafeConfig failsafe;
 };
 
 /// Everything that happened at one sample k.
@@ -31,7 +36,12 @@ struct ClosedLoopSample {
   EkfOutput estimate;
   Vec3 y_r = Vec3::Zero();
   DtibsInput controller_input;
-  DtibsOutput control;       ///< control.delta_cmd is held over [t_k, t_k+1)
+  DtibsOutput control;       ///< the controller's last output (not stepped in hold trim)
+  ControllerMode mode = ControllerMode::kNominal;
+  Vec3 delta_cmd = Vec3::Zero();   ///< the controller's command (trim in hold trim)
+  SurfaceState surfaces = SurfaceState::kCommanded;
+  Vec3 delta_applied = Vec3::Zero();  ///< what the servos were given, held over [t_k, t_k+1)
+  int rejected = 0;          ///< samples rejected by validation at k (every consumer)
 };
 
 /// Samples in a run: duration / sample period.
@@ -40,6 +50,10 @@ std::int64_t scenarioSteps(const ClosedLoopConfig& config);
 /// Controller input from a measurement and, for "EKF in", the estimate.
 DtibsInput controllerInput(const SensorSample& measured, const EkfOutput& estimate, ControllerFeed feed,
                            const Vec3& y_r);
+
+/// The surfaces the controller holds in hold-trim mode: the trim of the nominal
+/// airframe (the controller does not know the actual one).
+Vec3 nominalTrimSurfaces(const ClosedLoopConfig& config);
 
 class ClosedLoop {
  public:
@@ -56,16 +70,19 @@ class ClosedLoop {
   /// The components in their current state (copy one to replay it on recorded inputs).
   const Plant& plant() const { return plant_; }
   const NoiseInjector& noise() const { return noise_; }
-  const Ekf& ekf() const { return ekf_; }
-  const DtibsController& controller() const { return controller_; }
+  const Ekf& ekf() const { return ekf_.ekf(); }
+  const DtibsController& controller() const { return controller_.controller(); }
+  /// Faults switched while running (as the noise node's control topic does).
+  NoiseInjector& noise() { return noise_; }
 
  private:
   ClosedLoopConfig config_;
   TrimResult trim_;
   Plant plant_;
   NoiseInjector noise_;
-  Ekf ekf_;
-  DtibsController controller_;
+  GuardedEkf ekf_;
+  ControllerSupervisor controller_;
+  SurfaceFailsafe surfaces_;
   std::int64_t k_ = 0;
   ClosedLoopSample sample_;
 };

@@ -6,6 +6,7 @@
 
 #include "fcs/core/plant.hpp"
 #include "fcs/core/random.hpp"
+#include "fcs/core/sensor_faults.hpp"
 
 namespace fcs {
 
@@ -48,9 +49,11 @@ struct NoiseConfig {
                        0, 0, 0, 0, 0, 0, 0, 0).finished();
   int delay_samples = 1;  ///< every measurement reaches its consumer this many samples late
   std::uint64_t seed = 1;
+  FaultTable faults;  ///< fault modes from the start (sensor_faults.hpp); switchable while running
 };
 
-/// Delays, adds Gaussian noise and bias from the switch-on time. Deterministic
+/// Delays, adds Gaussian noise and bias from the switch-on time, then applies
+/// the fault modes (sensor_faults.hpp). Deterministic
 /// for a seed: one normal deviate is drawn per channel per sample whether or
 /// not noise is on yet, so every run with a seed sees the same sequence.
 class NoiseInjector {
@@ -64,10 +67,16 @@ class NoiseInjector {
   SensorSample step(const SensorSample& clean);
 
   const NoiseConfig& config() const { return config_; }
+  /// The fault modes, switchable between steps (the noise node's control topic).
+  SensorFaults& faults() { return faults_; }
+  const SensorFaults& faults() const { return faults_; }
+  /// Extra delay a fault may still add (the line's room beyond delay_samples).
+  int maxFaultDelay() const { return kMaxDelay - config_.delay_samples; }
 
  private:
   NoiseConfig config_;
   Rng rng_;
+  SensorFaults faults_;
   std::array<SensorSample, kMaxDelay + 1> line_{};
   std::int64_t count_ = 0;
 };

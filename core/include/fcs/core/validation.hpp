@@ -15,8 +15,7 @@ struct ValidationConfig {
   double alpha_beta_max_rad = deg2rad(30);  ///< |alpha|, |beta| of measurements, estimates and references
   double rate_max_radps = 10.0;             ///< |p|, |q|, |r|
   double phi_max_rad = kPi;                 ///< |phi| (measurement) and |phi_r| (reference)
-  double theta_max_rad = kPi / 2;           ///< |theta|
-  double psi_max_rad = 2 * kPi;             ///< |psi|
+  double theta_max_rad = kPi / 2;           ///< |theta| (psi, the unwrapped heading, only needs to be finite)
   double V_min_mps = 0.0, V_max_mps = 100.0;   ///< airspeed
   double h_min_m = -1000.0, h_max_m = 20000.0;  ///< altitude
   double surface_max_rad = deg2rad(25);     ///< |servo position|, |surface command|: the servo limit
@@ -34,6 +33,7 @@ enum class Rejection : std::uint8_t {
   kSeqRegress,   ///< older sequence number than the last accepted one, and not a restarted writer
   kFromFuture,   ///< publish stamp ahead of the receiver's clock
   kTooOld,       ///< publish stamp older than max_age_s
+  kOutlier,      ///< the EKF's NIS gate: inconsistent with the estimate (ekf.hpp)
 };
 const char* describe(Rejection why);
 

@@ -23,7 +23,7 @@ struct ConfigError : std::runtime_error {
 };
 
 /// Loads airframe.yaml, actuators.yaml, plant.yaml, noise.yaml, ekf.yaml,
-/// controller.yaml and scenarios/<scenario_name>.yaml from `dir`. The sample
+/// controller.yaml, failsafe.yaml and scenarios/<scenario_name>.yaml from `dir`. The sample
 /// period of plant.yaml is copied into the EKF and the controller.
 fcs::ClosedLoopConfig loadConfig(const std::filesystem::path& dir, const std::string& scenario_name = "paper");
 

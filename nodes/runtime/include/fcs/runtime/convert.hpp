@@ -6,6 +6,7 @@
 
 #include "actuatorsPubSubTypes.h"
 #include "estimatePubSubTypes.h"
+#include "faultsPubSubTypes.h"
 #include "fcs/core/closed_loop.hpp"
 #include "fcs/runtime/clock.hpp"
 #include "healthPubSubTypes.h"
@@ -39,6 +40,11 @@ msg::ActuatorCommand toCommandMsg(const Vec3& delta_cmd_rad, msg::ControllerMode
 Vec3 fromMsg(const msg::ActuatorCommand& m);
 
 msg::ControllerStatus toStatusMsg(const DtibsOutput& o, double t_s, std::int64_t step, msg::ControllerMode mode);
+
+/// Fault modes of the noise injector (fcs/noise/faults). fromMsg leaves
+/// checking to faultProblem (sensor_faults.hpp): an unknown kind stays out of range.
+SensorFault fromMsg(const msg::SensorFaultMsg& m);
+msg::SensorFaultMsg toMsg(const SensorFault& f, bool relative);
 
 /// Simulated time as a sample stamp (ns), for lockstep headers.
 inline std::int64_t simStampNs(double t_s) { return static_cast<std::int64_t>(t_s * 1e9 + 0.5); }

@@ -14,6 +14,7 @@
 
 #include "fcs/core/closed_loop.hpp"
 #include "fcs/runtime/dds.hpp"
+#include "fcs/runtime/event_log.hpp"
 #include "fcs/runtime/convert.hpp"
 #include "fcs/runtime/executor.hpp"
 #include "fcs/runtime/latest_box.hpp"
@@ -79,7 +80,8 @@ class HealthReporter {
     std::atomic<std::uint64_t> steps{0}, stale_inputs{0}, rejected_samples{0};
     std::atomic<int> state{0};  ///< msg::NodeState
   };
-  HealthReporter(Participant& participant, const std::string& node, ExecutorStats& executor);
+  HealthReporter(Participant& participant, const std::string& node, ExecutorStats& executor, EventLog& events,
+                 spdlog::logger& log);
   ~HealthReporter();
   Counters& counters() { return counters_; }
 
@@ -87,6 +89,8 @@ class HealthReporter {
   void loop();
   std::string node_;
   ExecutorStats& executor_;
+  EventLog& events_;
+  spdlog::logger& log_;
   Counters counters_;
   std::unique_ptr<struct HealthWriter> writer_;
   std::atomic<bool> quit_{false};
@@ -111,14 +115,35 @@ class NodeContext {
   /// Index of the last step of a lockstep run.
   std::int64_t lastStep() const { return scenarioSteps(config) - 1; }
   HealthReporter::Counters& counters() { return health_->counters(); }
+  /// Rejections and failsafe changes, logged by the health thread (never by the loop).
+  EventLog& events() { return events_; }
+  /// Counts a rejected sample on fcs/health and reports it for the throttled log.
+  void reject(const char* topic, const Verdict& v, const char* field) {
+    counters().rejected_samples++;
+    events_.rejected(topic, v.why, field);
+  }
+  /// Sample time (lockstep) or monotonic seconds (realtime): the failsafes' clock.
+  double monotonicS() const { return static_cast<double>(monotonicNs()) * 1e-9; }
   /// What the node is waiting for, for the lockstep stall message (default: its next step).
   std::function<std::string()> waiting_for;
 
-  /// Listener callback: converts each sample, stores it in `box`, and wakes the
-  /// executor when `wake` is set.
+  /// Listener callback: checks each sample's header (sequence, stamps:
+  /// validation.hpp StreamCheck), converts it, stores it in `box`, and wakes the
+  /// executor when `wake` is set. A rejected sample is counted and never stored;
+  /// its content is checked by the core component that consumes it.
   template <class Msg, class T, class Convert>
-  std::function<void(const Msg&)> storeIn(LatestBox<T>& box, Convert convert, bool wake = true) {
-    return [this, &box, convert, wake](const Msg& m) {
+  std::function<void(const Msg&)> storeIn(const char* topic, LatestBox<T>& box, Convert convert, bool wake = true) {
+    auto stream = std::make_shared<StreamCheck>();
+    return [this, topic, stream, &box, convert, wake](const Msg& m) {
+      const SampleHeader h{m.header().stamp_ns(), m.header().seq()};
+      const Verdict v = stream->check(h, realtimeNs(), !lockstep(), config.validation);
+      if (!v.ok()) {
+        reject(topic, v, "header");
+        return;
+      }
+      const std::uint64_t resyncs = stream->resyncs();
+      stream->accept(h);
+      if (stream->resyncs() != resyncs) events_.resynced(topic);
       box.write(convert(m), monotonicNs());
       if (wake) wakeup.notify();
     };
@@ -140,16 +165,27 @@ class NodeContext {
   /// on_sample(sample), and ends after the last step of a lockstep run. In
   /// lockstep the steps must come in order 0, 1, 2, ...: a repeated step is
   /// dropped (counted as rejected), a skipped one is an error.
-  template <class T, class Ready, class OnSample>
-  int relay(LatestBox<T>& box, Ready ready, OnSample on_sample) {
+  /// In realtime, on_silence(k) is called for step k when a period and a half
+  /// passed without a sample (then once a period), once the first one came.
+  template <class T, class Ready, class OnSample, class OnSilence>
+  int relay(LatestBox<T>& box, Ready ready, OnSample on_sample, OnSilence on_silence) {
     std::uint64_t seen = 0;
     std::int64_t next = 0;
+    const auto period_ns = static_cast<std::int64_t>(config.plant.Ts_s * 1e9);
+    std::int64_t due_ns = 0;  // realtime: when the next sample is overdue
     waiting_for = [&] { return "the input of step " + std::to_string(next); };
     return run(Drive::kInput, [&](Event) {
       if (next == 0) counters().state = ready() ? msg::NODE_READY : msg::NODE_STARTING;
       const Stamped<T>& in = box.read();
-      if (in.count == seen) return true;
+      if (in.count == seen) {
+        if (!lockstep() && seen > 0 && monotonicNs() >= due_ns) {
+          on_silence(next++);
+          due_ns += period_ns;
+        }
+        return true;
+      }
       seen = in.count;
+      due_ns = monotonicNs() + period_ns + period_ns / 2;
       const std::int64_t k = stepOf(in.value);
       if (lockstep()) {
         if (k < next) {
@@ -167,8 +203,13 @@ class NodeContext {
       return !(lockstep() && k >= lastStep());
     });
   }
+  template <class T, class Ready, class OnSample>
+  int relay(LatestBox<T>& box, Ready ready, OnSample on_sample) {
+    return relay(box, ready, on_sample, [](std::int64_t) {});
+  }
 
  private:
+  EventLog events_;
   std::optional<HealthReporter> health_;
 };
 

@@ -15,6 +15,7 @@ inline constexpr const char* kTopicReference = "fcs/reference";
 inline constexpr const char* kTopicCommand = "fcs/actuators/command";
 inline constexpr const char* kTopicControllerStatus = "fcs/controller/status";
 inline constexpr const char* kTopicHealth = "fcs/health";
+inline constexpr const char* kTopicNoiseFaults = "fcs/noise/faults";
 
 using SensorWriter = QueuedWriter<msg::SensorSample, msg::SensorSamplePubSubType>;
 using SensorReader = Reader<msg::SensorSample, msg::SensorSamplePubSubType>;
@@ -29,5 +30,6 @@ using CommandWriter = QueuedWriter<msg::ActuatorCommand, msg::ActuatorCommandPub
 using CommandReader = Reader<msg::ActuatorCommand, msg::ActuatorCommandPubSubType>;
 using StatusWriter = QueuedWriter<msg::ControllerStatus, msg::ControllerStatusPubSubType>;
 using HealthReader = Reader<msg::NodeHealth, msg::NodeHealthPubSubType>;
+using FaultCommandReader = Reader<msg::FaultCommand, msg::FaultCommandPubSubType>;
 
 }  // namespace fcs::runtime

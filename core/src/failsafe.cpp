@@ -1,0 +1,138 @@
+#include "fcs/core/failsafe.hpp"
+
+#include "fcs/core/closed_loop.hpp"
+
+namespace fcs {
+
+namespace {
+constexpr double kNever = 1e300;
+constexpr double kTimeEps = 1e-9;  // ages in lockstep are sums of sample periods
+}  // namespace
+
+const char* modeName(ControllerMode mode) {
+  switch (mode) {
+    case ControllerMode::kNominal: return "nominal";
+    case ControllerMode::kDegradedRaw: return "degraded (raw measurements)";
+    case ControllerMode::kHoldTrim: return "hold trim";
+  }
+  return "unknown";
+}
+
+const char* surfaceStateName(SurfaceState state) {
+  switch (state) {
+    case SurfaceState::kCommanded: return "commanded";
+    case SurfaceState::kHolding: return "holding the last command";
+    case SurfaceState::kRampingToTrim: return "ramping to trim";
+  }
+  return "unknown";
+}
+
+const EkfOutput& GuardedEkf::step(const SensorSample* m) {
+  verdict_ = m ? checkSensor(*m, validation_) : Verdict{};
+  return m && verdict_.ok() ? ekf_.step(*m) : ekf_.predict();
+}
+
+ControllerSupervisor::ControllerSupervisor(const DtibsConfig& controller, const AirframeConfig& nominal, bool ekf_in,
+                                           const Vec3& trim_delta_rad, const ValidationConfig& validation,
+                                           const FailsafeConfig& failsafe)
+    : controller_(controller, nominal),
+      ekf_in_(ekf_in),
+      trim_(trim_delta_rad),
+      validation_(validation),
+      failsafe_(failsafe) {}
+
+ControllerMode ControllerSupervisor::target(double now_s) {
+  const bool measurement_good = measurement_.age(now_s) <= failsafe_.measurement_max_age_s + kTimeEps;
+  const bool estimate_good =
+      estimate_.value.valid && estimate_.age(now_s) <= failsafe_.estimate_max_age_s + kTimeEps;
+  if (!measurement_good) measurement_good_since_s_ = kNever;
+  else if (measurement_good_since_s_ == kNever) measurement_good_since_s_ = now_s;
+  if (!estimate_good) estimate_good_since_s_ = kNever;
+  else if (estimate_good_since_s_ == kNever) estimate_good_since_s_ = now_s;
+
+  if (!measurement_good || !reference_.any) return ControllerMode::kHoldTrim;
+  if (ekf_in_ && !estimate_good) return ControllerMode::kDegradedRaw;
+  return ControllerMode::kNominal;
+}
+
+const SupervisorOutput& ControllerSupervisor::step(const SupervisorInput& in) {
+  out_.rejected = 0;
+  out_.mode_changed = false;
+  const auto reject = [&](const Verdict& v, int input) {
+    ++out_.rejected;
+    out_.last_rejection = v;
+    out_.last_rejected_input = input;
+  };
+  if (in.measurement) {
+    const Verdict v = checkSensor(*in.measurement, validation_);
+    if (v.ok()) measurement_ = {*in.measurement, in.now_s, true};
+    else reject(v, 0);
+  }
+  if (in.estimate) {
+    const Verdict v = checkEstimate(*in.estimate, in.estimate_t_s, validation_);
+    if (v.ok()) estimate_ = {*in.estimate, in.now_s, true};
+    else reject(v, 1);
+  }
+  if (in.reference) {
+    const Verdict v = checkReference(*in.reference, in.reference_t_s, validation_);
+    if (v.ok()) reference_ = {*in.reference, in.now_s, true};
+    else reject(v, 2);
+  }
+
+  ControllerMode mode = target(in.now_s);
+  // Down at once; up only after the inputs of the better mode were good for recover_s.
+  if (started_ && mode < out_.mode) {
+    const double since = mode == ControllerMode::kNominal && ekf_in_
+                             ? std::max(estimate_good_since_s_, measurement_good_since_s_)
+                             : measurement_good_since_s_;
+    if (in.now_s - since + kTimeEps < failsafe_.recover_s) {
+      mode = out_.mode == ControllerMode::kHoldTrim && ekf_in_ && mode == ControllerMode::kNominal &&
+                     in.now_s - measurement_good_since_s_ + kTimeEps >= failsafe_.recover_s
+                 ? ControllerMode::kDegradedRaw
+                 : out_.mode;
+    }
+  }
+  out_.mode_changed = !started_ || mode != out_.mode;
+  out_.mode = mode;
+  started_ = true;
+  out_.reference_stale = reference_.age(in.now_s) > failsafe_.reference_max_age_s + kTimeEps;
+
+  if (mode == ControllerMode::kHoldTrim) {
+    out_.delta_cmd = trim_;
+    out_.control = nullptr;
+  } else {
+    const ControllerFeed feed = mode == ControllerMode::kNominal && ekf_in_ ? ControllerFeed::kEkf : ControllerFeed::kRaw;
+    input_ = controllerInput(measurement_.value, estimate_.value, feed, reference_.value);
+    const DtibsOutput& control = controller_.step(input_);
+    out_.delta_cmd = control.delta_cmd;
+    out_.control = &control;
+  }
+  return out_;
+}
+
+SurfaceFailsafe::SurfaceFailsafe(double Ts_s, const Vec3& trim_delta_rad, const ValidationConfig& validation,
+                                   const FailsafeConfig& failsafe)
+    : Ts_s_(Ts_s), trim_(trim_delta_rad), validation_(validation), failsafe_(failsafe) {
+  out_.delta_cmd = trim_;
+  out_.state = SurfaceState::kRampingToTrim;  // no command yet: the surfaces sit at trim
+}
+
+const SurfaceFailsafeOutput& SurfaceFailsafe::step(double now_s, const Vec3* command) {
+  out_.rejection = command ? checkCommand(*command, validation_) : Verdict{};
+  if (command && out_.rejection.ok()) command_ = {*command, now_s, true};
+  const double age = command_.age(now_s);
+  SurfaceState state = SurfaceState::kRampingToTrim;
+  if (age <= failsafe_.command_max_age_s + kTimeEps) state = SurfaceState::kCommanded;
+  else if (age <= failsafe_.command_max_age_s + failsafe_.hold_s + kTimeEps) state = SurfaceState::kHolding;
+  if (state == SurfaceState::kRampingToTrim) {
+    const double step = failsafe_.ramp_rate_radps * Ts_s_;
+    out_.delta_cmd += (trim_ - out_.delta_cmd).cwiseMax(-step).cwiseMin(step);
+  } else {
+    out_.delta_cmd = command_.value;
+  }
+  out_.state_changed = state != out_.state;
+  out_.state = state;
+  return out_;
+}
+
+}  // namespace fcs

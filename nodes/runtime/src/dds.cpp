@@ -1,6 +1,9 @@
 #include "fcs/runtime/dds.hpp"
 
+#include <optional>
+
 #include "fcs/config/load.hpp"
+#include "fcs/runtime/security.hpp"
 
 namespace fcs::runtime {
 
@@ -16,6 +19,9 @@ Participant::Participant(const DdsOptions& o)
     : reader_profile_(o.reader_profile),
       publish_thread_(o.publish_thread),
       publisher_fifo_priority_(o.publisher_fifo_priority) {
+  // Checked first: a missing security file is a configuration error, before any entity exists.
+  const std::optional<SecurityFiles> security =
+      o.secure_dir.empty() ? std::nullopt : std::optional(securityFiles(o.secure_dir, o.name));
   loadProfiles(o.profiles_file);
   auto* factory = dds::DomainParticipantFactory::get_instance();
   dds::DomainParticipantQos qos;
@@ -23,8 +29,13 @@ Participant::Participant(const DdsOptions& o)
       eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
     throw std::runtime_error("no participant profile '" + o.participant_profile + "' in " + o.profiles_file.string());
   qos.name(o.name);
+  if (security) enableSecurity(qos, *security);
   participant_ = factory->create_participant(static_cast<dds::DomainId_t>(o.domain), qos);
-  if (!participant_) throw std::runtime_error("cannot create DDS participant on domain " + std::to_string(o.domain));
+  if (!participant_)
+    throw std::runtime_error("cannot create DDS participant on domain " + std::to_string(o.domain) +
+                             (security ? " (DDS-Security: see the SECURITY errors above; are the files of " +
+                                             o.secure_dir.string() + " one set?)"
+                                       : std::string()));
   publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) {

@@ -48,6 +48,7 @@ DdsOptions ddsOptions(const std::string& node, const NodeOptions& o) {
   d.reader_profile = o.mode == "lockstep" ? "fcs_lockstep_reader" : "fcs_state_reader";
   d.publish_thread = o.mode == "realtime" && o.publish == "thread";
   d.publisher_fifo_priority = o.sched == "fifo" ? 79 : 0;
+  d.secure_dir = o.secure_dir;
   loadProfiles(d.profiles_file);
   return d;
 }
@@ -120,6 +121,10 @@ void addNodeOptions(CLI::App& app, NodeOptions& o) {
                  "realtime: inline (the executor thread writes to DDS) or thread (a publisher thread per topic does)")
       ->check(CLI::IsMember({"inline", "thread"}));
   app.add_option("--latency-dir", o.latency_dir, "realtime: write latency samples (us, one per line) there at the end");
+  // No CLI check on DIR: the participant checks each file and names the one missing (exit 2).
+  app.add_option("--secure", o.secure_dir,
+                 "DDS-Security: DIR/ca_cert.pem, DIR/governance.smime, DIR/<node>/ identity and permissions "
+                 "(launch_scripts/make_security.sh DIR)");
 }
 
 void installSignalHandlers() {

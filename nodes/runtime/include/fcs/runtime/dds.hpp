@@ -36,6 +36,9 @@ struct DdsOptions {
   bool publish_thread = false;
   /// ... with this SCHED_FIFO priority when permitted (0: SCHED_OTHER).
   int publisher_fifo_priority = 0;
+  /// DDS-Security on when set: the files of identity `name` in this directory
+  /// (launch_scripts/make_security.sh, security.hpp). Empty: no security.
+  std::filesystem::path secure_dir;
 };
 
 /// Loads and checks an XML profiles file; throws naming the file.

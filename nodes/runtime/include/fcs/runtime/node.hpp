@@ -35,6 +35,7 @@ struct NodeOptions {
   std::string sched = "fifo";           ///< realtime: fifo (SCHED_FIFO + mlockall when permitted) or other
   std::filesystem::path latency_dir;    ///< realtime: write the latency samples there at the end (bench/)
   std::string publish = "inline";       ///< realtime: inline (the executor writes) or thread (queued_writer.hpp)
+  std::filesystem::path secure_dir;     ///< DDS-Security files (make_security.sh); empty: no security
 };
 
 /// --config DIR --domain N --profile NAME --mode lockstep|realtime --log-level L (+ a few more).

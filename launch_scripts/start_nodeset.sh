@@ -5,7 +5,7 @@
 #   launch_scripts/start_nodeset.sh --mode lockstep|realtime
 #       --sensors plant|replay:FILE|external --ekf in|out
 #       [--duration S] [--record DIR] [--domain N] [--config DIR]
-#       [--build DIR] [--run-dir DIR]
+#       [--build DIR] [--run-dir DIR] [--secure DIR]
 #
 # See usage() below, or run it with --help.
 set -euo pipefail
@@ -23,7 +23,7 @@ usage() {
 usage: launch_scripts/start_nodeset.sh --mode lockstep|realtime
            --sensors plant|replay:FILE|external --ekf in|out
            [--duration S] [--record DIR] [--domain N] [--config DIR]
-           [--build DIR] [--run-dir DIR]
+           [--build DIR] [--run-dir DIR] [--secure DIR]
 
 Starts fcs_reference_node, fcs_noise_node, fcs_ekf_node, fcs_controller_node,
 fcs_record (with --record) and, last, the sensor source, each with its log
@@ -48,6 +48,8 @@ fcs_record (with --record) and, last, the sensor source, each with its log
                             a relative DIR is taken from the repository root)
   --run-dir DIR             run directory (default runs/nodeset-<UTC time> in the
                             repository root)
+  --secure DIR              DDS-Security: every node gets --secure DIR (the files of
+                            launch_scripts/make_security.sh DIR; docs/security.md)
 
 The nodes use the local-only DDS profile of <config>/dds/profiles.xml (shared
 memory and UDP on 127.0.0.1).
@@ -77,10 +79,12 @@ declare -A allowed=(
   [--config]="a config directory"
   [--build]="a build directory"
   [--run-dir]="a directory for logs and PID files"
+  [--secure]="a directory made by launch_scripts/make_security.sh"
 )
 
 # ---------------------------------------------------------------- arguments
 mode="" sensors="" ekf="" duration="" record="" domain=0 config="" build=build run_dir=""
+secure=""
 while (($# > 0)); do
   opt=$1 val="" inline=0
   if [[ $opt == --*=* ]]; then
@@ -91,7 +95,7 @@ while (($# > 0)); do
       usage
       exit 0
       ;;
-    --mode | --sensors | --ekf | --duration | --record | --domain | --config | --build | --run-dir)
+    --mode | --sensors | --ekf | --duration | --record | --domain | --config | --build | --run-dir | --secure)
       if ((!inline)); then
         if (($# < 2)) || [[ $2 == --* ]]; then
           usage_error "$opt needs a value: ${allowed[$opt]}"
@@ -101,7 +105,7 @@ while (($# > 0)); do
       fi
       ;;
     -*)
-      usage_error "unknown option '$opt' (allowed: --mode --sensors --ekf --duration --record --domain --config --build --run-dir --help)"
+      usage_error "unknown option '$opt' (allowed: --mode --sensors --ekf --duration --record --domain --config --build --run-dir --secure --help)"
       ;;
     *) usage_error "unexpected argument '$opt' (the script takes options only; see --help)" ;;
   esac
@@ -116,6 +120,7 @@ while (($# > 0)); do
     --config) config=$val ;;
     --build) build=$val ;;
     --run-dir) run_dir=$val ;;
+    --secure) secure=$val ;;
   esac
 done
 
@@ -164,6 +169,12 @@ fi
 if [[ -n $record ]]; then
   [[ ! -e $record || -d $record ]] || usage_error "--record '$record' exists and is not a directory"
   record=$(realpath -m -- "$record")
+fi
+if [[ -n $secure ]]; then
+  # (each node checks its own files and names a missing one; this catches a wrong DIR early)
+  [[ -d $secure && -r $secure/ca_cert.pem && -r $secure/governance.smime ]] ||
+    usage_error "--secure '$secure' is not a directory made by launch_scripts/make_security.sh (no readable ca_cert.pem and governance.smime)"
+  secure=$(realpath -m -- "$secure")
 fi
 [[ $build == /* ]] || build=$repo/$build
 bin_dir=$(realpath -m -- "$build/nodes")
@@ -430,11 +441,12 @@ trap 'on_signal HUP 1' HUP
 # instead of killing this script by SIGPIPE with its nodes left running.
 trap '' PIPE
 say "run directory: $run_dir"
-say "mode $mode, sensors $sensors, EKF $ekf, domain $domain${duration:+, $duration s}"
+say "mode $mode, sensors $sensors, EKF $ekf, domain $domain${duration:+, $duration s}${secure:+, DDS-Security $secure}"
 
 common=(--mode "$mode" --domain "$domain")
 [[ -n $config ]] && common+=(--config "$config")
 [[ -n $duration ]] && common+=(--duration "$duration")
+[[ -n $secure ]] && common+=(--secure "$secure")
 ends=0
 [[ $mode == lockstep || -n $duration ]] && ends=1
 

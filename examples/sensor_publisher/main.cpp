@@ -274,12 +274,14 @@ struct Options {
   int min_readers = 1;
   double wait_timeout_s = 60.0;
   bool fifo = true;
+  std::string secure_dir;  // DDS-Security files (launch_scripts/make_security.sh); empty: off
 };
 
 void usage(std::FILE* out) {
   std::fprintf(out,
                "usage: %s FILE.csv [--domain N] [--profiles-file XML] [--profile NAME]\n"
                "           [--expect NODE,NODE,...] [--min-readers N] [--wait-timeout S] [--sched fifo|other]\n"
+               "           [--secure DIR]\n"
                "\n"
                "Publishes FILE.csv (t_s,alpha_deg,beta_deg,p_dps,q_dps,r_dps,phi_deg,theta_deg,psi_deg,\n"
                "airspeed_mps,altitude_m,servo_a_deg,servo_e_deg,servo_r_deg,thrust_N; body axes FRD)\n"
@@ -296,6 +298,9 @@ void usage(std::FILE* out) {
                "  --wait-timeout S     give up (exit 1) if the node set is not ready after S s (default 60)\n"
                "  --sched fifo|other   fifo: SCHED_FIFO 80 + mlockall for the publishing thread when\n"
                "                       permitted (default); other: SCHED_OTHER\n"
+               "  --secure DIR         DDS-Security (a node set started with --secure DIR): loads\n"
+               "                       DIR/ca_cert.pem, DIR/governance.smime and the identity\n"
+               "                       DIR/fcs_sensor_publisher/{cert.pem,key.pem,permissions.smime}\n"
                "\n"
                "Exit: 0 the file ended or SIGINT/SIGTERM, 1 runtime failure, 2 bad usage, file or profiles.\n",
                kProg, FCS_EXAMPLE_PROFILES_FILE);
@@ -341,6 +346,8 @@ Options parseArgs(int argc, char** argv) {
       const std::string s = value();
       if (s != "fifo" && s != "other") throw UsageError("bad --sched '" + s + "': allowed fifo or other");
       o.fifo = s == "fifo";
+    } else if (a == "--secure") {
+      o.secure_dir = value();
     } else if (a.rfind("-", 0) == 0) {
       throw UsageError("unknown option '" + a + "'");
     } else if (o.file.empty()) {
@@ -386,6 +393,46 @@ timespec toTimespec(std::int64_t ns) {
   return ts;
 }
 
+// ---------------------------------------------------------------- DDS-Security
+
+// The identity this publisher presents: the permissions made by
+// launch_scripts/make_security.sh let it write fcs/sensors/clean and fcs/clock
+// and read fcs/health, nothing else.
+constexpr const char* kIdentity = "fcs_sensor_publisher";
+
+/// DIR's security files as file:// URIs {CA, governance, certificate, key, permissions};
+/// throws UsageError naming the first one that is missing or unreadable.
+std::vector<std::string> securityFiles(const std::string& dir) {
+  std::vector<std::string> uris;
+  for (const std::string& name : {std::string("ca_cert.pem"), std::string("governance.smime"),
+                                  std::string(kIdentity) + "/cert.pem", std::string(kIdentity) + "/key.pem",
+                                  std::string(kIdentity) + "/permissions.smime"}) {
+    const std::string path = dir + "/" + name;
+    char* full = realpath(path.c_str(), nullptr);
+    const bool readable = full != nullptr && std::ifstream(full).is_open();
+    const std::string absolute = full ? full : path;
+    std::free(full);
+    if (!readable) throw UsageError(path + ": DDS-Security file missing or unreadable (--secure)");
+    uris.push_back("file://" + absolute);
+  }
+  return uris;
+}
+
+/// The dds.sec.* properties of Fast DDS's builtin plugins: PKI-DH authentication,
+/// Access-Permissions (governance and permissions signed by the same CA), AES-GCM-GMAC.
+void enableSecurity(dds::DomainParticipantQos& qos, const std::vector<std::string>& f) {
+  auto& p = qos.properties().properties();
+  p.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", f[0]);
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", f[2]);
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", f[3]);
+  p.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", f[0]);
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", f[1]);
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", f[4]);
+  p.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
 // ---------------------------------------------------------------- DDS
 
 /// The DDS entities of this program; the destructor deletes them all.
@@ -425,6 +472,7 @@ class Dds {
     if (factory->get_participant_qos_from_profile(o.profile, qos) != ReturnCode_t::RETCODE_OK)
       throw UsageError("no participant profile '" + o.profile + "' in " + o.profiles_file);
     qos.name(kProg);  // how fcs_topics and other monitors name this participant
+    if (!o.secure_dir.empty()) enableSecurity(qos, securityFiles(o.secure_dir));
     participant_ = factory->create_participant(static_cast<dds::DomainId_t>(o.domain), qos);
     if (!participant_) throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(o.domain));
     publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
@@ -524,6 +572,7 @@ int main(int argc, char** argv) {
     rows = loadCsv(o.file);
     if (!loadProfiles(o.profiles_file))
       throw UsageError(o.profiles_file + ": not a readable Fast DDS XML profiles file (--profiles-file)");
+    if (!o.secure_dir.empty()) securityFiles(o.secure_dir);  // checked here too: exit 2, no DDS entity yet
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: %s\n", kProg, e.what());
     if (dynamic_cast<const UsageError*>(&e)) std::fprintf(stderr, "(run '%s --help' for the usage)\n", kProg);

@@ -30,3 +30,16 @@ add_test(NAME dds_sensor_publisher
                  --publisher ${CMAKE_BINARY_DIR}/examples/sensor_publisher/fcs_example_sensor_publisher
                  --csv ${PROJECT_SOURCE_DIR}/examples/sensor_publisher/sample_flight.csv)
 set_tests_properties(dds_sensor_publisher PROPERTIES LABELS "dds" TIMEOUT 300 RUN_SERIAL TRUE)
+# DDS-Security (docs/security.md): the secure set flies the paper scenario bit-identical to
+# fcs_sim while intruders without a certificate, with another CA's, and with a valid identity
+# without write permission try to command the actuators and read the truth; and the same
+# intruder against a non-secure set does match (the positive control).
+add_executable(fcs_test_intruder intruder.cpp)
+target_link_libraries(fcs_test_intruder PRIVATE fcs::runtime)
+add_test(NAME dds_security
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_security.py
+                 --bin-dir ${CMAKE_BINARY_DIR}/nodes --fcs-sim $<TARGET_FILE:fcs_sim>
+                 --intruder $<TARGET_FILE:fcs_test_intruder> --repo ${PROJECT_SOURCE_DIR}
+                 --publisher ${CMAKE_BINARY_DIR}/examples/sensor_publisher/fcs_example_sensor_publisher
+                 --publisher-csv ${PROJECT_SOURCE_DIR}/examples/sensor_publisher/sample_flight.csv)
+set_tests_properties(dds_security PROPERTIES LABELS "dds" TIMEOUT 300 RUN_SERIAL TRUE)

@@ -3,8 +3,14 @@
      (select it with the node options profiles-file config/dds/profiles_multihost.xml
      and profile fcs_multihost; XML comments cannot hold their two dashes)
      UDPv4 only (no shared memory: peers are on other machines), standard SPDP
-     multicast discovery on every interface (add an initialPeersList under
-     <builtin> if multicast is not routed between your hosts).
+     multicast discovery on every interface.
+     Where multicast does not get through (no multicast route, a switch or VPN
+     that drops it, several interfaces), derive a unicast profile per host from
+     this file: launch_scripts/multihost_profile.py with self ADDR and peer ADDR
+     writes one with UDP bound to ADDR, discovery by unicast to the initial peers
+     (this host and the peers) and no multicast locator, and these QoS profiles
+     unchanged (tests/dds/test_multihost.py flies the set that way over a veth
+     pair; see docs/multihost.md).
      Do not use it on a machine whose network you do not control. -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>

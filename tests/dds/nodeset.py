@@ -15,15 +15,16 @@ class NodeSet:
         self.procs = {}
         self.run_dir.mkdir(parents=True, exist_ok=True)
 
-    def start(self, name, *args):
+    def start(self, name, *args, prefix=()):
+        """prefix: a command that execs the node, e.g. ("ip", "netns", "exec", NS): the PID stays the node's."""
         exe = self.bin_dir / name
         log = open(self.run_dir / f"{name}.log", "w")
-        self.procs[name] = subprocess.Popen([str(exe), "--domain", str(self.domain), *args],
+        self.procs[name] = subprocess.Popen([*prefix, str(exe), "--domain", str(self.domain), *args],
                                             stdout=log, stderr=subprocess.STDOUT)
         return self.procs[name]
 
-    def start_node(self, node, *args):
-        return self.start(f"fcs_{node}_node", "--mode", self.mode, *args)
+    def start_node(self, node, *args, prefix=()):
+        return self.start(f"fcs_{node}_node", "--mode", self.mode, *args, prefix=prefix)
 
     def wait(self, name, timeout):
         return self.procs[name].wait(timeout=timeout)

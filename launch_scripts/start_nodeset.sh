@@ -5,7 +5,7 @@
 #   launch_scripts/start_nodeset.sh --mode lockstep|realtime
 #       --sensors plant|replay:FILE|external --ekf in|out
 #       [--duration S] [--record DIR] [--domain N] [--config DIR]
-#       [--build DIR] [--run-dir DIR]
+#       [--build DIR] [--run-dir DIR] [--respawn]
 #
 # See usage() below, or run it with --help.
 set -euo pipefail
@@ -23,7 +23,7 @@ usage() {
 usage: launch_scripts/start_nodeset.sh --mode lockstep|realtime
            --sensors plant|replay:FILE|external --ekf in|out
            [--duration S] [--record DIR] [--domain N] [--config DIR]
-           [--build DIR] [--run-dir DIR]
+           [--build DIR] [--run-dir DIR] [--respawn]
 
 Starts fcs_reference_node, fcs_noise_node, fcs_ekf_node, fcs_controller_node,
 fcs_record (with --record) and, last, the sensor source, each with its log
@@ -48,6 +48,8 @@ fcs_record (with --record) and, last, the sensor source, each with its log
                             a relative DIR is taken from the repository root)
   --run-dir DIR             run directory (default runs/nodeset-<UTC time> in the
                             repository root)
+  --respawn                 realtime only: restart a node that dies instead of
+                            stopping the set (see below)
 
 The nodes use the local-only DDS profile of <config>/dds/profiles.xml (shared
 memory and UDP on 127.0.0.1).
@@ -58,6 +60,22 @@ that node and its log. On SIGINT/SIGTERM/SIGHUP it stops every node it started
 (SIGTERM, then SIGKILL after FCS_STOP_GRACE_S seconds, default 3) and exits 0
 if this was an open-ended realtime run that stopped cleanly, else 128+signal.
 Bad arguments or missing binaries: exit 2, nothing started.
+
+With --respawn (realtime runs; a lockstep run cannot rejoin mid-run, so
+--respawn with --mode lockstep is a usage error) a node that dies (killed by a
+signal, or exit non-zero) is started again with the same options, after a
+back-off: 0.5 s, doubling at each new death to at most 8 s; delay and attempt
+count start over once the node stayed up 10 s. Each restart is logged (to
+stderr and RUN/respawn.log) with the node, its old PID, how it died, the
+attempt number and the delay; the old log is kept as RUN/NAME.log.N (N: the
+restart that replaced it) and nodes.pids/NAME.pid name the new process. With
+--duration, a restarted node runs for what is left of it. After
+FCS_RESPAWN_MAX_ATTEMPTS restarts in a row (default 5, 1..100) a further death
+stops the set as without --respawn: exit 1 naming the node. Not restarted: a
+node that exits 0 too early, a death too close to the end of a --duration run
+(less than the back-off + 1 s left), and fcs_record (a new recorder would
+start its CSV files over): each stops the set as without --respawn.
+SIGINT/SIGTERM/SIGHUP stop everything; a restart still waiting is dropped.
 EOF
 }
 
@@ -79,8 +97,141 @@ declare -A allowed=(
   [--run-dir]="a directory for logs and PID files"
 )
 
+# ---------------------------------------------------------------- respawn (--respawn)
+# Supervision of a realtime run: a node that dies is started again after a
+# back-off instead of stopping the set. Kept apart from the rest: the hooks are
+# respawn_note_start (start_node), respawn_schedule (on_ended), respawn_due and
+# rs_at (the watch loop), respawn_cancel (on_signal), respawn_summary (the
+# final word). State per node NAME (one process per NAME).
+respawn_first_ms=500 respawn_cap_ms=8000 respawn_reset_ms=10000 respawn_late_ms=1000
+respawn_max=5
+respawn_run_end_ms=""                     # with --duration: when the run ends
+declare -A rs_args=() rs_self=() rs_started=() rs_streak=() rs_total=() rs_at=() rs_old=()
+_now=0
+
+respawn_check_settings() {  # FCS_RESPAWN_MAX_ATTEMPTS, checked with the arguments
+  respawn_max=${FCS_RESPAWN_MAX_ATTEMPTS:-5}
+  if ! [[ $respawn_max =~ ^[0-9]+$ ]] || ((10#$respawn_max < 1 || 10#$respawn_max > 100)); then
+    usage_error "bad FCS_RESPAWN_MAX_ATTEMPTS '$respawn_max' (with --respawn): allowed a whole number of restarts from 1 to 100"
+  fi
+  respawn_max=$((10#$respawn_max))
+}
+
+respawn_now() {  # sets _now: milliseconds since boot (monotonic, /proc/uptime), without a fork
+  local up
+  read -r up _ </proc/uptime
+  _now=$((10#${up%.*} * 1000 + 10#${up#*.} * 10))
+}
+
+respawn_secs() {  # respawn_secs MS: "0.5", "1", "7.35" (seconds, for messages and --duration)
+  local ms=$1 frac
+  frac=$(printf '%03d' "$((ms % 1000))")
+  frac=${frac%0}
+  frac=${frac%0}
+  frac=${frac%0}
+  printf '%d%s' "$((ms / 1000))" "${frac:+.$frac}"
+}
+
+# respawn_note_start PID NAME SELF_END ARGS...: remembers how NAME was started.
+respawn_note_start() {
+  ((respawn)) || return 0
+  local name=$2
+  rs_self[$name]=$3
+  shift 3
+  rs_args[$name]=$(printf '%s\x1f' "$@")
+  respawn_now
+  rs_started[$name]=$_now
+  if [[ -n $duration && -z $respawn_run_end_ms ]]; then
+    respawn_run_end_ms=$((_now + $(awk -v d="$duration" 'BEGIN { printf "%d", d * 1000 }')))
+  fi
+}
+
+# respawn_schedule PID NAME RC: NAME (PID) died with RC; schedules its restart
+# and returns 0, or returns 1 (not to be restarted: the caller fails as without
+# --respawn). Stops the set (fail) when the attempts are used up.
+respawn_schedule() {
+  ((respawn)) || return 1
+  local pid=$1 name=$2 rc=$3 attempt delay how
+  [[ $name != fcs_record && -n ${rs_args[$name]+set} ]] || return 1
+  how=$(describe_exit "$name (pid $pid)" "$rc")
+  respawn_now
+  if ((_now - ${rs_started[$name]} >= respawn_reset_ms)); then
+    rs_streak[$name]=0  # it stayed up long enough: back-off and attempts start over
+  fi
+  attempt=$((${rs_streak[$name]:-0} + 1))
+  if ((attempt > respawn_max)); then
+    fail "$how again: gave up after $respawn_max restart(s) in a row (FCS_RESPAWN_MAX_ATTEMPTS=$respawn_max), see $(log_of "$name")" "$name"
+  fi
+  delay=$((respawn_first_ms << (attempt - 1 < 5 ? attempt - 1 : 5)))
+  ((delay <= respawn_cap_ms)) || delay=$respawn_cap_ms
+  if [[ -n $respawn_run_end_ms ]] && ((respawn_run_end_ms - _now - delay < respawn_late_ms)); then
+    say_err "respawn: $how less than $(respawn_secs $((delay + respawn_late_ms))) s before the end of the run: not restarted"
+    return 1
+  fi
+  rs_streak[$name]=$attempt
+  rs_at[$name]=$((_now + delay))
+  rs_old[$name]=$pid
+  say_err "respawn: $how; restart $attempt of $respawn_max in $(respawn_secs "$delay") s"
+  printf '%s respawn: %s; restart %d of %d in %s s\n' "$(date -u +%H:%M:%S.%3N)" "$how" "$attempt" "$respawn_max" \
+    "$(respawn_secs "$delay")" >>"$run_dir/respawn.log"
+  return 0
+}
+
+# respawn_due: starts the nodes whose back-off is over (with what is left of
+# --duration), in the old process's place in the start order.
+respawn_due() {
+  local name old new i n
+  local -a args
+  for name in "${!rs_at[@]}"; do
+    respawn_now
+    ((_now >= ${rs_at[$name]})) || continue
+    old=${rs_old[$name]}
+    unset "rs_at[$name]" "rs_old[$name]"
+    mapfile -d $'\x1f' -t args < <(printf '%s' "${rs_args[$name]}")
+    if [[ -n $respawn_run_end_ms ]]; then
+      for ((i = 0; i + 1 < ${#args[@]}; i++)); do
+        [[ ${args[i]} == --duration ]] && args[i + 1]=$(respawn_secs $((respawn_run_end_ms - _now)))
+      done
+    fi
+    n=$((${rs_total[$name]:-0} + 1))
+    rs_total[$name]=$n
+    [[ -e $(log_of "$name") ]] && mv -f -- "$(log_of "$name")" "$(log_of "$name").$n"
+    start_node "$name" "${rs_self[$name]}" "${args[@]}"
+    new=${order[-1]}
+    # the new process takes the old one's place (teardown signals the source first)
+    for ((i = 0; i < ${#order[@]} - 1; i++)); do
+      if [[ ${order[i]} == "$old" ]]; then
+        order[i]=$new
+        unset 'order[-1]'
+        break
+      fi
+    done
+    # nodes.pids: the new line replaces the old one (stop_nodeset.sh checks PID and start time)
+    grep -v "^$old " "$run_dir/nodes.pids" >"$run_dir/nodes.pids.tmp" || true
+    mv -f -- "$run_dir/nodes.pids.tmp" "$run_dir/nodes.pids"
+    say "respawned $name: pid $new replaces pid $old (restart ${rs_streak[$name]} of $respawn_max; old log $(log_of "$name").$n)"
+    printf '%s respawned %s: pid %s replaces pid %s\n' "$(date -u +%H:%M:%S.%3N)" "$name" "$new" "$old" >>"$run_dir/respawn.log"
+  done
+}
+
+respawn_cancel() {  # on a stop request: the restarts still to come are dropped, each said
+  local name
+  for name in "${!rs_at[@]}"; do
+    say_err "respawn: $name (died as pid ${rs_old[$name]}) was waiting for restart ${rs_streak[$name]}: not restarted, the set is stopping"
+    unset "rs_at[$name]"
+  done
+}
+
+respawn_summary() {  # ", restarted: NAME N times, ..." (nothing without restarts)
+  local name out=""
+  for name in "${!rs_total[@]}"; do
+    out+="${out:+, }$name ${rs_total[$name]}x"
+  done
+  [[ -z $out ]] || printf ' (restarted: %s)' "$out"
+}
+
 # ---------------------------------------------------------------- arguments
-mode="" sensors="" ekf="" duration="" record="" domain=0 config="" build=build run_dir=""
+mode="" sensors="" ekf="" duration="" record="" domain=0 config="" build=build run_dir="" respawn=0
 while (($# > 0)); do
   opt=$1 val="" inline=0
   if [[ $opt == --*=* ]]; then
@@ -90,6 +241,12 @@ while (($# > 0)); do
     -h | --help)
       usage
       exit 0
+      ;;
+    --respawn)
+      ((!inline)) || usage_error "--respawn takes no value (got '--respawn=$val')"
+      respawn=1
+      shift
+      continue
       ;;
     --mode | --sensors | --ekf | --duration | --record | --domain | --config | --build | --run-dir)
       if ((!inline)); then
@@ -101,7 +258,7 @@ while (($# > 0)); do
       fi
       ;;
     -*)
-      usage_error "unknown option '$opt' (allowed: --mode --sensors --ekf --duration --record --domain --config --build --run-dir --help)"
+      usage_error "unknown option '$opt' (allowed: --mode --sensors --ekf --duration --record --domain --config --build --run-dir --respawn --help)"
       ;;
     *) usage_error "unexpected argument '$opt' (the script takes options only; see --help)" ;;
   esac
@@ -152,6 +309,10 @@ if [[ -n $duration ]]; then
   elif awk -v d="$duration" 'BEGIN { exit !(d + 0 == 0) }'; then
     duration=""  # 0: until signalled, as the nodes read it
   fi
+fi
+if ((respawn)); then
+  [[ $mode == realtime ]] || usage_error "--respawn applies to realtime runs only: a lockstep run cannot rejoin a restarted node mid-run (use --mode realtime, or drop --respawn)"
+  respawn_check_settings
 fi
 if ! [[ $domain =~ ^[0-9]+$ ]] || ((10#$domain > 232)); then
   usage_error "bad --domain '$domain': allowed ${allowed[--domain]}"
@@ -252,6 +413,7 @@ start_node() {
   printf '%s\n' "$pid" >"$run_dir/$name.pid"
   printf '%s %s %s\n' "$pid" "$name" "${ticks[$pid]}" >>"$run_dir/nodes.pids"
   printf 'started %-20s pid %s\n' "$name" "$pid"
+  respawn_note_start "$pid" "$name" "$self" "$@"
 }
 
 # reap_ended: collects the exit status of started processes that are gone;
@@ -388,6 +550,9 @@ fail() {
 finish_deadline=""
 on_ended() {  # on_ended PID NAME RC
   local pid=$1 name=$2 rc=$3
+  if ((rc != 0)) && respawn_schedule "$pid" "$name" "$rc"; then
+    return 0
+  fi
   if ((rc != 0)); then
     fail "$(describe_exit "$name" "$rc"), see $(log_of "$name")" "$name"
   fi
@@ -400,6 +565,7 @@ on_ended() {  # on_ended PID NAME RC
 
 on_signal() {  # on_signal SIGNAME SIGNUM
   say_err "SIG$1: stopping the node set"
+  respawn_cancel
   teardown
   report_problems
   if [[ $mode == realtime && -z $duration && ${#problems[@]} -eq 0 ]]; then
@@ -482,12 +648,17 @@ if [[ -n $duration ]]; then
 fi
 while :; do
   reap_ended
+  respawn_due
   pending_self=0
   pending=()
   for pid in "${order[@]}"; do
     [[ -n ${live[$pid]:-} ]] || continue
     pending+=("${names[$pid]}")
     [[ ${self_end[$pid]} == 1 ]] && pending_self=$((pending_self + 1))
+  done
+  for name in "${!rs_at[@]}"; do  # (--respawn) a node waiting for its restart is still to come
+    pending+=("$name")
+    pending_self=$((pending_self + 1))
   done
   if ((ends && pending_self == 0)); then
     # The run ended; what is left (the lockstep recorder) is stopped now, after
@@ -501,7 +672,7 @@ while :; do
       report_problems
       finish 1 "the run ended but stopping failed: ${problems[0]}"
     fi
-    finish 0 "node set finished: every node exited 0; logs in $run_dir"
+    finish 0 "node set finished: every node exited 0$(respawn_summary); logs in $run_dir"
   fi
   if [[ -n $finish_deadline ]] && ((SECONDS > finish_deadline)); then
     fail "the run ended but ${pending[*]} did not end within ${finish_s} s, see the logs in $run_dir"

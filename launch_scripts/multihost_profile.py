@@ -64,7 +64,7 @@ def derive(base, self_addr, peers):
         desc.remove(old)
     wl = ET.Element(q("interfaceWhiteList"))
     ET.SubElement(wl, q("address")).text = self_addr
-    desc.insert(2, wl)  # after transport_id and type (the XSD's order)
+    desc.append(wl)
     for tag in ("defaultUnicastLocatorList", "defaultMulticastLocatorList", "builtin"):
         for old in rtps.findall(q(tag)):
             rtps.remove(old)

@@ -103,11 +103,15 @@ declare -A allowed=(
 # respawn_note_start (start_node), respawn_schedule (on_ended), respawn_due and
 # rs_at (the watch loop), respawn_cancel (on_signal), respawn_summary (the
 # final word). State per node NAME (one process per NAME).
+# No command here holds two command substitutions: bash 5.2 fails to parse a
+# trap's action ("unexpected EOF while looking for matching `)'", exit 2)
+# when the signal comes while it runs such a command (seen with SIGTERM right
+# after a restart was scheduled); printf -v and parameter expansion instead.
 respawn_first_ms=500 respawn_cap_ms=8000 respawn_reset_ms=10000 respawn_late_ms=1000
 respawn_max=5
 respawn_run_end_ms=""                     # with --duration: when the run ends
 declare -A rs_args=() rs_self=() rs_started=() rs_streak=() rs_total=() rs_at=() rs_old=()
-_now=0
+_now=0 rs_summary=""
 
 respawn_check_settings() {  # FCS_RESPAWN_MAX_ATTEMPTS, checked with the arguments
   respawn_max=${FCS_RESPAWN_MAX_ATTEMPTS:-5}
@@ -123,13 +127,18 @@ respawn_now() {  # sets _now: milliseconds since boot (monotonic, /proc/uptime),
   _now=$((10#${up%.*} * 1000 + 10#${up#*.} * 10))
 }
 
-respawn_secs() {  # respawn_secs MS: "0.5", "1", "7.35" (seconds, for messages and --duration)
-  local ms=$1 frac
-  frac=$(printf '%03d' "$((ms % 1000))")
+respawn_secs() {  # respawn_secs VAR MS: VAR="0.5", "1", "7.35" (seconds, for messages and --duration)
+  local frac
+  printf -v frac '%03d' "$(($2 % 1000))"
   frac=${frac%0}
   frac=${frac%0}
   frac=${frac%0}
-  printf '%d%s' "$((ms / 1000))" "${frac:+.$frac}"
+  printf -v "$1" '%d%s' "$(($2 / 1000))" "${frac:+.$frac}"
+}
+
+respawn_log() {  # respawn_log TEXT: a line of RUN/respawn.log, with the UTC time
+  local ms=${EPOCHREALTIME#*.}
+  TZ=UTC printf '%(%H:%M:%S)T.%s %s\n' -1 "${ms:0:3}" "$1" >>"$run_dir/respawn.log"
 }
 
 # respawn_note_start PID NAME SELF_END ARGS...: remembers how NAME was started.
@@ -138,11 +147,14 @@ respawn_note_start() {
   local name=$2
   rs_self[$name]=$3
   shift 3
-  rs_args[$name]=$(printf '%s\x1f' "$@")
+  printf -v "rs_args[$name]" '%s\x1f' "$@"
   respawn_now
   rs_started[$name]=$_now
   if [[ -n $duration && -z $respawn_run_end_ms ]]; then
-    respawn_run_end_ms=$((_now + $(awk -v d="$duration" 'BEGIN { printf "%d", d * 1000 }')))
+    local int=${duration%%.*} frac=""  # (--duration is checked: digits and at most one '.')
+    [[ $duration == *.* ]] && frac=${duration#*.}
+    frac=${frac}000
+    respawn_run_end_ms=$((_now + 10#${int:-0} * 1000 + 10#${frac:0:3}))
   fi
 }
 
@@ -151,51 +163,62 @@ respawn_note_start() {
 # --respawn). Stops the set (fail) when the attempts are used up.
 respawn_schedule() {
   ((respawn)) || return 1
-  local pid=$1 name=$2 rc=$3 attempt delay how
+  local pid=$1 name=$2 rc=$3 attempt delay how secs log
   [[ $name != fcs_record && -n ${rs_args[$name]+set} ]] || return 1
   how=$(describe_exit "$name (pid $pid)" "$rc")
+  log=$(log_of "$name")
   respawn_now
   if ((_now - ${rs_started[$name]} >= respawn_reset_ms)); then
     rs_streak[$name]=0  # it stayed up long enough: back-off and attempts start over
   fi
   attempt=$((${rs_streak[$name]:-0} + 1))
   if ((attempt > respawn_max)); then
-    fail "$how again: gave up after $respawn_max restart(s) in a row (FCS_RESPAWN_MAX_ATTEMPTS=$respawn_max), see $(log_of "$name")" "$name"
+    fail "$how again: gave up after $respawn_max restart(s) in a row (FCS_RESPAWN_MAX_ATTEMPTS=$respawn_max), see $log" "$name"
   fi
   delay=$((respawn_first_ms << (attempt - 1 < 5 ? attempt - 1 : 5)))
   ((delay <= respawn_cap_ms)) || delay=$respawn_cap_ms
   if [[ -n $respawn_run_end_ms ]] && ((respawn_run_end_ms - _now - delay < respawn_late_ms)); then
-    say_err "respawn: $how less than $(respawn_secs $((delay + respawn_late_ms))) s before the end of the run: not restarted"
+    respawn_secs secs $((delay + respawn_late_ms))
+    say_err "respawn: $how less than $secs s before the end of the run: not restarted"
     return 1
   fi
   rs_streak[$name]=$attempt
   rs_at[$name]=$((_now + delay))
   rs_old[$name]=$pid
-  say_err "respawn: $how; restart $attempt of $respawn_max in $(respawn_secs "$delay") s"
-  printf '%s respawn: %s; restart %d of %d in %s s\n' "$(date -u +%H:%M:%S.%3N)" "$how" "$attempt" "$respawn_max" \
-    "$(respawn_secs "$delay")" >>"$run_dir/respawn.log"
+  respawn_secs secs "$delay"
+  say_err "respawn: $how; restart $attempt of $respawn_max in $secs s"
+  respawn_log "respawn: $how; restart $attempt of $respawn_max in $secs s"
   return 0
 }
 
 # respawn_due: starts the nodes whose back-off is over (with what is left of
 # --duration), in the old process's place in the start order.
 respawn_due() {
-  local name old new i n
+  local name old new i n log rest
   local -a args
   for name in "${!rs_at[@]}"; do
     respawn_now
     ((_now >= ${rs_at[$name]})) || continue
     old=${rs_old[$name]}
     unset "rs_at[$name]" "rs_old[$name]"
-    mapfile -d $'\x1f' -t args < <(printf '%s' "${rs_args[$name]}")
+    args=()
+    rest=${rs_args[$name]}
+    while [[ -n $rest ]]; do
+      args+=("${rest%%$'\x1f'*}")
+      rest=${rest#*$'\x1f'}
+    done
     if [[ -n $respawn_run_end_ms ]]; then
       for ((i = 0; i + 1 < ${#args[@]}; i++)); do
-        [[ ${args[i]} == --duration ]] && args[i + 1]=$(respawn_secs $((respawn_run_end_ms - _now)))
+        if [[ ${args[i]} == --duration ]]; then
+          respawn_secs rest $((respawn_run_end_ms - _now))
+          args[i + 1]=$rest
+        fi
       done
     fi
     n=$((${rs_total[$name]:-0} + 1))
     rs_total[$name]=$n
-    [[ -e $(log_of "$name") ]] && mv -f -- "$(log_of "$name")" "$(log_of "$name").$n"
+    log=$(log_of "$name")
+    [[ -e $log ]] && mv -f -- "$log" "$log.$n"
     start_node "$name" "${rs_self[$name]}" "${args[@]}"
     new=${order[-1]}
     # the new process takes the old one's place (teardown signals the source first)
@@ -209,8 +232,8 @@ respawn_due() {
     # nodes.pids: the new line replaces the old one (stop_nodeset.sh checks PID and start time)
     grep -v "^$old " "$run_dir/nodes.pids" >"$run_dir/nodes.pids.tmp" || true
     mv -f -- "$run_dir/nodes.pids.tmp" "$run_dir/nodes.pids"
-    say "respawned $name: pid $new replaces pid $old (restart ${rs_streak[$name]} of $respawn_max; old log $(log_of "$name").$n)"
-    printf '%s respawned %s: pid %s replaces pid %s\n' "$(date -u +%H:%M:%S.%3N)" "$name" "$new" "$old" >>"$run_dir/respawn.log"
+    say "respawned $name: pid $new replaces pid $old (restart ${rs_streak[$name]} of $respawn_max; old log $log.$n)"
+    respawn_log "respawned $name: pid $new replaces pid $old"
   done
 }
 
@@ -222,12 +245,12 @@ respawn_cancel() {  # on a stop request: the restarts still to come are dropped,
   done
 }
 
-respawn_summary() {  # ", restarted: NAME N times, ..." (nothing without restarts)
+respawn_summary() {  # sets rs_summary: " (restarted: NAME Nx, ...)", or "" without restarts
   local name out=""
   for name in "${!rs_total[@]}"; do
     out+="${out:+, }$name ${rs_total[$name]}x"
   done
-  [[ -z $out ]] || printf ' (restarted: %s)' "$out"
+  rs_summary=${out:+ (restarted: $out)}
 }
 
 # ---------------------------------------------------------------- arguments
@@ -672,7 +695,8 @@ while :; do
       report_problems
       finish 1 "the run ended but stopping failed: ${problems[0]}"
     fi
-    finish 0 "node set finished: every node exited 0$(respawn_summary); logs in $run_dir"
+    respawn_summary
+    finish 0 "node set finished: every node exited 0$rs_summary; logs in $run_dir"
   fi
   if [[ -n $finish_deadline ]] && ((SECONDS > finish_deadline)); then
     fail "the run ended but ${pending[*]} did not end within ${finish_s} s, see the logs in $run_dir"

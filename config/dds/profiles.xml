@@ -60,7 +60,11 @@
          one of its subscribers had matched it but before it had matched that subscriber,
          and the set waited forever (seen in 6 of 30 starts under load). Realtime
          consumers and monitors read VOLATILE (fcs_state_reader): live samples only, never
-         a burst of old ones. -->
+         a burst of old ones.
+         Heartbeats every 100 ms: across hosts (profiles_multihost.xml, UDP) a recorder
+         that lost datagrams in the last second of a lockstep run never got them again
+         with the default 3 s (its writers had exited after waiting 1 s for
+         acknowledgements), and fcs_record count never ended (tests/dds/test_multihost.py). -->
     <data_writer profile_name="fcs_state_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos>
@@ -73,6 +77,12 @@
         </resourceLimitsQos>
       </topic>
       <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
+      <!-- heartbeat every 100 ms (Fast DDS default: 3 s): a reader that lost a sample asks
+           for it again within 0.1 s, also after the writer's last sample, while the node
+           waits (at most 1 s) for acknowledgements before it exits -->
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>

@@ -18,6 +18,13 @@
       <transport_descriptor>
         <transport_id>fcs_udp</transport_id>
         <type>UDPv4</type>
+        <!-- 4 MiB socket buffers (Linux caps them at net.core.wmem_max / rmem_max, on
+             Debian 212992 unless raised): with the OS default, a recorder on the
+             plant's host dropped up to a third of its datagrams in lockstep (RcvbufErrors,
+             about 12000 datagrams a second), and samples lost in the last second of a run
+             are never repaired (the writers are gone), so fcs_record count never ended. -->
+        <sendBufferSize>4194304</sendBufferSize>
+        <receiveBufferSize>4194304</receiveBufferSize>
         <maxInitialPeersRange>32</maxInitialPeersRange>
       </transport_descriptor>
     </transport_descriptors>
@@ -44,6 +51,12 @@
         </resourceLimitsQos>
       </topic>
       <historyMemoryPolicy>PREALLOCATED</historyMemoryPolicy>
+      <!-- heartbeat every 100 ms (Fast DDS default: 3 s): a reader that lost a sample asks
+           for it again within 0.1 s, also after the writer's last sample, while the node
+           waits (at most 1 s) for acknowledgements before it exits -->
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>

@@ -30,3 +30,13 @@ add_test(NAME dds_sensor_publisher
                  --publisher ${CMAKE_BINARY_DIR}/examples/sensor_publisher/fcs_example_sensor_publisher
                  --csv ${PROJECT_SOURCE_DIR}/examples/sensor_publisher/sample_flight.csv)
 set_tests_properties(dds_sensor_publisher PROPERTIES LABELS "dds" TIMEOUT 300 RUN_SERIAL TRUE)
+# The node set over two network namespaces joined by a veth pair (UDP only, unicast discovery): bit-identical to fcs_sim.
+add_test(NAME dds_multihost
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_multihost.py
+                 --bin-dir ${CMAKE_BINARY_DIR}/nodes --fcs-sim $<TARGET_FILE:fcs_sim>)
+set_tests_properties(dds_multihost PROPERTIES LABELS "dds" TIMEOUT 600 RUN_SERIAL TRUE)
+# start_nodeset.sh --respawn: a killed node is restarted; one that keeps dying is given up.
+add_test(NAME dds_respawn
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_respawn.py
+                 --bin-dir ${CMAKE_BINARY_DIR}/nodes --repo ${PROJECT_SOURCE_DIR})
+set_tests_properties(dds_respawn PROPERTIES LABELS "dds" TIMEOUT 400 RUN_SERIAL TRUE)

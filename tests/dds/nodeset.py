@@ -18,9 +18,9 @@ class NodeSet:
     def start(self, name, *args, prefix=()):
         """prefix: a command that execs the node, e.g. ("ip", "netns", "exec", NS): the PID stays the node's."""
         exe = self.bin_dir / name
-        log = open(self.run_dir / f"{name}.log", "w")
-        self.procs[name] = subprocess.Popen([*prefix, str(exe), "--domain", str(self.domain), *args],
-                                            stdout=log, stderr=subprocess.STDOUT)
+        with open(self.run_dir / f"{name}.log", "w") as log:  # (the node keeps its own copy of the fd)
+            self.procs[name] = subprocess.Popen([*prefix, str(exe), "--domain", str(self.domain), *args],
+                                                stdout=log, stderr=subprocess.STDOUT)
         return self.procs[name]
 
     def start_node(self, node, *args, prefix=()):

@@ -9,11 +9,14 @@ launch_scripts/multihost_profile.py from config/dds/profiles_multihost.xml).
 
 THEN the lockstep run of the paper scenario is bit-identical to fcs_sim's
 trace (EKF in and out), as on one host; no node maps or holds a shared-memory
-file (while a one-host run with the local profile, the control, does: the
-check can see SHM); no node joined a multicast group; the samples did cross
-the veth (its byte counters); the QoS profiles of every file are those of
-config/dds/profiles.xml. Prints the lockstep wall time across the veth and on
-one host (medians of --runs N runs each, default 1).
+file; no node joins a multicast group; megabytes of samples cross the veth
+(its byte counters); the QoS profiles of every profiles file are those of
+config/dds/profiles.xml. Controls, so that the two empty results mean
+something: the same SHM sampler sees the segments of every node of a one-host
+run with the local profile (bit-identical too), and the multicast sampler sees
+the 239.255.0.1 group of the base (multicast) profile. Prints the lockstep
+wall time across the veth and on one host (medians; --runs N adds N runs
+each way, alternated).
 
 Needs root and iproute2 (skipped otherwise). Every namespace and the veth are
 deleted at the end (deleting a namespace deletes its veth end, and with it the
@@ -147,7 +150,16 @@ def igmp_groups(pid):
     return groups
 
 
-def fly(run_dir, domain, ekf, place, profile_args):
+def udp_errors(ns):
+    """{counter: value} of the UDP receive errors of network namespace NS (its /proc/net/snmp)."""
+    out = subprocess.run(["ip", "netns", "exec", ns, "cat", "/proc/net/snmp"], capture_output=True, text=True,
+                         timeout=20).stdout
+    lines = [l.split() for l in out.splitlines() if l.startswith("Udp:")]
+    row = dict(zip(lines[0][1:], map(int, lines[1][1:]))) if len(lines) == 2 else {}
+    return {k: row.get(k, 0) for k in ("InDatagrams", "InErrors", "RcvbufErrors")}
+
+
+def fly(run_dir, domain, ekf, place, profile_args, udp_stats):
     """Lockstep run: recorder and four nodes, then the plant, each started with place(name) as a
     prefix and profile_args(name) appended; while it flies, the SHM files and multicast groups
     of every node are sampled. Returns the plant's wall time and those samples."""
@@ -174,14 +186,19 @@ def fly(run_dir, domain, ekf, place, profile_args):
             except subprocess.TimeoutExpired:
                 pass
         wall = time.monotonic() - t0
+        udp = udp_stats()
         assert rc == 0, f"plant exited {rc}:\n{ns.log('fcs_plant_node')[-3000:]}"
         for name in ["fcs_record"] + [f"fcs_{n}_node" for n in NODES]:
             try:
                 rc = ns.wait(name, timeout=20)
             except subprocess.TimeoutExpired:
                 rc = None
-            assert rc == 0, f"{name} exited {rc}:\n{ns.log(name)[-3000:]}"
-    return {"wall_s": wall, "shm": {k: sorted(v) for k, v in shm.items()},
+            if rc != 0:
+                udp = udp_stats()
+            assert rc == 0, f"{name} exited {rc} (UDP counters: {udp}):\n{ns.log(name)[-3000:]}"
+    udp = udp_stats()
+    (run_dir / "udp.json").write_text(json.dumps(udp))
+    return {"wall_s": wall, "udp": udp, "shm": {k: sorted(v) for k, v in shm.items()},
             "groups": {k: sorted(v) for k, v in groups.items()}}
 
 
@@ -247,7 +264,8 @@ class MultiHost(unittest.TestCase):
                 self.assertNotIn("default", hosts.routes(s), f"host {s} has a default route")
             before = {s: hosts.veth_bytes(s) for s in ("a", "b")}
             r = fly(run_dir, self.domain, ekf, lambda n: hosts.prefix(side[n]),
-                    lambda n: ["--profiles-file", str(profiles[side[n]]), "--profile", "fcs_multihost"])
+                    lambda n: ["--profiles-file", str(profiles[side[n]]), "--profile", "fcs_multihost"],
+                    lambda: {s: udp_errors(hosts.ns[s]) for s in ("a", "b")})
             after = {s: hosts.veth_bytes(s) for s in ("a", "b")}
         r["veth_rx"] = {s: after[s][0] - before[s][0] for s in ("a", "b")}
         return run_dir, r
@@ -257,7 +275,8 @@ class MultiHost(unittest.TestCase):
         run_dir.mkdir()
         with Hosts(two=False) as hosts:
             # the nodes' default profile: fcs_local of config/dds/profiles.xml (SHM + UDP on 127.0.0.1)
-            r = fly(run_dir, self.domain, ekf, lambda n: hosts.prefix("local"), lambda n: [])
+            r = fly(run_dir, self.domain, ekf, lambda n: hosts.prefix("local"), lambda n: [],
+                    lambda: {"local": udp_errors(hosts.ns["local"])})
         return run_dir, r
 
     def check_two_hosts(self, r):
@@ -290,36 +309,66 @@ class MultiHost(unittest.TestCase):
         self.assertEqual([a.text for a in root.iter(DDS_NS + "interfaceWhiteList") for a in a], [ADDR_A])
         self.assertEqual([t.text for t in part.iter(DDS_NS + "transport_id")], ["fcs_udp"])
 
+    def two_hosts_run(self, ekf, run):
+        run_dir, r = self.fly_two_hosts(ekf, run)
+        self.check_two_hosts(r)
+        self.assertMatchesSim(run_dir / "rec", ekf)
+        self.walls.setdefault(f"EKF {ekf}, two namespaces over the veth (UDP)", []).append(r["wall_s"])
+        print(f"\nEKF {ekf} over the veth, run {run + 1}: {STEPS} steps bit-identical to fcs_sim, "
+              f"{r['wall_s']:.2f} s; veth rx A {r['veth_rx']['a'] / 1e6:.1f} MB, "
+              f"B {r['veth_rx']['b'] / 1e6:.1f} MB; no SHM file mapped, no multicast group; UDP {r['udp']}")
+
+    def one_host_run(self, run):
+        run_dir, r = self.fly_one_host("in", run)
+        self.assertMatchesSim(run_dir / "rec", "in")
+        with_shm = sorted(n for n, f in r["shm"].items() if any(x.startswith("fastrtps_") for x in f))
+        self.assertEqual(with_shm, sorted(HOST_A + HOST_B), "the local profile's SHM segments were not seen")
+        self.walls.setdefault("EKF in, one namespace (local profile: SHM + UDP loopback)", []).append(r["wall_s"])
+        print(f"\nEKF in on one host, run {run + 1}: bit-identical, {r['wall_s']:.2f} s, "
+              f"SHM files mapped by every node")
+
     @unittest.skipUnless(can_use_namespaces(), "needs root and iproute2 (network namespaces)")
     def test_b_lockstep_across_a_veth_matches_sim(self):
         for ekf in ("in", "out"):
-            for run in range(ARGS.runs if ekf == "in" else 1):
-                run_dir, r = self.fly_two_hosts(ekf, run)
-                self.check_two_hosts(r)
-                self.assertMatchesSim(run_dir / "rec", ekf)
-                self.walls.setdefault(f"EKF {ekf}, two namespaces over the veth (UDP)", []).append(r["wall_s"])
-                print(f"\nEKF {ekf} over the veth, run {run + 1}: {STEPS} steps bit-identical to fcs_sim, "
-                      f"{r['wall_s']:.2f} s; veth rx A {r['veth_rx']['a'] / 1e6:.1f} MB, "
-                      f"B {r['veth_rx']['b'] / 1e6:.1f} MB; no SHM file mapped, no multicast group")
+            self.two_hosts_run(ekf, 0)
 
     @unittest.skipUnless(can_use_namespaces(), "needs root and iproute2 (network namespaces)")
     def test_c_one_host_control(self):
         """The same run on one host with the local profile: bit-identical too, and the SHM sampler
         does see the segments there (so its empty result across the veth means something)."""
-        for run in range(ARGS.runs):
-            run_dir, r = self.fly_one_host("in", run)
-            self.assertMatchesSim(run_dir / "rec", "in")
-            with_shm = sorted(n for n, f in r["shm"].items() if any(x.startswith("fastrtps_") for x in f))
-            self.assertEqual(with_shm, sorted(HOST_A + HOST_B), "the local profile's SHM segments were not seen")
-            self.walls.setdefault("EKF in, one namespace (local profile: SHM + UDP loopback)", []).append(r["wall_s"])
-            print(f"\nEKF in on one host, run {run + 1}: bit-identical, {r['wall_s']:.2f} s, "
-                  f"SHM files mapped by every node")
+        self.one_host_run(0)
+
+    @unittest.skipUnless(can_use_namespaces(), "needs root and iproute2 (network namespaces)")
+    def test_e_wall_time(self):
+        """--runs N: N more EKF-in runs each way, alternated (the load of a shared machine drifts)."""
+        if ARGS.runs <= 1:
+            self.skipTest("timing runs: with --runs N, N > 1")
+        for run in range(1, ARGS.runs + 1):
+            self.two_hosts_run("in", run)
+            self.one_host_run(run)
+
+    @unittest.skipUnless(can_use_namespaces(), "needs root and iproute2 (network namespaces)")
+    def test_d_multicast_control(self):
+        """The base profile (multicast discovery) does join 239.255.0.1, and the sampler sees it (so its
+        empty result across the veth means something). One node, a loopback-only namespace."""
+        run_dir = self.tmp / "multicast_control"
+        with Hosts(two=False) as hosts:
+            ip("link", "set", "lo", "multicast", "on", ns=hosts.ns["local"])
+            with NodeSet(ARGS.bin_dir, run_dir, self.domain, mode="realtime") as ns:
+                p = ns.start_node("reference", "--duration", "10", "--profiles-file", str(MULTIHOST_PROFILES),
+                                  "--profile", "fcs_multihost", prefix=hosts.prefix("local"))
+                seen, deadline = {}, time.monotonic() + 8
+                while not seen and p.poll() is None and time.monotonic() < deadline:
+                    seen = igmp_groups(p.pid)
+                    time.sleep(0.1)
+        self.assertEqual(seen, {"lo": ["239.255.0.1"]}, f"log:\n{(run_dir / 'fcs_reference_node.log').read_text()}")
 
 
 if __name__ == "__main__":
     parser = argparse.ArgumentParser()
     parser.add_argument("--bin-dir", required=True)
     parser.add_argument("--fcs-sim", required=True)
-    parser.add_argument("--runs", type=int, default=1, help="EKF-in runs across the veth and on one host (timing)")
+    parser.add_argument("--runs", type=int, default=1,
+                        help="N > 1: N more EKF-in runs across the veth and on one host, alternated (timing)")
     ARGS, rest = parser.parse_known_args()
     unittest.main(argv=[sys.argv[0], *rest], verbosity=2)

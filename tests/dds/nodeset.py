@@ -24,7 +24,8 @@ class NodeSet:
         return self.procs[name]
 
     def start_node(self, node, *args, prefix=()):
-        return self.start(f"fcs_{node}_node", "--mode", self.mode, *args, prefix=prefix)
+        # (prefix only when given: subclasses override start(name, *args))
+        return self.start(f"fcs_{node}_node", "--mode", self.mode, *args, **({"prefix": prefix} if prefix else {}))
 
     def wait(self, name, timeout):
         return self.procs[name].wait(timeout=timeout)

@@ -5,7 +5,7 @@
 #   launch_scripts/start_nodeset.sh --mode lockstep|realtime
 #       --sensors plant|replay:FILE|external --ekf in|out
 #       [--duration S] [--record DIR] [--domain N] [--config DIR]
-#       [--build DIR] [--run-dir DIR] [--secure DIR]
+#       [--build DIR] [--run-dir DIR] [--secure DIR] [--respawn]
 #
 # See usage() below, or run it with --help.
 set -euo pipefail
@@ -23,7 +23,7 @@ usage() {
 usage: launch_scripts/start_nodeset.sh --mode lockstep|realtime
            --sensors plant|replay:FILE|external --ekf in|out
            [--duration S] [--record DIR] [--domain N] [--config DIR]
-           [--build DIR] [--run-dir DIR] [--secure DIR]
+           [--build DIR] [--run-dir DIR] [--secure DIR] [--respawn]
 
 Starts fcs_reference_node, fcs_noise_node, fcs_ekf_node, fcs_controller_node,
 fcs_record (with --record) and, last, the sensor source, each with its log
@@ -50,6 +50,8 @@ fcs_record (with --record) and, last, the sensor source, each with its log
                             repository root)
   --secure DIR              DDS-Security: every node gets --secure DIR (the files of
                             launch_scripts/make_security.sh DIR; docs/security.md)
+  --respawn                 realtime only: restart a node that dies instead of
+                            stopping the set (see below)
 
 The nodes use the local-only DDS profile of <config>/dds/profiles.xml (shared
 memory and UDP on 127.0.0.1).
@@ -60,6 +62,22 @@ that node and its log. On SIGINT/SIGTERM/SIGHUP it stops every node it started
 (SIGTERM, then SIGKILL after FCS_STOP_GRACE_S seconds, default 3) and exits 0
 if this was an open-ended realtime run that stopped cleanly, else 128+signal.
 Bad arguments or missing binaries: exit 2, nothing started.
+
+With --respawn (realtime runs; a lockstep run cannot rejoin mid-run, so
+--respawn with --mode lockstep is a usage error) a node that dies (killed by a
+signal, or exit non-zero) is started again with the same options, after a
+back-off: 0.5 s, doubling at each new death to at most 8 s; delay and attempt
+count start over once the node stayed up 10 s. Each restart is logged (to
+stderr and RUN/respawn.log) with the node, its old PID, how it died, the
+attempt number and the delay; the old log is kept as RUN/NAME.log.N (N: the
+restart that replaced it) and nodes.pids/NAME.pid name the new process. With
+--duration, a restarted node runs for what is left of it. After
+FCS_RESPAWN_MAX_ATTEMPTS restarts in a row (default 5, 1..100) a further death
+stops the set as without --respawn: exit 1 naming the node. Not restarted: a
+node that exits 0 too early, a death too close to the end of a --duration run
+(less than the back-off + 1 s left), and fcs_record (a new recorder would
+start its CSV files over): each stops the set as without --respawn.
+SIGINT/SIGTERM/SIGHUP stop everything; a restart still waiting is dropped.
 EOF
 }
 
@@ -82,8 +100,164 @@ declare -A allowed=(
   [--secure]="a directory made by launch_scripts/make_security.sh"
 )
 
+# ---------------------------------------------------------------- respawn (--respawn)
+# Supervision of a realtime run: a node that dies is started again after a
+# back-off instead of stopping the set. Kept apart from the rest: the hooks are
+# respawn_note_start (start_node), respawn_schedule (on_ended), respawn_due and
+# rs_at (the watch loop), respawn_cancel (on_signal), respawn_summary (the
+# final word). State per node NAME (one process per NAME).
+# No command here holds two command substitutions: bash 5.2 fails to parse a
+# trap's action ("unexpected EOF while looking for matching `)'", exit 2)
+# when the signal comes while it runs such a command (seen with SIGTERM right
+# after a restart was scheduled); printf -v and parameter expansion instead.
+respawn_first_ms=500 respawn_cap_ms=8000 respawn_reset_ms=10000 respawn_late_ms=1000
+respawn_max=5
+respawn_run_end_ms=""                     # with --duration: when the run ends
+declare -A rs_args=() rs_self=() rs_started=() rs_streak=() rs_total=() rs_at=() rs_old=()
+_now=0 rs_summary=""
+
+respawn_check_settings() {  # FCS_RESPAWN_MAX_ATTEMPTS, checked with the arguments
+  respawn_max=${FCS_RESPAWN_MAX_ATTEMPTS:-5}
+  if ! [[ $respawn_max =~ ^[0-9]+$ ]] || ((10#$respawn_max < 1 || 10#$respawn_max > 100)); then
+    usage_error "bad FCS_RESPAWN_MAX_ATTEMPTS '$respawn_max' (with --respawn): allowed a whole number of restarts from 1 to 100"
+  fi
+  respawn_max=$((10#$respawn_max))
+}
+
+respawn_now() {  # sets _now: milliseconds since boot (monotonic, /proc/uptime), without a fork
+  local up
+  read -r up _ </proc/uptime
+  _now=$((10#${up%.*} * 1000 + 10#${up#*.} * 10))
+}
+
+respawn_secs() {  # respawn_secs VAR MS: VAR="0.5", "1", "7.35" (seconds, for messages and --duration)
+  local frac
+  printf -v frac '%03d' "$(($2 % 1000))"
+  frac=${frac%0}
+  frac=${frac%0}
+  frac=${frac%0}
+  printf -v "$1" '%d%s' "$(($2 / 1000))" "${frac:+.$frac}"
+}
+
+respawn_log() {  # respawn_log TEXT: a line of RUN/respawn.log, with the UTC time
+  local ms=${EPOCHREALTIME#*.}
+  TZ=UTC printf '%(%H:%M:%S)T.%s %s\n' -1 "${ms:0:3}" "$1" >>"$run_dir/respawn.log"
+}
+
+# respawn_note_start PID NAME SELF_END ARGS...: remembers how NAME was started.
+respawn_note_start() {
+  ((respawn)) || return 0
+  local name=$2
+  rs_self[$name]=$3
+  shift 3
+  printf -v "rs_args[$name]" '%s\x1f' "$@"
+  respawn_now
+  rs_started[$name]=$_now
+  if [[ -n $duration && -z $respawn_run_end_ms ]]; then
+    local int=${duration%%.*} frac=""  # (--duration is checked: digits and at most one '.')
+    [[ $duration == *.* ]] && frac=${duration#*.}
+    frac=${frac}000
+    respawn_run_end_ms=$((_now + 10#${int:-0} * 1000 + 10#${frac:0:3}))
+  fi
+}
+
+# respawn_schedule PID NAME RC: NAME (PID) died with RC; schedules its restart
+# and returns 0, or returns 1 (not to be restarted: the caller fails as without
+# --respawn). Stops the set (fail) when the attempts are used up.
+respawn_schedule() {
+  ((respawn)) || return 1
+  local pid=$1 name=$2 rc=$3 attempt delay how secs log
+  [[ $name != fcs_record && -n ${rs_args[$name]+set} ]] || return 1
+  how=$(describe_exit "$name (pid $pid)" "$rc")
+  log=$(log_of "$name")
+  respawn_now
+  if ((_now - ${rs_started[$name]} >= respawn_reset_ms)); then
+    rs_streak[$name]=0  # it stayed up long enough: back-off and attempts start over
+  fi
+  attempt=$((${rs_streak[$name]:-0} + 1))
+  if ((attempt > respawn_max)); then
+    fail "$how again: gave up after $respawn_max restart(s) in a row (FCS_RESPAWN_MAX_ATTEMPTS=$respawn_max), see $log" "$name"
+  fi
+  delay=$((respawn_first_ms << (attempt - 1 < 5 ? attempt - 1 : 5)))
+  ((delay <= respawn_cap_ms)) || delay=$respawn_cap_ms
+  if [[ -n $respawn_run_end_ms ]] && ((respawn_run_end_ms - _now - delay < respawn_late_ms)); then
+    respawn_secs secs $((delay + respawn_late_ms))
+    say_err "respawn: $how less than $secs s before the end of the run: not restarted"
+    return 1
+  fi
+  rs_streak[$name]=$attempt
+  rs_at[$name]=$((_now + delay))
+  rs_old[$name]=$pid
+  respawn_secs secs "$delay"
+  say_err "respawn: $how; restart $attempt of $respawn_max in $secs s"
+  respawn_log "respawn: $how; restart $attempt of $respawn_max in $secs s"
+  return 0
+}
+
+# respawn_due: starts the nodes whose back-off is over (with what is left of
+# --duration), in the old process's place in the start order.
+respawn_due() {
+  local name old new i n log rest
+  local -a args
+  for name in "${!rs_at[@]}"; do
+    respawn_now
+    ((_now >= ${rs_at[$name]})) || continue
+    old=${rs_old[$name]}
+    unset "rs_at[$name]" "rs_old[$name]"
+    args=()
+    rest=${rs_args[$name]}
+    while [[ -n $rest ]]; do
+      args+=("${rest%%$'\x1f'*}")
+      rest=${rest#*$'\x1f'}
+    done
+    if [[ -n $respawn_run_end_ms ]]; then
+      for ((i = 0; i + 1 < ${#args[@]}; i++)); do
+        if [[ ${args[i]} == --duration ]]; then
+          respawn_secs rest $((respawn_run_end_ms - _now))
+          args[i + 1]=$rest
+        fi
+      done
+    fi
+    n=$((${rs_total[$name]:-0} + 1))
+    rs_total[$name]=$n
+    log=$(log_of "$name")
+    [[ -e $log ]] && mv -f -- "$log" "$log.$n"
+    start_node "$name" "${rs_self[$name]}" "${args[@]}"
+    new=${order[-1]}
+    # the new process takes the old one's place (teardown signals the source first)
+    for ((i = 0; i < ${#order[@]} - 1; i++)); do
+      if [[ ${order[i]} == "$old" ]]; then
+        order[i]=$new
+        unset 'order[-1]'
+        break
+      fi
+    done
+    # nodes.pids: the new line replaces the old one (stop_nodeset.sh checks PID and start time)
+    grep -v "^$old " "$run_dir/nodes.pids" >"$run_dir/nodes.pids.tmp" || true
+    mv -f -- "$run_dir/nodes.pids.tmp" "$run_dir/nodes.pids"
+    say "respawned $name: pid $new replaces pid $old (restart ${rs_streak[$name]} of $respawn_max; old log $log.$n)"
+    respawn_log "respawned $name: pid $new replaces pid $old"
+  done
+}
+
+respawn_cancel() {  # on a stop request: the restarts still to come are dropped, each said
+  local name
+  for name in "${!rs_at[@]}"; do
+    say_err "respawn: $name (died as pid ${rs_old[$name]}) was waiting for restart ${rs_streak[$name]}: not restarted, the set is stopping"
+    unset "rs_at[$name]"
+  done
+}
+
+respawn_summary() {  # sets rs_summary: " (restarted: NAME Nx, ...)", or "" without restarts
+  local name out=""
+  for name in "${!rs_total[@]}"; do
+    out+="${out:+, }$name ${rs_total[$name]}x"
+  done
+  rs_summary=${out:+ (restarted: $out)}
+}
+
 # ---------------------------------------------------------------- arguments
-mode="" sensors="" ekf="" duration="" record="" domain=0 config="" build=build run_dir=""
+mode="" sensors="" ekf="" duration="" record="" domain=0 config="" build=build run_dir="" respawn=0
 secure=""
 while (($# > 0)); do
   opt=$1 val="" inline=0
@@ -95,6 +269,12 @@ while (($# > 0)); do
       usage
       exit 0
       ;;
+    --respawn)
+      ((!inline)) || usage_error "--respawn takes no value (got '--respawn=$val')"
+      respawn=1
+      shift
+      continue
+      ;;
     --mode | --sensors | --ekf | --duration | --record | --domain | --config | --build | --run-dir | --secure)
       if ((!inline)); then
         if (($# < 2)) || [[ $2 == --* ]]; then
@@ -105,7 +285,7 @@ while (($# > 0)); do
       fi
       ;;
     -*)
-      usage_error "unknown option '$opt' (allowed: --mode --sensors --ekf --duration --record --domain --config --build --run-dir --secure --help)"
+      usage_error "unknown option '$opt' (allowed: --mode --sensors --ekf --duration --record --domain --config --build --run-dir --secure --respawn --help)"
       ;;
     *) usage_error "unexpected argument '$opt' (the script takes options only; see --help)" ;;
   esac
@@ -157,6 +337,10 @@ if [[ -n $duration ]]; then
   elif awk -v d="$duration" 'BEGIN { exit !(d + 0 == 0) }'; then
     duration=""  # 0: until signalled, as the nodes read it
   fi
+fi
+if ((respawn)); then
+  [[ $mode == realtime ]] || usage_error "--respawn applies to realtime runs only: a lockstep run cannot rejoin a restarted node mid-run (use --mode realtime, or drop --respawn)"
+  respawn_check_settings
 fi
 if ! [[ $domain =~ ^[0-9]+$ ]] || ((10#$domain > 232)); then
   usage_error "bad --domain '$domain': allowed ${allowed[--domain]}"
@@ -263,6 +447,7 @@ start_node() {
   printf '%s\n' "$pid" >"$run_dir/$name.pid"
   printf '%s %s %s\n' "$pid" "$name" "${ticks[$pid]}" >>"$run_dir/nodes.pids"
   printf 'started %-20s pid %s\n' "$name" "$pid"
+  respawn_note_start "$pid" "$name" "$self" "$@"
 }
 
 # reap_ended: collects the exit status of started processes that are gone;
@@ -399,6 +584,9 @@ fail() {
 finish_deadline=""
 on_ended() {  # on_ended PID NAME RC
   local pid=$1 name=$2 rc=$3
+  if ((rc != 0)) && respawn_schedule "$pid" "$name" "$rc"; then
+    return 0
+  fi
   if ((rc != 0)); then
     fail "$(describe_exit "$name" "$rc"), see $(log_of "$name")" "$name"
   fi
@@ -411,6 +599,7 @@ on_ended() {  # on_ended PID NAME RC
 
 on_signal() {  # on_signal SIGNAME SIGNUM
   say_err "SIG$1: stopping the node set"
+  respawn_cancel
   teardown
   report_problems
   if [[ $mode == realtime && -z $duration && ${#problems[@]} -eq 0 ]]; then
@@ -494,12 +683,17 @@ if [[ -n $duration ]]; then
 fi
 while :; do
   reap_ended
+  respawn_due
   pending_self=0
   pending=()
   for pid in "${order[@]}"; do
     [[ -n ${live[$pid]:-} ]] || continue
     pending+=("${names[$pid]}")
     [[ ${self_end[$pid]} == 1 ]] && pending_self=$((pending_self + 1))
+  done
+  for name in "${!rs_at[@]}"; do  # (--respawn) a node waiting for its restart is still to come
+    pending+=("$name")
+    pending_self=$((pending_self + 1))
   done
   if ((ends && pending_self == 0)); then
     # The run ended; what is left (the lockstep recorder) is stopped now, after
@@ -513,7 +707,8 @@ while :; do
       report_problems
       finish 1 "the run ended but stopping failed: ${problems[0]}"
     fi
-    finish 0 "node set finished: every node exited 0; logs in $run_dir"
+    respawn_summary
+    finish 0 "node set finished: every node exited 0$rs_summary; logs in $run_dir"
   fi
   if [[ -n $finish_deadline ]] && ((SECONDS > finish_deadline)); then
     fail "the run ended but ${pending[*]} did not end within ${finish_s} s, see the logs in $run_dir"

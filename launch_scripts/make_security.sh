@@ -26,7 +26,7 @@ Creates DIR (which must not exist, or be empty) holding:
   NODE/permissions.xml, .smime        what NODE may publish and subscribe to, signed by the CA
      for NODE in fcs_plant_node fcs_noise_node fcs_ekf_node fcs_controller_node
                  fcs_reference_node fcs_record fcs_echo fcs_topics fcs_replay
-                 fcs_sensor_publisher, and fcs_intruder (a valid identity that may
+                 fcs_sensor_publisher, fcs_fault, and fcs_intruder (a valid identity that may
                  only subscribe to fcs/health: for the tests)
   other_ca/                   a second, unrelated CA with its own governance and an
                               identity other_ca/fcs_intruder allowed everything
@@ -71,14 +71,15 @@ trap 'rm -rf "$work"' EXIT
 # ------------------------------------------------------------- topics and grants
 T_CLOCK=fcs/clock T_TRUTH=fcs/plant/truth T_CLEAN=fcs/sensors/clean T_MEAS=fcs/sensors/measured
 T_EST=fcs/estimate T_REF=fcs/reference T_CMD=fcs/actuators/command T_STATUS=fcs/controller/status
-T_HEALTH=fcs/health
-ALL_TOPICS="$T_CLOCK $T_TRUTH $T_CLEAN $T_MEAS $T_EST $T_REF $T_CMD $T_STATUS $T_HEALTH"
+T_HEALTH=fcs/health T_FAULTS=fcs/noise/faults
+ALL_TOPICS="$T_CLOCK $T_TRUTH $T_CLEAN $T_MEAS $T_EST $T_REF $T_CMD $T_STATUS $T_HEALTH $T_FAULTS"
 
 # What each node writes and reads (nodes/*/main.cpp, nodes/tools/*.cpp,
 # examples/sensor_publisher). Every node publishes fcs/health (HealthReporter);
 # the time sources (plant, replay, sensor publisher) read it for their start gate.
 # Only the controller writes fcs/actuators/command; only the plant and the
-# sensor sources write fcs/sensors/clean. Monitors and the recorder read only.
+# sensor sources write fcs/sensors/clean; only the operator tool fcs_fault writes
+# fcs/noise/faults (the injector's fault modes). Monitors and the recorder read only.
 declare -A pub=(
   [fcs_plant_node]="$T_TRUTH $T_CLEAN $T_CLOCK $T_HEALTH"
   [fcs_noise_node]="$T_MEAS $T_HEALTH"
@@ -90,11 +91,12 @@ declare -A pub=(
   [fcs_topics]="$T_HEALTH"
   [fcs_replay]="$T_CLEAN $T_CLOCK $T_HEALTH"
   [fcs_sensor_publisher]="$T_CLEAN $T_CLOCK $T_HEALTH"
+  [fcs_fault]="$T_FAULTS"
   [fcs_intruder]=""
 )
 declare -A sub=(
   [fcs_plant_node]="$T_CMD $T_HEALTH"
-  [fcs_noise_node]="$T_CLEAN"
+  [fcs_noise_node]="$T_CLEAN $T_FAULTS"
   [fcs_ekf_node]="$T_MEAS"
   [fcs_controller_node]="$T_MEAS $T_EST $T_REF"
   [fcs_reference_node]="$T_CLOCK"
@@ -103,10 +105,11 @@ declare -A sub=(
   [fcs_topics]="$ALL_TOPICS"
   [fcs_replay]="$T_CMD $T_HEALTH"
   [fcs_sensor_publisher]="$T_HEALTH"
+  [fcs_fault]=""
   [fcs_intruder]="$T_HEALTH"
 )
 NODES=(fcs_plant_node fcs_noise_node fcs_ekf_node fcs_controller_node fcs_reference_node
-  fcs_record fcs_echo fcs_topics fcs_replay fcs_sensor_publisher fcs_intruder)
+  fcs_record fcs_echo fcs_topics fcs_replay fcs_sensor_publisher fcs_fault fcs_intruder)
 
 DAYS=3650
 # Grants are valid from a day ago (clock skew between hosts) to the certificates' end.

@@ -53,3 +53,7 @@ add_test(NAME dds_respawn
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_respawn.py
                  --bin-dir ${CMAKE_BINARY_DIR}/nodes --repo ${PROJECT_SOURCE_DIR})
 set_tests_properties(dds_respawn PROPERTIES LABELS "dds" TIMEOUT 400 RUN_SERIAL TRUE)
+# Bad configuration (YAML, faults, XML profiles): every node exits 2 naming file and key, before any DDS entity.
+add_test(NAME dds_bad_config
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_bad_config.py --bin-dir ${CMAKE_BINARY_DIR}/nodes)
+set_tests_properties(dds_bad_config PROPERTIES LABELS "dds" TIMEOUT 300)

@@ -2,6 +2,8 @@
 
 #include <optional>
 
+#include <fastrtps/xmlparser/XMLProfileManager.h>
+
 #include "fcs/config/load.hpp"
 #include "fcs/runtime/security.hpp"
 
@@ -13,6 +15,26 @@ void loadProfiles(const std::filesystem::path& file) {
   if (dds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(file.string()) !=
       eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
     throw config::ConfigError(file.string(), "", "not a valid Fast DDS XML profiles file (see the XMLPARSER lines above)");
+}
+
+void checkProfiles(const std::filesystem::path& file, const std::string& participant_profile) {
+  namespace xml = eprosima::fastrtps::xmlparser;
+  const auto missing = [&](const std::string& kind, const std::string& name) {
+    throw config::ConfigError(file.string(), name,
+                              "no " + kind + " profile named '" + name + "' (the nodes need the participant profile "
+                              "given by --profile and fcs_state_writer, fcs_state_reader, fcs_lockstep_reader)");
+  };
+  eprosima::fastrtps::ParticipantAttributes participant;
+  if (xml::XMLProfileManager::fillParticipantAttributes(participant_profile, participant, false) != xml::XMLP_ret::XML_OK)
+    missing("participant", participant_profile);
+  eprosima::fastrtps::PublisherAttributes writer;
+  if (xml::XMLProfileManager::fillPublisherAttributes("fcs_state_writer", writer, false) != xml::XMLP_ret::XML_OK)
+    missing("data_writer", "fcs_state_writer");
+  for (const char* reader : {"fcs_state_reader", "fcs_lockstep_reader"}) {
+    eprosima::fastrtps::SubscriberAttributes attributes;
+    if (xml::XMLProfileManager::fillSubscriberAttributes(reader, attributes, false) != xml::XMLP_ret::XML_OK)
+      missing("data_reader", reader);
+  }
 }
 
 Participant::Participant(const DdsOptions& o)

@@ -50,6 +50,7 @@ DdsOptions ddsOptions(const std::string& node, const NodeOptions& o) {
   d.publisher_fifo_priority = o.sched == "fifo" ? 79 : 0;
   d.secure_dir = o.secure_dir;
   loadProfiles(d.profiles_file);
+  checkProfiles(d.profiles_file, d.participant_profile);
   return d;
 }
 

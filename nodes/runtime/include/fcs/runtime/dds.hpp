@@ -44,6 +44,11 @@ struct DdsOptions {
 /// Loads and checks an XML profiles file; throws naming the file.
 void loadProfiles(const std::filesystem::path& file);
 
+/// Checks that the loaded profiles hold the participant profile and the
+/// writer/reader profiles the nodes use; throws config::ConfigError naming the
+/// file and the missing profile (before any entity exists).
+void checkProfiles(const std::filesystem::path& file, const std::string& participant_profile);
+
 class Participant {
  public:
   explicit Participant(const DdsOptions& options);

@@ -20,6 +20,7 @@ add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-con
 if(FCS_WARNINGS_AS_ERRORS)
   add_compile_options(-Werror)
 endif()
+include(cmake/sanitizers.cmake)  # FCS_SANITIZE, FCS_FUZZ
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 

@@ -1,9 +1,13 @@
 # Test suite: GoogleTest executables registered with ctest.
 find_package(GTest REQUIRED)
 include(GoogleTest)
-foreach(dir core config alloc closed_loop cli)
+foreach(dir core config closed_loop cli)
   add_subdirectory(${dir})
 endforeach()
+# The allocation tests replace operator new and wrap malloc: under a sanitizer its runtime owns both.
+if(NOT FCS_SANITIZE)
+  add_subdirectory(alloc)
+endif()
 if(FCS_BUILD_DDS)
   add_subdirectory(dds)
 endif()

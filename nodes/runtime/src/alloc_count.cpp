@@ -13,6 +13,23 @@ namespace {
 thread_local std::uint64_t t_allocations = 0, t_dds_allocations = 0;
 thread_local int t_dds_depth = 0;
 
+}  // namespace
+
+// Under ASan/TSan the sanitizer runtime owns operator new (clang links its own
+// definitions statically: a second set does not link) and checks new/delete
+// pairing: no replacement then, and the counts stay 0.
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define FCS_SANITIZER_ALLOCATOR 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define FCS_SANITIZER_ALLOCATOR 1
+#endif
+
+#ifndef FCS_SANITIZER_ALLOCATOR
+namespace {
+
 void count() noexcept {
   ++t_allocations;
   if (t_dds_depth > 0) ++t_dds_allocations;
@@ -33,13 +50,6 @@ void* allocateAligned(std::size_t size, std::align_val_t align) {
 }
 
 }  // namespace
-
-namespace fcs::runtime {
-std::uint64_t threadAllocations() noexcept { return t_allocations; }
-std::uint64_t threadDdsAllocations() noexcept { return t_dds_allocations; }
-DdsSection::DdsSection() noexcept { ++t_dds_depth; }
-DdsSection::~DdsSection() { --t_dds_depth; }
-}  // namespace fcs::runtime
 
 void* operator new(std::size_t size) { return allocate(size); }
 void* operator new[](std::size_t size) { return allocate(size); }
@@ -76,3 +86,11 @@ void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::fre
 void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { std::free(p); }
 void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept { std::free(p); }
+#endif  // FCS_SANITIZER_ALLOCATOR
+
+namespace fcs::runtime {
+std::uint64_t threadAllocations() noexcept { return t_allocations; }
+std::uint64_t threadDdsAllocations() noexcept { return t_dds_allocations; }
+DdsSection::DdsSection() noexcept { ++t_dds_depth; }
+DdsSection::~DdsSection() { --t_dds_depth; }
+}  // namespace fcs::runtime

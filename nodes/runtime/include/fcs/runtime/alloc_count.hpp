@@ -3,7 +3,8 @@
 // replacement of the global operator new (src/alloc_count.cpp). The executor
 // uses it to report allocations inside each node's loop after warm-up (target:
 // none). It counts C++ allocations (operator new, which the standard library
-// and Fast DDS use); a direct malloc() is not seen.
+// and Fast DDS use); a direct malloc() is not seen. Sanitizer builds
+// (-DFCS_SANITIZE) keep the sanitizer's operator new: the counts stay 0.
 #include <cstdint>
 
 namespace fcs::runtime {

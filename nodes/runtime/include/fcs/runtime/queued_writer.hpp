@@ -14,17 +14,24 @@
 #include <cstdint>
 #include <string>
 #include <thread>
+#include <utility>
 
 #include "fcs/runtime/dds.hpp"
 #include "fcs/runtime/wakeup.hpp"
 
 namespace fcs::runtime {
 
-template <class Msg, class PubSubType>
+/// Sink: what makes the publishing call, the DDS Writer; the runtime tests pass
+/// their own (bool write(Msg&), int matchedReaders() const) to test the thread without DDS.
+template <class Msg, class PubSubType, class Sink = Writer<Msg, PubSubType>>
 class QueuedWriter {
  public:
   QueuedWriter(Participant& p, const std::string& topic_name)
-      : writer_(p, topic_name), threaded_(p.publishThread()), fifo_priority_(p.publisherFifoPriority()) {
+      : QueuedWriter(p.publishThread(), p.publisherFifoPriority(), p, topic_name) {}
+  /// The sink is built from sink_args; threaded: a publisher thread makes its write calls.
+  template <class... SinkArgs>
+  QueuedWriter(bool threaded, int fifo_priority, SinkArgs&&... sink_args)
+      : writer_(std::forward<SinkArgs>(sink_args)...), threaded_(threaded), fifo_priority_(fifo_priority) {
     if (threaded_) thread_ = std::thread([this] { drain(); });
   }
   ~QueuedWriter() {
@@ -75,7 +82,7 @@ class QueuedWriter {
     }
   }
 
-  Writer<Msg, PubSubType> writer_;
+  Sink writer_;
   const bool threaded_;
   const int fifo_priority_;
   std::array<Msg, kSlots> ring_{};

@@ -505,6 +505,25 @@ TEST(ConfigLoader, ScenarioStepLimitsAndChannels) {
   }
 }
 
+// A run has llround(duration / sample period) samples; a scenario with none is rejected
+// (found by the config fuzzer: duration_s 1e-300 loaded).
+TEST(ConfigLoader, ScenarioNeedsAtLeastOneSample) {
+  ConfigCopy copy;
+  const auto write = [&copy](const char* duration_s) {
+    YAML::Node doc = YAML::LoadFile((kShipped / "scenarios/paper.yaml").string());
+    doc["steps"] = YAML::Load("[]");
+    doc["duration_s"] = YAML::Load(duration_s);
+    copy.write("scenarios/paper.yaml", doc);
+  };
+  write("0.0024");  // 0.48 of the 5 ms period
+  const ConfigError e = loadError(copy.dir());
+  EXPECT_EQ(e.file, copy.file("scenarios/paper.yaml"));
+  EXPECT_EQ(e.key, "duration_s");
+  EXPECT_TRUE(contains(e.reason, "at least half a sample period")) << e.what();
+  write("0.003");  // 0.6 of a period: rounds to one sample
+  EXPECT_EQ(fcs::scenarioSteps(loadConfig(copy.dir())), 1);
+}
+
 TEST(ConfigLoader, MalformedYamlGivesLineAndColumn) {
   ConfigCopy copy;
   copy.write("ekf.yaml", "sigma_alpha_deg: 2.0\nsigma_beta_deg: [2.0\nqx_factor: 0.02\n");

@@ -406,6 +406,11 @@ ClosedLoopConfig loadConfig(const fs::path& dir, const std::string& scenario_nam
   if (std::find(names.begin(), names.end(), scenario_name) == names.end())
     throw ConfigError(scenario.string(), "", "unknown scenario '" + scenario_name + "'; available: " + joined(names));
   c.scenario = loadScenario(scenario);
+  // The run has llround(duration / period) samples: none at all is no run.
+  if (scenarioSteps(c) < 1)
+    throw ConfigError(scenario.string(), "duration_s",
+                      "must be at least half a sample period (" + num(c.plant.Ts_s) + " s in plant.yaml) for one sample, got " +
+                          num(c.scenario.duration_s));
   return c;
 }
 

@@ -1,4 +1,4 @@
-# Concurrency tests of the node runtime's thread hand-offs: LatestBox (listener ->
+# Concurrency tests (label runtime) of the node runtime's thread hand-offs: LatestBox (listener ->
 # executor), Wakeup, the Executor's stop, QueuedWriter's publisher thread. No DDS
 # participant: the executor and the allocation counter are compiled in directly,
 # and QueuedWriter runs over a test sink, so FCS_BUILD_DDS=OFF builds them too
@@ -24,4 +24,4 @@ if(fastrtps_FOUND)
 else()
   message(STATUS "fcs_runtime_tests: Fast DDS not found, QueuedWriter not tested")
 endif()
-gtest_discover_tests(fcs_runtime_tests PROPERTIES LABELS "unit;runtime" TIMEOUT 120)
+gtest_discover_tests(fcs_runtime_tests PROPERTIES LABELS runtime TIMEOUT 120)

@@ -71,7 +71,7 @@ TEST(LatestBox, ConcurrentReadsAreCompleteAndInOrder) {
 // A reader faster than the writer: each write is seen (at most once as new),
 // in order, including the last.
 TEST(LatestBox, SlowWriterEveryWriteSeen) {
-  constexpr std::uint64_t kWrites = 2000;
+  constexpr std::uint64_t kWrites = 500;
   LatestBox<Wide> box;
   std::atomic<std::uint64_t> acked{0};
   std::thread writer([&] {

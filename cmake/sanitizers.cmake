@@ -3,6 +3,12 @@
 # standard library) are prebuilt Debian packages and stay uninstrumented.
 #   -DFCS_SANITIZE=address,undefined   ASan + UBSan; any UB aborts (-fno-sanitize-recover)
 #   -DFCS_SANITIZE=thread              TSan
+#       Uninstrumented libraries are seen by TSan only through the pthread calls it
+#       intercepts: their atomics-based hand-offs are invisible, so a process that runs
+#       Fast DDS threads (any DDS participant) gets reports that are not races in our
+#       code. The TSan stage therefore runs no participant (tests/runtime) and needs no
+#       suppressions; a TSan run of the nodes would need e.g. "called_from_lib:libfastrtps.so"
+#       and "race:eprosima::" in a TSAN_OPTIONS=suppressions= file, each to be justified.
 #   -DFCS_FUZZ=ON                      libFuzzer targets (tests/fuzz/, clang only): every
 #                                      target gets coverage (-fsanitize=fuzzer-no-link),
 #                                      the fuzz executables link -fsanitize=fuzzer.

@@ -505,8 +505,8 @@ TEST(ConfigLoader, ScenarioStepLimitsAndChannels) {
   }
 }
 
-// A run has llround(duration / sample period) samples; a scenario with none is rejected
-// (found by the config fuzzer: duration_s 1e-300 loaded).
+// A run has llround(duration / sample period) samples; a scenario with none, or with
+// more than an int64 counts, is rejected (found by the config fuzzer: duration_s 1e-300 loaded).
 TEST(ConfigLoader, ScenarioNeedsAtLeastOneSample) {
   ConfigCopy copy;
   const auto write = [&copy](const char* duration_s) {
@@ -519,9 +519,13 @@ TEST(ConfigLoader, ScenarioNeedsAtLeastOneSample) {
   const ConfigError e = loadError(copy.dir());
   EXPECT_EQ(e.file, copy.file("scenarios/paper.yaml"));
   EXPECT_EQ(e.key, "duration_s");
-  EXPECT_TRUE(contains(e.reason, "at least half a sample period")) << e.what();
+  EXPECT_TRUE(contains(e.reason, "must make between 1 and 9.2e18 samples")) << e.what();
   write("0.003");  // 0.6 of a period: rounds to one sample
   EXPECT_EQ(fcs::scenarioSteps(loadConfig(copy.dir())), 1);
+  // A period so short that the count overflows llround (it returned INT64_MIN).
+  copy.restore("scenarios/paper.yaml");
+  copy.set("plant.yaml", "sample_period_s", "1e-300");
+  EXPECT_EQ(loadError(copy.dir()).key, "duration_s");
 }
 
 TEST(ConfigLoader, MalformedYamlGivesLineAndColumn) {

@@ -406,11 +406,14 @@ ClosedLoopConfig loadConfig(const fs::path& dir, const std::string& scenario_nam
   if (std::find(names.begin(), names.end(), scenario_name) == names.end())
     throw ConfigError(scenario.string(), "", "unknown scenario '" + scenario_name + "'; available: " + joined(names));
   c.scenario = loadScenario(scenario);
-  // The run has llround(duration / period) samples: none at all is no run.
-  if (scenarioSteps(c) < 1)
+  // The run has llround(duration / period) samples: none at all is no run, and
+  // more than an int64 holds has no defined count (llround's result is unspecified).
+  const double samples = c.scenario.duration_s / c.plant.Ts_s;
+  if (!(samples >= 0.5 && samples < 9.2e18))
     throw ConfigError(scenario.string(), "duration_s",
-                      "must be at least half a sample period (" + num(c.plant.Ts_s) + " s in plant.yaml) for one sample, got " +
-                          num(c.scenario.duration_s));
+                      "must make between 1 and 9.2e18 samples of the " + num(c.plant.Ts_s) +
+                          " s sample period (plant.yaml), got " + num(c.scenario.duration_s) + " s = " + num(samples) +
+                          " samples");
   return c;
 }
 

@@ -534,6 +534,29 @@ TEST(ConfigLoader, ScenarioStepLimitsAndChannels) {
   }
 }
 
+// A run has llround(duration / sample period) samples; a scenario with none, or with
+// more than an int64 counts, is rejected (found by the config fuzzer: duration_s 1e-300 loaded).
+TEST(ConfigLoader, ScenarioNeedsAtLeastOneSample) {
+  ConfigCopy copy;
+  const auto write = [&copy](const char* duration_s) {
+    YAML::Node doc = YAML::LoadFile((kShipped / "scenarios/paper.yaml").string());
+    doc["steps"] = YAML::Load("[]");
+    doc["duration_s"] = YAML::Load(duration_s);
+    copy.write("scenarios/paper.yaml", doc);
+  };
+  write("0.0024");  // 0.48 of the 5 ms period
+  const ConfigError e = loadError(copy.dir());
+  EXPECT_EQ(e.file, copy.file("scenarios/paper.yaml"));
+  EXPECT_EQ(e.key, "duration_s");
+  EXPECT_TRUE(contains(e.reason, "must make between 1 and 9.2e18 samples")) << e.what();
+  write("0.003");  // 0.6 of a period: rounds to one sample
+  EXPECT_EQ(fcs::scenarioSteps(loadConfig(copy.dir())), 1);
+  // A period so short that the count overflows llround (it returned INT64_MIN).
+  copy.restore("scenarios/paper.yaml");
+  copy.set("plant.yaml", "sample_period_s", "1e-300");
+  EXPECT_EQ(loadError(copy.dir()).key, "duration_s");
+}
+
 TEST(ConfigLoader, MalformedYamlGivesLineAndColumn) {
   ConfigCopy copy;
   copy.write("ekf.yaml", "sigma_alpha_deg: 2.0\nsigma_beta_deg: [2.0\nqx_factor: 0.02\n");

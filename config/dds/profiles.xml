@@ -10,6 +10,10 @@
       <transport_descriptor>
         <transport_id>fcs_shm</transport_id>
         <type>SHM</type>
+        <!-- A node restarted after kill -9 reopens the shared-memory port of the dead one
+             and first waits this long for the dead listener to answer a health check
+             (default 1000 ms: the restarted noise node rejoined after 1.03 s). -->
+        <healthy_check_timeout_ms>100</healthy_check_timeout_ms>
       </transport_descriptor>
       <transport_descriptor>
         <transport_id>fcs_udp_loopback</transport_id>
@@ -35,6 +39,17 @@
           <transport_id>fcs_udp_loopback</transport_id>
         </userTransports>
         <builtin>
+          <!-- A node that restarts must be found fast (rejoin within 1 s): announce every
+               0.25 s (default 3 s; a lost first exchange waited for the next announcement,
+               up to 3 s) and 10 times at 50 ms after start; a dead node is forgotten after 5 s. -->
+          <discovery_config>
+            <leaseDuration><sec>5</sec></leaseDuration>
+            <leaseAnnouncement><sec>0</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+            <initialAnnouncements>
+              <count>10</count>
+              <period><sec>0</sec><nanosec>50000000</nanosec></period>
+            </initialAnnouncements>
+          </discovery_config>
           <metatrafficUnicastLocatorList>
             <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
           </metatrafficUnicastLocatorList>

@@ -95,7 +95,7 @@ int main(int argc, char** argv) {
       const SurfaceState before = surfaces.output().state;
       const SurfaceFailsafeOutput& u = surfaces.step(now_s, fresh ? &c.value.value : nullptr);
       if (!u.rejection.ok()) ctx.reject(kTopicCommand, u.rejection, commandFieldName(u.rejection.field));
-      if (u.state_changed) ctx.events().changed("surfaces", surfaceStateName(before), surfaceStateName(u.state), plant.truth().t_s);
+      if (u.state_changed) ctx.events().changed("surfaces", surfaceStateName(before), surfaceStateName(u.state), now_s);
       if (u.state != SurfaceState::kCommanded && c.count > 0) ctx.counters().stale_inputs++;
       plant.step(u.delta_cmd);
       if (lockstep && plant.truth().step >= n_steps) return false;

@@ -57,3 +57,8 @@ set_tests_properties(dds_respawn PROPERTIES LABELS "dds" TIMEOUT 400 RUN_SERIAL 
 add_test(NAME dds_bad_config
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_bad_config.py --bin-dir ${CMAKE_BINARY_DIR}/nodes)
 set_tests_properties(dds_bad_config PROPERTIES LABELS "dds" TIMEOUT 300)
+# Process faults (kill -9 of EKF, controller, noise under --respawn) and a runtime sensor fault (fcs_fault), realtime.
+add_test(NAME dds_process_faults
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_process_faults.py
+                 --bin-dir ${CMAKE_BINARY_DIR}/nodes --repo ${PROJECT_SOURCE_DIR})
+set_tests_properties(dds_process_faults PROPERTIES LABELS "dds" TIMEOUT 300 RUN_SERIAL TRUE)

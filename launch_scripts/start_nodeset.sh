@@ -54,7 +54,8 @@ fcs_record (with --record) and, last, the sensor source, each with its log
                             stopping the set (see below)
 
 The nodes use the local-only DDS profile of <config>/dds/profiles.xml (shared
-memory and UDP on 127.0.0.1).
+memory and UDP on 127.0.0.1; with --respawn UDP on 127.0.0.1 only, fcs_local_udp,
+so that a restarted node rejoins fast).
 
 It exits 0 when the run ended and every node exited 0. If a node exits non-zero,
 dies, or stops on its own too early, it stops the others and exits 1 naming
@@ -636,6 +637,9 @@ common=(--mode "$mode" --domain "$domain")
 [[ -n $config ]] && common+=(--config "$config")
 [[ -n $duration ]] && common+=(--duration "$duration")
 [[ -n $secure ]] && common+=(--secure "$secure")
+# A restarted node rejoins over UDP in well under a second; over shared memory it waits 1 s
+# for the health check of the dead node's port first (config/dds/profiles.xml fcs_local_udp).
+((respawn)) && common+=(--profile fcs_local_udp)
 ends=0
 [[ $mode == lockstep || -n $duration ]] && ends=1
 

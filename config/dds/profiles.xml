@@ -10,10 +10,6 @@
       <transport_descriptor>
         <transport_id>fcs_shm</transport_id>
         <type>SHM</type>
-        <!-- A node restarted after kill -9 reopens the shared-memory port of the dead one
-             and first waits this long for the dead listener to answer a health check
-             (default 1000 ms: the restarted noise node rejoined after 1.03 s). -->
-        <healthy_check_timeout_ms>100</healthy_check_timeout_ms>
       </transport_descriptor>
       <transport_descriptor>
         <transport_id>fcs_udp_loopback</transport_id>
@@ -36,6 +32,39 @@
         <useBuiltinTransports>false</useBuiltinTransports>
         <userTransports>
           <transport_id>fcs_shm</transport_id>
+          <transport_id>fcs_udp_loopback</transport_id>
+        </userTransports>
+        <builtin>
+          <!-- A node that restarts must be found fast (rejoin within 1 s): announce every
+               0.25 s (default 3 s; a lost first exchange waited for the next announcement,
+               up to 3 s) and 10 times at 50 ms after start; a dead node is forgotten after 5 s. -->
+          <discovery_config>
+            <leaseDuration><sec>5</sec></leaseDuration>
+            <leaseAnnouncement><sec>0</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+            <initialAnnouncements>
+              <count>10</count>
+              <period><sec>0</sec><nanosec>50000000</nanosec></period>
+            </initialAnnouncements>
+          </discovery_config>
+          <metatrafficUnicastLocatorList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </metatrafficUnicastLocatorList>
+          <initialPeersList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </initialPeersList>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!-- fcs_local without shared memory (UDP on 127.0.0.1 only), for sets that restart
+         nodes (start_nodeset.sh, option respawn): a node restarted after kill -9 takes over the
+         dead one's shared-memory port only after a 1 s health check of the dead listener,
+         so it rejoined after 2 s; over UDP it rejoins in well under 1 s. Lockstep speed is
+         the same over UDP (PERFORMANCE.md). -->
+    <participant profile_name="fcs_local_udp">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
           <transport_id>fcs_udp_loopback</transport_id>
         </userTransports>
         <builtin>

@@ -86,7 +86,8 @@ int main(int argc, char** argv) {
         k = next_step++;
         now_s = static_cast<double>(k) * Ts;  // = the plant's t_k: the failsafes run on sample time
       } else {
-        if (m.count == 0 && last_k < 0) return true;  // nothing to fly on yet
+        // The first step waits for every input, as in lockstep; from then on the failsafes take over.
+        if (last_k < 0 && (m.count == 0 || r.count == 0 || (ekf_in && e.count == 0))) return true;
         const std::int64_t now_ns = monotonicNs();
         const bool driven_by_estimate = ekf_in && supervisor.output().mode == ControllerMode::kNominal;
         const bool driver = driven_by_estimate ? new_e : new_m;

@@ -14,7 +14,8 @@ const char* TraceCsvWriter::header() {
          "meas_phi_rad,meas_theta_rad,meas_V_mps,"
          "est_alpha_rad,est_beta_rad,est_p_radps,est_q_radps,est_r_radps,"
          "cmd_da_rad,cmd_de_rad,cmd_dr_rad,"
-         "surf_da_rad,surf_de_rad,surf_dr_rad\n";
+         "surf_da_rad,surf_de_rad,surf_dr_rad,"
+         "mode,rejected,est_valid\n";
 }
 
 TraceCsvWriter::TraceCsvWriter(const std::filesystem::path& path) : path_(path) {
@@ -31,16 +32,17 @@ void TraceCsvWriter::write(const ClosedLoopSample& s) {
   const PlantTruth& t = s.truth;
   const SensorVector& y = s.measured.y;
   const Vec5& e = s.estimate.x_hat;
-  const Vec3& c = s.control.delta_cmd;
+  const Vec3& c = s.delta_cmd;  // what the controller sent: trim in hold trim
   std::fprintf(file_,
                "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
                "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
-               "%.17g,%.17g,%.17g,%.17g\n",
+               "%.17g,%.17g,%.17g,%.17g,%d,%d,%d\n",
                t.t_s, s.y_r[0], s.y_r[1], s.y_r[2], s.control.y_c[0], s.control.y_c[1], s.control.y_c[2],
                t.x[rb::kPhi], t.x[rb::kTheta], t.x[rb::kPsi], t.alpha_rad, t.beta_rad, t.x[rb::kP], t.x[rb::kQ],
                t.x[rb::kR], t.V_mps, -t.x[rb::kPd], y[ch::kAlpha], y[ch::kBeta], y[ch::kP], y[ch::kQ], y[ch::kR],
                y[ch::kPhi], y[ch::kTheta], y[ch::kV], e[0], e[1], e[2], e[3], e[4], c[0], c[1], c[2],
-               t.surface_rad[0], t.surface_rad[1], t.surface_rad[2]);
+               t.surface_rad[0], t.surface_rad[1], t.surface_rad[2], static_cast<int>(s.mode), s.rejected,
+               s.estimate.valid ? 1 : 0);
 }
 
 void TraceCsvWriter::close() {

@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
                   "t_s,pn,pe,pd,u,v,w,phi,theta,psi,p,q,r,servo_a,servo_e,servo_r,servo_rate_a,servo_rate_e,"
                   "servo_rate_r,surf_a,surf_e,surf_r,V_mps,alpha_rad,beta_rad,thrust_N");
     Csv cmd_csv(out_dir / "actuators_command.csv", "cmd_da_rad,cmd_de_rad,cmd_dr_rad,mode");
-    Csv est_csv(out_dir / "estimate.csv", "t_s,alpha,beta,p,q,r,P_alpha,P_beta,P_p,P_q,P_r,nu_alpha,nu_beta,nu_p,nu_q,nu_r,nis,valid");
+    Csv est_csv(out_dir / "estimate.csv", "t_s,alpha,beta,p,q,r,P_alpha,P_beta,P_p,P_q,P_r,nu_alpha,nu_beta,nu_p,nu_q,nu_r,nis,valid,updated,outliers");
     const char* sensor_cols = "t_s,alpha_rad,beta_rad,p_radps,q_radps,r_radps,phi_rad,theta_rad,psi_rad,V_mps,h_m,servo_a,servo_e,servo_r,thrust_N";
     Csv clean_csv(out_dir / "sensors_clean.csv", sensor_cols);
     Csv meas_csv(out_dir / "sensors_measured.csv", sensor_cols);
@@ -110,6 +110,8 @@ int main(int argc, char** argv) {
       est_csv.values(m.innovation());
       est_csv.value(m.nis());
       est_csv.value(m.valid() ? 1.0 : 0.0);
+      est_csv.value(m.updated() ? 1.0 : 0.0);
+      est_csv.value(static_cast<double>(m.outliers()));
       est_csv.end();
     });
     SensorReader clean(participant, kTopicSensorsClean, [&](const msg::SensorSample& m) { sensorRow(clean_csv, m); });

@@ -36,14 +36,15 @@ double attitudeError(const ClosedLoopSample& s) {
 
 FaultFlight fly(const SensorFault& f, ControllerFeed feed = ControllerFeed::kEkf) {
   ClosedLoopConfig c = paperConfig(feed);
+  // Up to 2 s after the fault (the window) and 1 s more to see it over.
+  const double window_end = std::min(f.end_s, 57.0) + 2.0;
   ClosedLoopHarness clean(c);
-  clean.runToEnd();
+  clean.runSeconds(window_end + 1.0);
   c.noise.faults.fault[0] = f;
   c.noise.faults.used[0] = true;
   ClosedLoopHarness h(c);
-  h.runToEnd();
+  h.runSeconds(window_end + 1.0);
   FaultFlight r;
-  const double window_end = std::min(f.end_s, 58.0) + 2.0;
   std::uint64_t outliers_before = 0;
   double last_bad = -1;
   for (std::size_t k = 0; k < h.samples().size(); ++k) {

@@ -369,14 +369,20 @@ def case_bad_arguments(work, domain):
     return {"results": results}
 
 
-def run_inner(case, work, domain):
+def run_case(cases, case, work, domain):
+    """Runs cases[f"case_{case}"](work, domain) inside the namespace; its result (or the error) goes to
+    WORK/result.json for the outer test. cases: the calling module's globals()."""
     work = Path(work)
     try:
-        result = globals()[f"case_{case}"](work, domain)
+        result = cases[f"case_{case}"](work, domain)
     except Exception:  # noqa: BLE001 -- reported to the outer test
         result = {"error": traceback.format_exc()}
     (work / "result.json").write_text(json.dumps(result, indent=1))
     return 0
+
+
+def run_inner(case, work, domain):
+    return run_case(globals(), case, work, domain)
 
 
 # ------------------------------------------------------------------ the tests (outside)

@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """The architecture's main invariant (DESIGN.md): the node set in lockstep
 gives bit-identical actuator commands and truth to fcs_sim for the same config
-and seed, EKF in and EKF out. Each run stays in its own network namespace."""
+and seed, EKF in and EKF out, and with sensor faults (dropouts, spikes): the
+validation and failsafes run on sample time in both, so a fault run is
+deterministic too. Each run stays in its own network namespace."""
 import argparse
 import csv
 import os
@@ -27,14 +29,24 @@ TRUTH_PAIRS = [("true_phi_rad", "phi"), ("true_theta_rad", "theta"), ("true_psi_
 CMD_COLUMNS = ["cmd_da_rad", "cmd_de_rad", "cmd_dr_rad"]
 
 
-def fly_lockstep(run_dir, ekf, domain):
+# Faults for the fault run (noise.yaml): short dropout bursts, a 0.5 s loss of every
+# estimator channel (hold trim, then nominal), and rate spikes for the NIS gate.
+FAULTS = """faults:
+  - {kind: dropout, channels: [alpha, beta, p, q, r], start_s: 20, end_s: 25, probability: 0.05, burst_samples: 3}
+  - {kind: dropout, channels: [alpha, beta, p, q, r], start_s: 30, end_s: 30.5, probability: 1, burst_samples: 1}
+  - {kind: spike, channels: [p, q], start_s: 35, end_s: 45, probability: 0.02, magnitude: 30}
+"""
+
+
+def fly_lockstep(run_dir, ekf, domain, config=None):
     """Inside the namespace: recorder, four nodes, then the plant; returns the plant's wall time."""
+    cfg = ["--config", config] if config else []
     with NodeSet(ARGS.bin_dir, run_dir, domain) as ns:
-        ns.start("fcs_record", "--out", str(run_dir / "rec"), "--count", str(STEPS))
+        ns.start("fcs_record", "--out", str(run_dir / "rec"), "--count", str(STEPS), *cfg)
         for node in NODES:
-            ns.start_node(node, *(["--ekf", ekf] if node == "controller" else []))
+            ns.start_node(node, *(["--ekf", ekf] if node == "controller" else []), *cfg)
         t0 = time.monotonic()
-        ns.start_node("plant", "--expect", *[f"fcs_{n}_node" for n in NODES], "fcs_record")
+        ns.start_node("plant", "--expect", *[f"fcs_{n}_node" for n in NODES], "fcs_record", *cfg)
         rc = ns.wait("fcs_plant_node", timeout=120)
         wall = time.monotonic() - t0
         assert rc == 0, f"plant exited {rc}:\n{ns.log('fcs_plant_node')}"
@@ -58,18 +70,25 @@ class LockstepMatchesSim(unittest.TestCase):
         cls.tmp = Path(tempfile.mkdtemp(prefix="fcs_lockstep_"))
         subprocess.run([ARGS.fcs_sim, "run", "--ekf", "both", "--out", str(cls.tmp / "sim")], check=True,
                        stdout=subprocess.DEVNULL)
+        cls.faults = cls.tmp / "config_faults"
+        shutil.copytree(Path(__file__).resolve().parents[2] / "config", cls.faults)
+        noise = cls.faults / "noise.yaml"
+        noise.write_text(noise.read_text().replace("faults: []\n", FAULTS))
+        subprocess.run([ARGS.fcs_sim, "run", "--ekf", "in", "--config", str(cls.faults), "--out",
+                        str(cls.tmp / "sim_faults")], check=True, stdout=subprocess.DEVNULL)
 
     @classmethod
     def tearDownClass(cls):
         if not os.environ.get("FCS_KEEP_TEST_DIRS"):
             shutil.rmtree(cls.tmp)
 
-    def check(self, ekf, domain):
-        run_dir = self.tmp / f"nodeset_{ekf}"
+    def check(self, ekf, domain, faults=False):
+        run_dir = self.tmp / f"nodeset_{ekf}{'_faults' if faults else ''}"
         rc = run_isolated([sys.executable, __file__, "--inner", str(run_dir), ekf, str(domain), "--bin-dir",
-                           ARGS.bin_dir, "--fcs-sim", ARGS.fcs_sim], timeout=300)
+                           ARGS.bin_dir, "--fcs-sim", ARGS.fcs_sim, *(["--config", str(self.faults)] if faults else [])],
+                          timeout=300)
         self.assertEqual(rc, 0, "node set run failed")
-        sim = read_csv(self.tmp / "sim" / f"trace_ekf_{ekf}.csv")
+        sim = read_csv(self.tmp / ("sim_faults" if faults else "sim") / f"trace_ekf_{ekf}.csv")
         truth = read_csv(run_dir / "rec" / "plant_truth.csv")
         cmd = read_csv(run_dir / "rec" / "actuators_command.csv")
         self.assertEqual((len(sim), len(truth), len(cmd)), (STEPS, STEPS, STEPS))
@@ -87,14 +106,18 @@ class LockstepMatchesSim(unittest.TestCase):
     def test_ekf_out_is_bit_identical(self):
         self.check("out", 100 + os.getpid() % 50)
 
+    def test_with_sensor_faults_is_bit_identical(self):
+        self.check("in", 160 + os.getpid() % 50, faults=True)
+
 
 if __name__ == "__main__":
     parser = argparse.ArgumentParser()
     parser.add_argument("--bin-dir", required=True)
     parser.add_argument("--fcs-sim", required=True)
     parser.add_argument("--inner", nargs=3, metavar=("RUN_DIR", "EKF", "DOMAIN"))
+    parser.add_argument("--config", help="config directory of the run (--inner)")
     ARGS, rest = parser.parse_known_args()
     if ARGS.inner:
-        fly_lockstep(Path(ARGS.inner[0]), ARGS.inner[1], int(ARGS.inner[2]))
+        fly_lockstep(Path(ARGS.inner[0]), ARGS.inner[1], int(ARGS.inner[2]), ARGS.config)
         sys.exit(0)
     unittest.main(argv=[sys.argv[0], *rest], verbosity=2)

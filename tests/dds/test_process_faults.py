@@ -32,7 +32,6 @@ import sys
 import subprocess
 import tempfile
 import time
-import traceback
 import unittest
 from pathlib import Path
 
@@ -147,13 +146,7 @@ def case_faults(work, domain):
 
 
 def run_inner(case, work, domain):
-    work = Path(work)
-    try:
-        result = globals()[f"case_{case}"](work, domain)
-    except Exception:  # noqa: BLE001 -- reported to the outer test
-        result = {"error": traceback.format_exc()}
-    (work / "result.json").write_text(json.dumps(result, indent=1))
-    return 0
+    return tls.run_case(globals(), case, work, domain)
 
 
 class ProcessFaults(unittest.TestCase):

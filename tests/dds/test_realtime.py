@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Realtime node set (issue 3): 20 s on the 200 Hz executors.
 
-THEN every node steps at 200 Hz within 1 %, stale inputs are counted and
+THEN every node steps at 200 Hz within 1 % while the plant runs, stale inputs are counted and
 reported on fcs/health, and tracking is within 20 % of the in-process run of
 the same 20 s. Timings are printed (chain latency, wake-up lateness), never
 asserted. Runs in a private network namespace when root."""
@@ -66,10 +66,18 @@ class RealtimeNodeSet(unittest.TestCase):
         self.assertGreater(len(rows), 20, f"too few health reports from {node}")
         return rows
 
+    def plant_span(self):
+        """Wall-clock span (ns) in which the plant stepped: the other nodes outlive its 20 s, and once
+        it stops the controller goes on in hold trim on its watchdog (the failsafe), at 1.5 periods."""
+        rows = self.reports("fcs_plant_node")
+        moving = [b for a, b in zip(rows, rows[1:]) if b["steps"] != a["steps"]][1:-1]
+        return int(moving[0]["sample_stamp_ns"]), int(moving[-1]["sample_stamp_ns"])
+
     def test_every_node_steps_at_200_hz_within_one_percent(self):
+        t0, t1 = self.plant_span()
         for node in NODE_NAMES:
-            # Active span only: reports whose step count moved (nodes outlive the plant's 20 s).
-            all_rows = self.reports(node)
+            # Active span only: reports whose step count moved, while the plant ran.
+            all_rows = [r for r in self.reports(node) if t0 <= int(r["sample_stamp_ns"]) <= t1]
             rows = [b for a, b in zip(all_rows, all_rows[1:]) if b["steps"] != a["steps"]][1:-1]
             steps = float(rows[-1]["steps"]) - float(rows[0]["steps"])
             seconds = (int(rows[-1]["sample_stamp_ns"]) - int(rows[0]["sample_stamp_ns"])) * 1e-9
@@ -78,10 +86,15 @@ class RealtimeNodeSet(unittest.TestCase):
             self.assertAlmostEqual(rate, 200.0, delta=2.0, msg=node)
 
     def test_stale_inputs_are_counted_and_reported(self):
-        last = self.reports("fcs_controller_node")[-1]
-        stale, steps = float(last["stale_inputs"]), float(last["steps"])
-        print(f"controller: {stale:.0f} stale inputs in {steps:.0f} steps")
+        _, t1 = self.plant_span()
+        rows = self.reports("fcs_controller_node")
+        during = [r for r in rows if int(r["sample_stamp_ns"]) <= t1][-1]
+        stale, steps = float(during["stale_inputs"]), float(during["steps"])
+        print(f"controller: {stale:.0f} stale inputs in {steps:.0f} steps while the plant ran; "
+              f"{float(rows[-1]['stale_inputs']):.0f} at its end")
         self.assertLessEqual(stale, 0.02 * steps)
+        # once the plant stopped, the controller flew on its failsafe and said so
+        self.assertGreater(float(rows[-1]["stale_inputs"]), stale + 100)
 
     def test_tracking_is_within_twenty_percent_of_the_in_process_run(self):
         subprocess.run([ARGS.fcs_sim, "run", "--ekf", "in", "--duration", str(DURATION_S), "--out",

@@ -218,6 +218,15 @@ class SensorPublisher(unittest.TestCase):
 
         est = rows(run_dir / "rec" / "estimate.csv")
         cmd = rows(run_dir / "rec" / "actuators_command.csv")
+        # After the file's last row the set keeps flying on its failsafes: the EKF predicts (updated 0),
+        # the controller holds trim once the last measurement is 50 ms old (10 steps).
+        est_after = [r for r in est if int(r["step"]) >= n]
+        cmd_after = [r for r in cmd if int(r["step"]) >= n]
+        self.assertTrue(all(r["updated"] == "0" for r in est_after), "an estimate after the end used a measurement")
+        self.assertTrue(all(int(r["step"]) < n + 11 or float(r["mode"]) != 0 for r in cmd_after),
+                        "a nominal command long after the measurements stopped")
+        est = [r for r in est if int(r["step"]) < n]
+        cmd = [r for r in cmd if int(r["step"]) < n]
         for name, got, cols in (("estimate", est, ["alpha", "beta", "p", "q", "r", "P_alpha", "nis"]),
                                 ("actuators_command", cmd, ["cmd_da_rad", "cmd_de_rad", "cmd_dr_rad"])):
             self.assertGreaterEqual(len(got), 0.95 * n, f"{name}: {len(got)} samples for {n} rows")

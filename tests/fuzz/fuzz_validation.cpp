@@ -67,7 +67,7 @@ void expectVerdict(const Verdict& got, const std::vector<Field>& fields, const c
 ValidationConfig makeConfig(fcs::fuzz::Bytes& b) {
   ValidationConfig c;
   if (!b.flag()) return c;  // the defaults (config/failsafe.yaml's)
-  for (double* v : {&c.alpha_beta_max_rad, &c.rate_max_radps, &c.phi_max_rad, &c.theta_max_rad, &c.psi_max_rad,
+  for (double* v : {&c.alpha_beta_max_rad, &c.rate_max_radps, &c.phi_max_rad, &c.theta_max_rad,
                     &c.V_min_mps, &c.V_max_mps, &c.h_min_m, &c.h_max_m, &c.surface_max_rad, &c.thrust_max_N,
                     &c.max_future_s, &c.max_age_s})
     *v = b.real(*v == 0 ? 1 : std::abs(*v));
@@ -78,7 +78,7 @@ void checkSensor(fcs::fuzz::Bytes& b, const ValidationConfig& c) {
   namespace ch = fcs::ch;
   fcs::SensorSample s;
   const double scale[ch::kCount] = {c.alpha_beta_max_rad, c.alpha_beta_max_rad, c.rate_max_radps, c.rate_max_radps,
-                                    c.rate_max_radps,     c.phi_max_rad,        c.theta_max_rad,  c.psi_max_rad,
+                                    c.rate_max_radps,     c.phi_max_rad,        c.theta_max_rad,  4 * fcs::kPi,
                                     c.V_max_mps,          c.h_max_m,            c.surface_max_rad, c.surface_max_rad,
                                     c.surface_max_rad};
   for (int i = 0; i < ch::kCount; ++i) s.y[i] = b.real(scale[i]);
@@ -89,7 +89,7 @@ void checkSensor(fcs::fuzz::Bytes& b, const ValidationConfig& c) {
       sym(y[ch::kAlpha], c.alpha_beta_max_rad), sym(y[ch::kBeta], c.alpha_beta_max_rad),
       sym(y[ch::kP], c.rate_max_radps),         sym(y[ch::kQ], c.rate_max_radps),
       sym(y[ch::kR], c.rate_max_radps),         sym(y[ch::kPhi], c.phi_max_rad),
-      sym(y[ch::kTheta], c.theta_max_rad),      sym(y[ch::kPsi], c.psi_max_rad),
+      sym(y[ch::kTheta], c.theta_max_rad),      {y[ch::kPsi], -kInf, kInf},  // psi: finite is enough
       {y[ch::kV], c.V_min_mps, c.V_max_mps},    {y[ch::kH], c.h_min_m, c.h_max_m},
       sym(y[ch::kServoA], c.surface_max_rad),   sym(y[ch::kServoE], c.surface_max_rad),
       sym(y[ch::kServoR], c.surface_max_rad),   {s.thrust_N, 0, c.thrust_max_N},

@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
     std::uint64_t seen_command = 0;
     // Realtime chain latency: publish stamp of clean sample k -> command k received here.
     std::array<std::atomic<std::int64_t>, 256> clean_stamp_ns{};
+    std::atomic<std::int64_t> last_clean_step{-1};  // the newest step whose stamp is in clean_stamp_ns
     LatencyLog chain_latency(200 * 600);
 
     TruthWriter truth(ctx.participant, kTopicTruth);
@@ -38,8 +39,12 @@ int main(int argc, char** argv) {
     CommandReader command(ctx.participant, kTopicCommand, [&](const msg::ActuatorCommand& m) {
       storeCommand(m);
       const std::int64_t k = m.header().step();
+      // Only a command of a step whose clean sample is still in the ring: a controller on its
+      // watchdog (hold trim) counts steps on past the newest sample, and its slot is 256 steps old.
+      const std::int64_t newest = last_clean_step.load();
       const std::int64_t sent = clean_stamp_ns[static_cast<std::size_t>(k) % clean_stamp_ns.size()].load();
-      if (!ctx.lockstep() && sent > 0) chain_latency.record(realtimeNs() - sent);
+      if (!ctx.lockstep() && sent > 0 && k <= newest && newest - k < static_cast<std::int64_t>(clean_stamp_ns.size()))
+        chain_latency.record(realtimeNs() - sent);
     });
     const StartGate gate(ctx, expect);
     const bool lockstep = ctx.lockstep();
@@ -61,6 +66,7 @@ int main(int argc, char** argv) {
       msg::SensorSample sm = toMsg(measureClean(t), t.step);
       clean_stamp_ns[static_cast<std::size_t>(t.step) % clean_stamp_ns.size()].store(
           static_cast<std::int64_t>(sm.header().stamp_ns()));
+      last_clean_step.store(t.step);
       clean.write(sm);
       ctx.counters().steps++;  // a step is counted when its samples are out
     };

@@ -123,7 +123,7 @@ class NodeContext {
     counters().rejected_samples++;
     events_.rejected(topic, v.why, field);
   }
-  /// Sample time (lockstep) or monotonic seconds (realtime): the failsafes' clock.
+  /// CLOCK_MONOTONIC in seconds: the failsafes' clock in realtime (lockstep uses sample time).
   double monotonicS() const { return static_cast<double>(monotonicNs()) * 1e-9; }
   /// What the node is waiting for, for the lockstep stall message (default: its next step).
   std::function<std::string()> waiting_for;

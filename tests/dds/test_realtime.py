@@ -4,7 +4,18 @@
 THEN every node steps at 200 Hz within 1 % while the plant runs, stale inputs are counted and
 reported on fcs/health, and tracking is within 20 % of the in-process run of
 the same 20 s. Timings are printed (chain latency, wake-up lateness), never
-asserted. Runs in a private network namespace when root."""
+asserted. Runs in a private network namespace when root.
+
+These criteria hold the machine to a schedule, and a shared VM does not always
+keep one: its hypervisor takes the CPUs away for milliseconds at a time (steal).
+So a control runs beside each flight: a bare 200 Hz sleep loop at SCHED_FIFO 90,
+above every node's executor (80), with nothing else to do, so that only the
+machine can make it late. A flight is judged when the criteria all hold, or when
+the control was on time (at most HOST_MISS_SHARE of its deadlines missed by more
+than a period): then a miss is the node set's. A flight whose control was late
+too is flown again, up to ATTEMPTS flights; if the machine never gave one clean
+flight, the test is skipped (ctest: "Skipped"), saying how late the control was.
+Every flight prints its figures and the machine's steal during it."""
 import argparse
 import csv
 import json
@@ -13,6 +24,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import time
 import unittest
 from pathlib import Path
 
@@ -22,7 +34,13 @@ from nodeset import NODES, NodeSet  # noqa: E402
 
 ARGS = None
 DURATION_S = 20.0
+ATTEMPTS = 3
 NODE_NAMES = [f"fcs_{n}_node" for n in NODES] + ["fcs_plant_node"]
+RATE_HZ, RATE_TOL_HZ = 200.0, 2.0   # 200 Hz +- 1 %
+STALE_SHARE = 0.02                   # at most 2 % of the controller's steps on a stale input
+TRACKING_TOL = 0.2                   # tracking RMS within 20 % of the in-process run
+PERIOD_S = 0.005
+HOST_MISS_SHARE = 0.002              # the control may miss 0.2 % of its deadlines by more than a period
 
 
 def fly_realtime(run_dir, domain):
@@ -37,77 +55,161 @@ def fly_realtime(run_dir, domain):
             assert rc == 0, f"{name} exited {rc}:\n{ns.log(name)}"
 
 
+def host_probe(seconds, out):
+    """The control: a 200 Hz absolute-deadline sleep loop at SCHED_FIFO 90 (SCHED_OTHER when not
+    permitted), doing nothing else; writes its lateness figures to out as JSON."""
+    try:
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(90))
+        sched = "SCHED_FIFO 90"
+    except OSError:
+        sched = "SCHED_OTHER (SCHED_FIFO not permitted)"
+    n = int(seconds / PERIOD_S)
+    late = []
+    nxt = time.monotonic()
+    for _ in range(n):
+        nxt += PERIOD_S
+        time.sleep(max(0.0, nxt - time.monotonic()))
+        late.append(time.monotonic() - nxt)
+    late.sort()
+    Path(out).write_text(json.dumps({"n": n, "sched": sched, "p99_us": late[int(0.99 * (n - 1))] * 1e6,
+                                     "max_us": late[-1] * 1e6,
+                                     "missed": sum(1 for v in late if v > PERIOD_S)}))
+
+
 def read_csv(path):
     with open(path) as f:
         return list(csv.DictReader(f))
+
+
+def cpu_ticks():
+    """(steal, idle + iowait, total) CPU ticks of the machine, from /proc/stat."""
+    f = [int(x) for x in Path("/proc/stat").read_text().split("\n")[0].split()[1:]]
+    return f[7], f[3] + f[4], sum(f)
+
+
+def reports(health, node):
+    return [r for r in health if r["node"] == node and float(r["steps"]) > 0]
+
+
+def plant_span(health):
+    """Wall-clock span (ns) in which the plant stepped: the other nodes outlive its 20 s, and once
+    it stops the controller goes on in hold trim on its watchdog (the failsafe), at 1.5 periods."""
+    rows = reports(health, "fcs_plant_node")
+    moving = [b for a, b in zip(rows, rows[1:]) if b["steps"] != a["steps"]][1:-1]
+    return int(moving[0]["sample_stamp_ns"]), int(moving[-1]["sample_stamp_ns"])
+
+
+def node_rate(health, node, t0, t1):
+    """(steps per second, seconds) from the health reports whose step count moved within [t0, t1]."""
+    in_span = [r for r in reports(health, node) if t0 <= int(r["sample_stamp_ns"]) <= t1]
+    rows = [b for a, b in zip(in_span, in_span[1:]) if b["steps"] != a["steps"]][1:-1]
+    steps = float(rows[-1]["steps"]) - float(rows[0]["steps"])
+    seconds = (int(rows[-1]["sample_stamp_ns"]) - int(rows[0]["sample_stamp_ns"])) * 1e-9
+    return steps / seconds, seconds
+
+
+class Flight:
+    """One realtime flight and every figure the criteria look at."""
+
+    def __init__(self, tmp, index, sim_tracking):
+        self.dir = tmp / f"flight{index}"
+        s0 = cpu_ticks()
+        probe = subprocess.Popen([sys.executable, __file__, "--probe", str(DURATION_S + 8), str(tmp / f"probe{index}.json"),
+                                  "--bin-dir", ARGS.bin_dir, "--fcs-sim", ARGS.fcs_sim])
+        rc = run_isolated([sys.executable, __file__, "--inner", str(self.dir), str(150 + (os.getpid() + index) % 50),
+                           "--bin-dir", ARGS.bin_dir, "--fcs-sim", ARGS.fcs_sim], timeout=DURATION_S + 90)
+        s1 = cpu_ticks()
+        probe.wait(timeout=60)
+        assert rc == 0, "realtime node set run failed"
+        self.host = json.loads((tmp / f"probe{index}.json").read_text())
+        total = max(1, s1[2] - s0[2])
+        self.steal = (s1[0] - s0[0]) / total
+        self.busy = 1.0 - (s1[1] - s0[1]) / total
+        self.health = read_csv(self.dir / "rec" / "health.csv")
+        self.span = plant_span(self.health)
+        self.rates = {n: node_rate(self.health, n, *self.span) for n in NODE_NAMES}
+        ctl = reports(self.health, "fcs_controller_node")
+        during = [r for r in ctl if int(r["sample_stamp_ns"]) <= self.span[1]][-1]
+        self.stale, self.ctl_steps = float(during["stale_inputs"]), float(during["steps"])
+        self.stale_at_end = float(ctl[-1]["stale_inputs"])
+        subprocess.run([ARGS.fcs_sim, "metrics", "--ekf-in", str(self.dir / "rec"), "--json",
+                        str(self.dir / "rt.json")], check=True, stdout=subprocess.DEVNULL)
+        rt = json.loads((self.dir / "rt.json").read_text())["runs"]["ekf_in"]["tracking_deg"]
+        self.tracking = {(ch, part): (rt[ch][part]["rms"], sim_tracking[ch][part]["rms"])
+                         for ch in ("phi", "alpha", "beta") for part in ("pre12", "post12")}
+        plant_log = (self.dir / "fcs_plant_node.log").read_text().splitlines()
+        self.log_lines = {what: next((l.split("] ")[-1] for l in plant_log if what in l), "(missing)")
+                          for what in ("SCHED_", "wake-up lateness", "chain latency")}
+
+    def failures(self):
+        """The criteria this flight missed (empty: all held)."""
+        out = [f"{n} at {r:.2f} Hz" for n, (r, _) in self.rates.items() if abs(r - RATE_HZ) > RATE_TOL_HZ]
+        if self.stale > STALE_SHARE * self.ctl_steps:
+            out.append(f"{self.stale:.0f} stale controller inputs in {self.ctl_steps:.0f} steps")
+        out += [f"tracking {ch} {part} {a:.3f} vs {b:.3f} deg" for (ch, part), (a, b) in self.tracking.items()
+                if abs(a - b) > TRACKING_TOL * b]
+        return out
+
+    def host_was_late(self):
+        return self.host["missed"] > HOST_MISS_SHARE * self.host["n"]
+
+    def describe(self):
+        h = self.host
+        lines = [f"machine during the flight: {self.steal * 100:.1f} % steal, {self.busy * 100:.0f} % busy; "
+                 f"control loop ({h['sched']}): {h['missed']} of {h['n']} deadlines missed by more than a period, "
+                 f"p99 {h['p99_us']:.0f} us, max {h['max_us']:.0f} us"]
+        lines += [f"{what}: {line}" for what, line in self.log_lines.items()]
+        lines += [f"{n}: {r:.2f} Hz over {sec:.1f} s" for n, (r, sec) in self.rates.items()]
+        lines.append(f"controller: {self.stale:.0f} stale inputs in {self.ctl_steps:.0f} steps while the plant ran; "
+                     f"{self.stale_at_end:.0f} at its end")
+        lines += [f"tracking RMS {ch} {part}: realtime {a:.3f} deg, in-process {b:.3f} deg"
+                  for (ch, part), (a, b) in self.tracking.items()]
+        return "\n".join(lines)
 
 
 class RealtimeNodeSet(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.tmp = Path(tempfile.mkdtemp(prefix="fcs_realtime_"))
-        cls.run_dir = cls.tmp / "nodeset"
-        rc = run_isolated([sys.executable, __file__, "--inner", str(cls.run_dir), str(150 + os.getpid() % 50),
-                           "--bin-dir", ARGS.bin_dir, "--fcs-sim", ARGS.fcs_sim], timeout=DURATION_S + 90)
-        assert rc == 0, "realtime node set run failed"
-        cls.health = read_csv(cls.run_dir / "rec" / "health.csv")
-        plant_log = (cls.run_dir / "fcs_plant_node.log").read_text()
-        for what in ("wake-up lateness", "chain latency"):
-            line = next((l for l in plant_log.splitlines() if what in l), "(missing)")
-            print(f"{what}: {line.split('] ')[-1]}")
+        subprocess.run([ARGS.fcs_sim, "run", "--ekf", "in", "--duration", str(DURATION_S), "--out",
+                        str(cls.tmp / "sim")], check=True, stdout=subprocess.DEVNULL)
+        sim = json.loads((cls.tmp / "sim" / "metrics.json").read_text())["runs"]["ekf_in"]["tracking_deg"]
+        cls.clean_flight = False
+        for i in range(ATTEMPTS):
+            cls.flight = Flight(cls.tmp, i, sim)
+            missed = cls.flight.failures()
+            print(f"\n--- flight {i + 1} of at most {ATTEMPTS}\n{cls.flight.describe()}")
+            cls.clean_flight = not cls.flight.host_was_late()
+            if not missed or cls.clean_flight:
+                break  # judged: every criterion held, or the machine kept time and a miss is ours
+            print(f"flight {i + 1} missed: {'; '.join(missed)}; the control loop was late too: flying again")
+
+    def setUp(self):
+        if self.flight.failures() and not self.clean_flight:
+            h = self.flight.host
+            self.skipTest(f"the machine did not keep time in {ATTEMPTS} flights (last: the control loop missed "
+                          f"{h['missed']} of {h['n']} deadlines by more than {PERIOD_S * 1e3:.0f} ms, "
+                          f"{self.flight.steal * 100:.0f} % steal)")
 
     @classmethod
     def tearDownClass(cls):
         if not os.environ.get("FCS_KEEP_TEST_DIRS"):
             shutil.rmtree(cls.tmp)
 
-    def reports(self, node):
-        rows = [r for r in self.health if r["node"] == node and float(r["steps"]) > 0]
-        self.assertGreater(len(rows), 20, f"too few health reports from {node}")
-        return rows
-
-    def plant_span(self):
-        """Wall-clock span (ns) in which the plant stepped: the other nodes outlive its 20 s, and once
-        it stops the controller goes on in hold trim on its watchdog (the failsafe), at 1.5 periods."""
-        rows = self.reports("fcs_plant_node")
-        moving = [b for a, b in zip(rows, rows[1:]) if b["steps"] != a["steps"]][1:-1]
-        return int(moving[0]["sample_stamp_ns"]), int(moving[-1]["sample_stamp_ns"])
-
     def test_every_node_steps_at_200_hz_within_one_percent(self):
-        t0, t1 = self.plant_span()
-        for node in NODE_NAMES:
-            # Active span only: reports whose step count moved, while the plant ran.
-            all_rows = [r for r in self.reports(node) if t0 <= int(r["sample_stamp_ns"]) <= t1]
-            rows = [b for a, b in zip(all_rows, all_rows[1:]) if b["steps"] != a["steps"]][1:-1]
-            steps = float(rows[-1]["steps"]) - float(rows[0]["steps"])
-            seconds = (int(rows[-1]["sample_stamp_ns"]) - int(rows[0]["sample_stamp_ns"])) * 1e-9
-            rate = steps / seconds
-            print(f"{node}: {rate:.2f} Hz over {seconds:.1f} s")
-            self.assertAlmostEqual(rate, 200.0, delta=2.0, msg=node)
+        for node, (rate, _) in self.flight.rates.items():
+            self.assertGreater(len(reports(self.flight.health, node)), 20, f"too few health reports from {node}")
+            self.assertAlmostEqual(rate, RATE_HZ, delta=RATE_TOL_HZ, msg=node)
 
     def test_stale_inputs_are_counted_and_reported(self):
-        _, t1 = self.plant_span()
-        rows = self.reports("fcs_controller_node")
-        during = [r for r in rows if int(r["sample_stamp_ns"]) <= t1][-1]
-        stale, steps = float(during["stale_inputs"]), float(during["steps"])
-        print(f"controller: {stale:.0f} stale inputs in {steps:.0f} steps while the plant ran; "
-              f"{float(rows[-1]['stale_inputs']):.0f} at its end")
-        self.assertLessEqual(stale, 0.02 * steps)
+        f = self.flight
+        self.assertLessEqual(f.stale, STALE_SHARE * f.ctl_steps)
         # once the plant stopped, the controller flew on its failsafe and said so
-        self.assertGreater(float(rows[-1]["stale_inputs"]), stale + 100)
+        self.assertGreater(f.stale_at_end, f.stale + 100)
 
     def test_tracking_is_within_twenty_percent_of_the_in_process_run(self):
-        subprocess.run([ARGS.fcs_sim, "run", "--ekf", "in", "--duration", str(DURATION_S), "--out",
-                        str(self.tmp / "sim")], check=True, stdout=subprocess.DEVNULL)
-        subprocess.run([ARGS.fcs_sim, "metrics", "--ekf-in", str(self.run_dir / "rec"), "--json",
-                        str(self.tmp / "rt.json")], check=True, stdout=subprocess.DEVNULL)
-        sim = json.loads((self.tmp / "sim" / "metrics.json").read_text())["runs"]["ekf_in"]["tracking_deg"]
-        rt = json.loads((self.tmp / "rt.json").read_text())["runs"]["ekf_in"]["tracking_deg"]
-        for ch in ("phi", "alpha", "beta"):
-            for part in ("pre12", "post12"):
-                a, b = rt[ch][part]["rms"], sim[ch][part]["rms"]
-                print(f"tracking RMS {ch} {part}: realtime {a:.3f} deg, in-process {b:.3f} deg")
-                self.assertLessEqual(abs(a - b), 0.2 * b, f"{ch} {part}")
+        for (ch, part), (a, b) in self.flight.tracking.items():
+            self.assertLessEqual(abs(a - b), TRACKING_TOL * b, f"{ch} {part}")
 
 
 if __name__ == "__main__":
@@ -115,7 +217,11 @@ if __name__ == "__main__":
     parser.add_argument("--bin-dir", required=True)
     parser.add_argument("--fcs-sim", required=True)
     parser.add_argument("--inner", nargs=2, metavar=("RUN_DIR", "DOMAIN"))
+    parser.add_argument("--probe", nargs=2, metavar=("SECONDS", "OUT"))
     ARGS, rest = parser.parse_known_args()
+    if ARGS.probe:
+        host_probe(float(ARGS.probe[0]), ARGS.probe[1])
+        sys.exit(0)
     if ARGS.inner:
         fly_realtime(Path(ARGS.inner[0]), int(ARGS.inner[1]))
         sys.exit(0)

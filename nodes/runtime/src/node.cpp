@@ -9,6 +9,7 @@
 #include "fcs/config/default_dir.hpp"
 #include "fcs/config/load.hpp"
 #include "fcs/runtime/convert.hpp"
+#include "fcs/runtime/teardown_watchdog.hpp"
 
 namespace fcs::runtime {
 namespace {
@@ -92,6 +93,10 @@ class RunTimer {
   std::int64_t end_ns_ = 0;
 };
 
+/// How long a node's DDS teardown (entities and participant) may take once its run is
+/// over: normally well under 1 s (the acknowledgement wait comes before it).
+constexpr double kTeardownLimitS = 5.0;
+
 }  // namespace
 
 struct HealthWriter {
@@ -155,11 +160,14 @@ HealthReporter::HealthReporter(Participant& p, const std::string& node, Executor
       writer_(std::make_unique<HealthWriter>(p)),
       thread_([this] { loop(); }) {}
 
-HealthReporter::~HealthReporter() {
+void HealthReporter::stop() {
+  if (!thread_.joinable()) return;
   quit_.store(true);
   thread_.join();
   events_.flush(log_, monotonicNs() + 1'000'000'000'000);  // what is left, whenever last logged
 }
+
+HealthReporter::~HealthReporter() { stop(); }
 
 void HealthReporter::loop() {
   msg::NodeHealth m;
@@ -236,12 +244,20 @@ int NodeContext::run(Drive drive, const std::function<bool(Event)>& poll, const 
               ec.warmup_iterations, all - in_dds, in_dds, counted);
   }
   const std::uint64_t steps = health_->counters().steps.load();
-  health_.reset();
+  // Every writer (health too) waits for its last samples to be acknowledged before any
+  // is deleted: Fast DDS 2.9.1 can spin forever in a reliable writer's periodic heartbeat
+  // (StatefulWriter::add_gaps_for_holes_in_history_) that fires while the writer is being
+  // deleted, and that heartbeat only runs while a reader has not acknowledged everything.
+  health_->stop();
   if (!participant.flush(1.0)) log->warn("some samples were not acknowledged by every reader within 1 s of the end");
   const int sig = stopSignal().load();
-  if (!ended && sig != 0 && lockstep() && !loop.signal_ends_run) {
+  const bool interrupted = !ended && sig != 0 && lockstep() && !loop.signal_ends_run;
+  const int rc = interrupted ? 128 + sig : 0;
+  armTeardownWatchdog(kTeardownLimitS, rc);  // should the race (or another hang) strike anyway
+  health_.reset();
+  if (interrupted) {
     log->warn("interrupted by signal {} after {} steps, before the end of the lockstep run", sig, steps);
-    return 128 + sig;
+    return rc;
   }
   log->info("stopping after {} steps", steps);
   return 0;

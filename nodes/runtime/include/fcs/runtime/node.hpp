@@ -85,6 +85,9 @@ class HealthReporter {
                  spdlog::logger& log);
   ~HealthReporter();
   Counters& counters() { return counters_; }
+  /// Ends the publishing thread (idempotent); the writer stays until destruction,
+  /// so that the run's end can wait for its last samples to be acknowledged first.
+  void stop();
 
  private:
   void loop();

@@ -31,3 +31,17 @@ TEST(TeardownWatchdogDeathTest, AProcessThatEndsInTimeKeepsItsOwnExitCode) {
       },
       testing::ExitedWithCode(3), "");
 }
+
+TEST(TeardownWatchdogDeathTest, ALaterCallKeepsTheDeadlineAndSetsTheExitCode) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  // GIVEN a watchdog armed by the run (code 0) WHEN the node then ends with its own code
+  // and a longer limit THEN the first deadline stands and the node's code is the one used.
+  EXPECT_EXIT(
+      {
+        armTeardownWatchdog(0.2, 0);
+        armTeardownWatchdog(60.0, 4);
+        std::this_thread::sleep_for(std::chrono::seconds(30));
+        std::exit(0);
+      },
+      testing::ExitedWithCode(4), "within 0.2 s");
+}

@@ -282,15 +282,23 @@ int runNode(const std::string& name, const std::string& description, int argc, c
     return app.exit(e) == 0 ? 0 : 2;
   }
   installSignalHandlers();  // before any DDS entity: a stop request is never lost
+  const auto failed = [&](const std::exception& e) {
+    const bool config = dynamic_cast<const config::ConfigError*>(&e) != nullptr;
+    std::fprintf(stderr, config ? "%s: %s\n" : "%s: error: %s\n", name.c_str(), e.what());
+    return config ? 2 : 1;
+  };
   try {
     NodeContext ctx(name, options);
-    return body(ctx);
-  } catch (const config::ConfigError& e) {
-    std::fprintf(stderr, "%s: %s\n", name.c_str(), e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s: error: %s\n", name.c_str(), e.what());
-    return 1;
+    int rc = 0;
+    try {
+      rc = body(ctx);
+    } catch (const std::exception& e) {
+      rc = failed(e);
+    }
+    armTeardownWatchdog(kTeardownLimitS, rc);  // the participant is deleted on the way out
+    return rc;
+  } catch (const std::exception& e) {  // before the participant existed
+    return failed(e);
   }
 }
 

@@ -36,7 +36,8 @@ class SupervisorHarness {
   }
   /// One step at k with the inputs that "came" this step.
   const SupervisorOutput& step(bool measurement, bool estimate, bool reference = true) {
-    const SensorSample m = levelSample(k_);
+    SensorSample m = levelSample(k_);
+    if (nan_measurement_) m.y[ch::kQ] = std::numeric_limits<double>::quiet_NaN();
     SupervisorInput in;
     in.now_s = static_cast<double>(k_) * kTs;
     if (measurement) in.measurement = &m;
@@ -59,6 +60,7 @@ class SupervisorHarness {
   }
   EkfOutput estimate_;
   Vec3 y_r_ = Vec3(0, deg2rad(3), 0);
+  bool nan_measurement_ = false;  ///< the measurements that come carry a NaN rate
 
  private:
   ClosedLoopConfig config_;
@@ -116,24 +118,41 @@ TEST(ControllerSupervisor, EstimateAloneMissingRecoversThroughDegraded) {
 }
 
 TEST(ControllerSupervisor, RejectedMeasurementsAgeLikeMissingOnes) {
+  // GIVEN two controllers flying nominal, WHEN the EKF goes silent and then one gets only
+  // NaN measurements while the other gets none, THEN every NaN one is rejected and
+  // counted, and both go through the same modes at the same steps (degraded, hold trim).
+  SupervisorHarness rejected, missing;
+  rejected.runSeconds(0.5, true, true);
+  missing.runSeconds(0.5, true, true);
+  rejected.runSeconds(0.05, true, false);
+  missing.runSeconds(0.05, true, false);
+  ASSERT_EQ(rejected.step(true, false).mode, ControllerMode::kDegradedRaw);
+  ASSERT_EQ(missing.step(true, false).mode, ControllerMode::kDegradedRaw);
+  rejected.nan_measurement_ = true;
+  bool held = false;
+  for (int i = 0; i < 40; ++i) {
+    const SupervisorOutput& a = rejected.step(true, false);
+    EXPECT_EQ(a.rejected, 1) << "step " << i;
+    EXPECT_EQ(a.last_rejection.why, Rejection::kNotFinite);
+    EXPECT_EQ(a.last_rejected_input, 0);
+    const SupervisorOutput& b = missing.step(false, false);
+    EXPECT_EQ(a.mode, b.mode) << "step " << i;
+    EXPECT_EQ(a.delta_cmd, b.delta_cmd) << "step " << i;
+    held = held || a.mode == ControllerMode::kHoldTrim;
+  }
+  EXPECT_TRUE(held) << "0.2 s of rejected measurements never reached hold trim";
+}
+
+TEST(ControllerSupervisor, ARejectedFirstMeasurementIsCountedAndHoldsTrim) {
   SupervisorHarness h;
-  h.runSeconds(0.5, true, true);
-  // a NaN measurement is rejected and counted, the last good one is used until it is stale
-  SensorSample bad = levelSample(0);
-  bad.y[ch::kQ] = std::numeric_limits<double>::quiet_NaN();
-  SupervisorInput in;
-  in.now_s = 0.5;
-  in.measurement = &bad;
-  in.estimate = &h.estimate_;
-  in.reference = &h.y_r_;
-  // (a direct step with a bad sample)
-  ClosedLoopConfig c;
-  ControllerSupervisor s(c.controller, c.plant.airframe, true, Vec3::Zero(), c.validation, c.failsafe);
-  const SupervisorOutput& out = s.step(in);
+  h.nan_measurement_ = true;
+  // GIVEN no good measurement yet WHEN a NaN one comes THEN it is rejected, counted, and trim is held
+  const SupervisorOutput& out = h.step(true, true);
   EXPECT_EQ(out.rejected, 1);
   EXPECT_EQ(out.last_rejection.why, Rejection::kNotFinite);
   EXPECT_EQ(out.last_rejected_input, 0);
-  EXPECT_EQ(out.mode, ControllerMode::kHoldTrim);  // never had a good measurement
+  EXPECT_EQ(out.mode, ControllerMode::kHoldTrim);
+  EXPECT_EQ(out.delta_cmd, Vec3(0.01, -0.07, 0.0));
 }
 
 TEST(ControllerSupervisor, StaleReferenceIsHeldAndReported) {

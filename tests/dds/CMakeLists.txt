@@ -8,9 +8,9 @@ set_tests_properties(dds_lockstep_matches_sim PROPERTIES LABELS "dds" TIMEOUT 60
 add_test(NAME dds_realtime
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_realtime.py
                  --bin-dir ${CMAKE_BINARY_DIR}/nodes --fcs-sim $<TARGET_FILE:fcs_sim>)
-# A machine that never kept time in any flight skips the test (see test_realtime.py).
-set_tests_properties(dds_realtime PROPERTIES LABELS "dds" TIMEOUT 300 RUN_SERIAL TRUE
-                     SKIP_REGULAR_EXPRESSION "the machine did not keep time")
+# Exit 77: the machine never kept time in any flight, so the timing criteria were skipped
+# (everything else passed; see test_realtime.py).
+set_tests_properties(dds_realtime PROPERTIES LABELS "dds" TIMEOUT 300 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
 add_test(NAME dds_launch_scripts
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_launch_scripts.py
                  --bin-dir ${CMAKE_BINARY_DIR}/nodes --repo ${PROJECT_SOURCE_DIR})

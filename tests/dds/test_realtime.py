@@ -11,11 +11,15 @@ keep one: its hypervisor takes the CPUs away for milliseconds at a time (steal).
 So a control runs beside each flight: a bare 200 Hz sleep loop at SCHED_FIFO 90,
 above every node's executor (80), with nothing else to do, so that only the
 machine can make it late. A flight is judged when the criteria all hold, or when
-the control was on time (at most HOST_MISS_SHARE of its deadlines missed by more
-than a period): then a miss is the node set's. A flight whose control was late
-too is flown again, up to ATTEMPTS flights; if the machine never gave one clean
-flight, the test is skipped (ctest: "Skipped"), saying how late the control was.
-Every flight prints its figures and the machine's steal during it."""
+the control kept time (it missed at most HOST_MISS_SHARE of its deadlines by more
+than a period, half the 1 % rate budget): then a miss is the node set's. A flight
+whose control missed more is flown again, up to ATTEMPTS flights; if the machine
+never gave one clean flight, the timing criteria are skipped (exit 77, which ctest
+reports as "Skipped"),
+saying how late the control was (seen here: a do-nothing loop missing 1.4-3 % of
+its deadlines at 11-14 % steal, while the set lost 2-3 % of its steps). What does
+not depend on timing is asserted on every flight. Every flight prints its figures
+and the machine's steal during it."""
 import argparse
 import csv
 import json
@@ -40,7 +44,7 @@ RATE_HZ, RATE_TOL_HZ = 200.0, 2.0   # 200 Hz +- 1 %
 STALE_SHARE = 0.02                   # at most 2 % of the controller's steps on a stale input
 TRACKING_TOL = 0.2                   # tracking RMS within 20 % of the in-process run
 PERIOD_S = 0.005
-HOST_MISS_SHARE = 0.002              # the control may miss 0.2 % of its deadlines by more than a period
+HOST_MISS_SHARE = 0.005              # the control may miss 0.5 % of its deadlines by more than a period
 
 
 def fly_realtime(run_dir, domain):
@@ -184,7 +188,7 @@ class RealtimeNodeSet(unittest.TestCase):
                 break  # judged: every criterion held, or the machine kept time and a miss is ours
             print(f"flight {i + 1} missed: {'; '.join(missed)}; the control loop was late too: flying again")
 
-    def setUp(self):
+    def require_a_machine_that_kept_time(self):
         if self.flight.failures() and not self.clean_flight:
             h = self.flight.host
             self.skipTest(f"the machine did not keep time in {ATTEMPTS} flights (last: the control loop missed "
@@ -197,17 +201,23 @@ class RealtimeNodeSet(unittest.TestCase):
             shutil.rmtree(cls.tmp)
 
     def test_every_node_steps_at_200_hz_within_one_percent(self):
+        self.require_a_machine_that_kept_time()
         for node, (rate, _) in self.flight.rates.items():
-            self.assertGreater(len(reports(self.flight.health, node)), 20, f"too few health reports from {node}")
             self.assertAlmostEqual(rate, RATE_HZ, delta=RATE_TOL_HZ, msg=node)
 
-    def test_stale_inputs_are_counted_and_reported(self):
+    def test_stale_inputs_stay_within_two_percent_while_the_plant_runs(self):
+        self.require_a_machine_that_kept_time()
+        self.assertLessEqual(self.flight.stale, STALE_SHARE * self.flight.ctl_steps)
+
+    def test_every_node_reports_and_the_controller_counts_its_failsafe_steps(self):
         f = self.flight
-        self.assertLessEqual(f.stale, STALE_SHARE * f.ctl_steps)
-        # once the plant stopped, the controller flew on its failsafe and said so
+        for node in NODE_NAMES:
+            self.assertGreater(len(reports(f.health, node)), 20, f"too few health reports from {node}")
+        # once the plant stopped, the controller flew on its failsafe (hold trim) and said so
         self.assertGreater(f.stale_at_end, f.stale + 100)
 
     def test_tracking_is_within_twenty_percent_of_the_in_process_run(self):
+        self.require_a_machine_that_kept_time()
         for (ch, part), (a, b) in self.flight.tracking.items():
             self.assertLessEqual(abs(a - b), TRACKING_TOL * b, f"{ch} {part}")
 
@@ -225,4 +235,7 @@ if __name__ == "__main__":
     if ARGS.inner:
         fly_realtime(Path(ARGS.inner[0]), int(ARGS.inner[1]))
         sys.exit(0)
-    unittest.main(argv=[sys.argv[0], *rest], verbosity=2)
+    run = unittest.main(argv=[sys.argv[0], *rest], verbosity=2, exit=False).result
+    # 77 (ctest SKIP_RETURN_CODE): everything that ran passed, and the timing criteria were
+    # skipped because the machine never kept time; a failure anywhere is exit 1 as usual.
+    sys.exit(1 if not run.wasSuccessful() else 77 if run.skipped else 0)

@@ -60,7 +60,7 @@ so that a restarted node rejoins fast).
 It exits 0 when the run ended and every node exited 0. If a node exits non-zero,
 dies, or stops on its own too early, it stops the others and exits 1 naming
 that node and its log. On SIGINT/SIGTERM/SIGHUP it stops every node it started
-(SIGTERM, then SIGKILL after FCS_STOP_GRACE_S seconds, default 3) and exits 0
+(SIGTERM, then SIGKILL after FCS_STOP_GRACE_S seconds, default 5) and exits 0
 if this was an open-ended realtime run that stopped cleanly, else 128+signal.
 Bad arguments or missing binaries: exit 2, nothing started.
 
@@ -398,8 +398,8 @@ else
 fi
 
 # ---------------------------------------------------------------- processes
-grace_s=${FCS_STOP_GRACE_S:-3}
-[[ $grace_s =~ ^[0-9]+$ ]] || grace_s=3
+grace_s=${FCS_STOP_GRACE_S:-5}  # > a node's stop: loop end, 1 s ack wait, 2 s teardown watchdog
+[[ $grace_s =~ ^[0-9]+$ ]] || grace_s=5
 finish_s=15          # once one node ended by itself, the others have this long to end too
 declare -A names=() ticks=() live=() self_end=() signalled=()
 order=()             # PIDs in start order

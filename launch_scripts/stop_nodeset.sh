@@ -6,7 +6,7 @@
 # Signals only processes of RUN_DIR/nodes.pids that still run and are still
 # the node they were (argv[0] and start time checked, so a reused PID is left
 # alone). While the run's start_nodeset.sh runs, it gets the SIGTERM and stops
-# its nodes itself (one SIGTERM each, SIGKILL after 3 s); otherwise the nodes
+# its nodes itself (one SIGTERM each, SIGKILL after 5 s); otherwise the nodes
 # get SIGTERM from here, and SIGKILL when still running 3 s later.
 # Exit 0 when nothing of the run is left running, 1 if something could not be
 # stopped, 2 for bad usage or no such run.
@@ -19,7 +19,7 @@ repo=$(dirname "$here")
 # shellcheck source=lib_nodeset.sh
 source "$here/lib_nodeset.sh"
 prog=stop_nodeset.sh
-grace_s=3
+grace_s=5  # as start_nodeset.sh's FCS_STOP_GRACE_S default
 
 usage_error() {
   printf '%s: %s\n' "$prog" "$1" >&2
@@ -98,7 +98,7 @@ wait_gone() {  # wait_gone TENTHS: until no target runs, at most TENTHS/10 s
 
 if [[ -n $launcher ]]; then
   # One stop request per node: start_nodeset.sh sends it (a node that gets a
-  # second SIGTERM while stopping can hang or abort), then SIGKILLs after 3 s.
+  # second SIGTERM while stopping can hang or abort), then SIGKILLs after 5 s.
   kill -TERM "$launcher" 2>/dev/null || true
   printf 'SIGTERM            %-20s pid %s (it stops its nodes)\n' start_nodeset.sh "$launcher"
   wait_gone $(((grace_s + 3) * 10)) || true

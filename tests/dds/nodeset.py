@@ -30,7 +30,7 @@ class NodeSet:
     def wait(self, name, timeout):
         return self.procs[name].wait(timeout=timeout)
 
-    def stop_all(self, grace_s=3.0):
+    def stop_all(self, grace_s=5.0):
         for p in self.procs.values():
             if p.poll() is None:
                 p.send_signal(signal.SIGTERM)

@@ -93,9 +93,10 @@ class RunTimer {
   std::int64_t end_ns_ = 0;
 };
 
-/// How long a node's DDS teardown (entities and participant) may take once its run is
-/// over: normally well under 1 s (the acknowledgement wait comes before it).
-constexpr double kTeardownLimitS = 5.0;
+/// How long a node's DDS teardown (deleting its entities and participant) may take once
+/// its run is over and its samples were acknowledged (or 1 s passed): normally well under
+/// 0.1 s. start_nodeset.sh's stop grace (5 s) covers the loop's end, the 1 s wait and this.
+constexpr double kTeardownLimitS = 2.0;
 
 }  // namespace
 
@@ -252,15 +253,14 @@ int NodeContext::run(Drive drive, const std::function<bool(Event)>& poll, const 
   if (!participant.flush(1.0)) log->warn("some samples were not acknowledged by every reader within 1 s of the end");
   const int sig = stopSignal().load();
   const bool interrupted = !ended && sig != 0 && lockstep() && !loop.signal_ends_run;
+  if (interrupted) log->warn("interrupted by signal {} after {} steps, before the end of the lockstep run", sig, steps);
+  else log->info("stopping after {} steps", steps);
   const int rc = interrupted ? 128 + sig : 0;
-  armTeardownWatchdog(kTeardownLimitS, rc);  // should the race (or another hang) strike anyway
+  // A reader that left without acknowledging (a killed peer, or one whose participant is
+  // going away right now) keeps the heartbeat running, so the race can still strike.
+  armTeardownWatchdog(kTeardownLimitS, rc);
   health_.reset();
-  if (interrupted) {
-    log->warn("interrupted by signal {} after {} steps, before the end of the lockstep run", sig, steps);
-    return rc;
-  }
-  log->info("stopping after {} steps", steps);
-  return 0;
+  return rc;
 }
 
 void NodeContext::writeLatency(const std::string& what, const LatencyLog& samples) const {

@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
       return "measurement, estimate and reference of step " + std::to_string(next_step);
     };
     ctx.log->info("EKF {}", ekf_in ? "in" : "out");
-    return ctx.run(Drive::kInput, [&](Event) {
+    return ctx.run(Drive::kInput, [&](Event event) {
       if (ctx.counters().steps == 0) {
         const bool ready =
             measured.matchedWriters() > 0 && estimate.matchedWriters() > 0 && reference.matchedWriters() > 0;
@@ -91,7 +91,10 @@ int main(int argc, char** argv) {
         const std::int64_t now_ns = monotonicNs();
         const bool driven_by_estimate = ekf_in && supervisor.output().mode == ControllerMode::kNominal;
         const bool driver = driven_by_estimate ? new_e : new_m;
-        if (!driver && now_ns - last_step_ns < period_ns + period_ns / 2) return true;  // watchdog step when overdue
+        // A watchdog step when the driver is overdue: on the executor's watchdog (no input at
+        // all for 1.5 periods, then once a period), or on another input once 1.5 periods passed.
+        const bool overdue = event == Event::kDeadline || now_ns - last_step_ns >= period_ns + period_ns / 2;
+        if (!driver && !overdue) return true;
         last_step_ns = now_ns;
         k = new_m ? m.value.step : last_k + 1;
         now_s = static_cast<double>(now_ns) * 1e-9;

@@ -3,7 +3,7 @@
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
 add_library(fcs_runtime src/dds.cpp src/convert.cpp src/executor.cpp src/node.cpp src/start_gate.cpp src/alloc_count.cpp
-            src/event_log.cpp src/security.cpp src/teardown_watchdog.cpp)
+            src/event_log.cpp src/security.cpp src/stop_relay.cpp src/teardown_watchdog.cpp)
 add_library(fcs::runtime ALIAS fcs_runtime)
 target_include_directories(fcs_runtime PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -1,4 +1,7 @@
 // fcs_record --out DIR: every fcs topic to one CSV each (doubles at %.17g, lossless).
+// actuators_command.csv also has the rest of the command's header (seq, stamp_ns, version),
+// so that it holds every field of the sample (tests/dds/test_cyclone_interop.py matches
+// another vendor's decoding against it by seq).
 // Stops on SIGINT/SIGTERM, or once every topic that has a writer has --count N
 // samples (each topic has its own listener, so counting one of them would cut
 // others short). In lockstep it reads TRANSIENT_LOCAL, so it also gets what was
@@ -34,6 +37,7 @@ class Csv {
   }
   void value(double v) { std::fprintf(file_, ",%.17g", v); }
   void text(const std::string& s) { std::fprintf(file_, ",%s", s.c_str()); }
+  void whole(unsigned long long v) { std::fprintf(file_, ",%llu", v); }
   template <class Array>
   void values(const Array& a) {
     for (double v : a) value(v);
@@ -64,7 +68,7 @@ int main(int argc, char** argv) {
     Csv truth_csv(out_dir / "plant_truth.csv",
                   "t_s,pn,pe,pd,u,v,w,phi,theta,psi,p,q,r,servo_a,servo_e,servo_r,servo_rate_a,servo_rate_e,"
                   "servo_rate_r,surf_a,surf_e,surf_r,V_mps,alpha_rad,beta_rad,thrust_N");
-    Csv cmd_csv(out_dir / "actuators_command.csv", "cmd_da_rad,cmd_de_rad,cmd_dr_rad,mode");
+    Csv cmd_csv(out_dir / "actuators_command.csv", "cmd_da_rad,cmd_de_rad,cmd_dr_rad,mode,seq,stamp_ns,version");
     Csv est_csv(out_dir / "estimate.csv", "t_s,alpha,beta,p,q,r,P_alpha,P_beta,P_p,P_q,P_r,nu_alpha,nu_beta,nu_p,nu_q,nu_r,nis,valid,updated,outliers");
     const char* sensor_cols = "t_s,alpha_rad,beta_rad,p_radps,q_radps,r_radps,phi_rad,theta_rad,psi_rad,V_mps,h_m,servo_a,servo_e,servo_r,thrust_N";
     Csv clean_csv(out_dir / "sensors_clean.csv", sensor_cols);
@@ -100,6 +104,9 @@ int main(int argc, char** argv) {
       cmd_csv.begin(m.header());
       cmd_csv.values(m.delta_cmd_rad());
       cmd_csv.value(static_cast<double>(m.mode()));
+      cmd_csv.whole(m.header().seq());
+      cmd_csv.whole(m.header().stamp_ns());
+      cmd_csv.whole(m.header().version());
       cmd_csv.end();
     });
     EstimateReader estimate(participant, kTopicEstimate, [&](const msg::StateEstimate& m) {

@@ -1,5 +1,6 @@
 # Concurrency tests (label runtime) of the node runtime's thread hand-offs: LatestBox (listener ->
-# executor), Wakeup, the Executor's stop, QueuedWriter's publisher thread, the teardown watchdog. No DDS
+# executor), Wakeup, the Executor's stop and watchdog, the stop relay (signal -> waiting
+# executor), QueuedWriter's publisher thread, the teardown watchdog. No DDS
 # participant: the executor and the allocation counter are compiled in directly,
 # and QueuedWriter runs over a test sink, so FCS_BUILD_DDS=OFF builds them too
 # (the TSan stage of launch_scripts/test.sh does: -DFCS_SANITIZE=thread).
@@ -10,7 +11,9 @@ add_executable(fcs_runtime_tests
   test_wakeup.cpp
   test_executor.cpp
   test_teardown_watchdog.cpp
+  test_stop_relay.cpp
   ${_rt}/src/executor.cpp
+  ${_rt}/src/stop_relay.cpp
   ${_rt}/src/teardown_watchdog.cpp
   ${_rt}/src/alloc_count.cpp)
 target_include_directories(fcs_runtime_tests PRIVATE ${_rt}/include)

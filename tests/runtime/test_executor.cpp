@@ -1,6 +1,8 @@
 // The executor stopped from another thread (the signal handler's stop flag):
 // input-driven and timer-driven runs end cleanly, with at most one poll after
 // the stop is set; the listener -> box -> executor hand-off stays consistent.
+// The realtime watchdog in simulated time: it never drifts, however many inputs
+// come per period.
 #include "fcs/runtime/executor.hpp"
 
 #include <gtest/gtest.h>
@@ -10,6 +12,7 @@
 #include <chrono>
 #include <cstdint>
 #include <thread>
+#include <vector>
 
 #include "fcs/runtime/clock.hpp"
 #include "fcs/runtime/latest_box.hpp"
@@ -20,6 +23,7 @@ using fcs::runtime::Drive;
 using fcs::runtime::Event;
 using fcs::runtime::Executor;
 using fcs::runtime::ExecutorConfig;
+using fcs::runtime::InputWait;
 using fcs::runtime::LatestBox;
 using fcs::runtime::RunMode;
 using fcs::runtime::Stamped;
@@ -172,6 +176,115 @@ TEST(Executor, PollFalseEndsRun) {
     EXPECT_EQ(polls, 20);
     EXPECT_EQ(executor.stats().wakeups.load(), 20u);
   }
+}
+
+/// Simulated time for the input-driven executor: inputs come at scripted times, and a
+/// wait jumps to the next input or to the deadline. Inputs that came while the poll ran
+/// are one batch, reported at once (as the Wakeup coalesces notifications).
+class SimulatedInputs final : public InputWait {
+ public:
+  explicit SimulatedInputs(std::vector<std::int64_t> inputs_ns) : inputs_(std::move(inputs_ns)) {}
+  std::int64_t nowNs() override { return now_; }
+  bool waitUntilNs(std::int64_t deadline_ns, std::int64_t* notified_ns) override {
+    if (next_ < inputs_.size() && inputs_[next_] <= std::max(now_, deadline_ns)) {
+      *notified_ns = inputs_[next_];
+      now_ = std::max(now_, inputs_[next_]);
+      while (next_ < inputs_.size() && inputs_[next_] <= now_) ++next_;
+      return true;
+    }
+    now_ = std::max(now_, deadline_ns);
+    return false;
+  }
+  void advance(std::int64_t ns) { now_ += ns; }
+  std::int64_t lastInputNs() const { return inputs_.back(); }
+
+ private:
+  std::vector<std::int64_t> inputs_;
+  std::size_t next_ = 0;
+  std::int64_t now_ = 0;
+};
+
+// GIVEN a realtime input-driven executor (the controller's: its measurement, estimate and
+// reference each wake it) and 1, 2 or 3 inputs per period for 60 s, with a 4-period silence
+// every 2 s and a last silence at the end
+// WHEN it runs (each poll costs 50 us of simulated time)
+// THEN no watchdog event comes while the inputs flow, and after every last input the first
+// one comes exactly 1.5 periods later, then one per period: the deadline never drifts
+// (issue 11: it moved a period ahead per extra input, and the controller fell silent).
+TEST(Executor, RealtimeWatchdogNeverDriftsWhateverTheInputsPerPeriod) {
+  constexpr std::int64_t kPeriod = 5'000'000, kPollCost = 50'000;
+  constexpr std::int64_t kFlightPeriods = 60 * 200, kBurstPeriods = 400, kSilencePeriods = 4;
+  for (int per_period : {1, 2, 3}) {
+    SCOPED_TRACE(std::to_string(per_period) + " inputs per period");
+    std::vector<std::int64_t> inputs;
+    std::vector<std::int64_t> last_before_silence;
+    for (std::int64_t k = 0; k < kFlightPeriods; ++k) {
+      if (k % kBurstPeriods >= kBurstPeriods - kSilencePeriods) continue;  // silent
+      for (int j = 0; j < per_period; ++j) inputs.push_back(kPeriod + k * kPeriod + j * kPeriod / (per_period + 1));
+      if (k % kBurstPeriods == kBurstPeriods - kSilencePeriods - 1) last_before_silence.push_back(inputs.back());
+    }
+    SimulatedInputs sim(inputs);
+    ExecutorConfig c;
+    c.mode = RunMode::kRealtime;
+    c.drive = Drive::kInput;
+    c.period_s = 0.005;
+    std::atomic<bool> stop{false};
+    Executor executor(c, sim, stop);
+    std::vector<std::int64_t> watchdog_ns;
+    std::uint64_t input_polls = 0;
+    executor.run([&](Event e) {
+      if (e == Event::kInput) ++input_polls;
+      else watchdog_ns.push_back(sim.nowNs());
+      sim.advance(kPollCost);
+      return sim.nowNs() < sim.lastInputNs() + 10 * kPeriod;
+    });
+    EXPECT_EQ(input_polls, inputs.size()) << "every input woke the executor";
+    ASSERT_EQ(last_before_silence.size(), kFlightPeriods / kBurstPeriods);
+    for (const std::int64_t last : last_before_silence) {
+      // The watchdog events of this silence: after `last`, before the next input.
+      std::vector<std::int64_t> events;
+      for (const std::int64_t t : watchdog_ns)
+        if (t > last && t < last + (kSilencePeriods + 1) * kPeriod) events.push_back(t);
+      ASSERT_GE(events.size(), 2u) << "silence after " << last << " ns";
+      EXPECT_EQ(events[0] - last, kPeriod + kPeriod / 2) << "first watchdog event after the input at " << last
+                                                         << " ns (drift: the deadline ran ahead)";
+      for (std::size_t i = 1; i < events.size(); ++i) EXPECT_EQ(events[i] - events[i - 1], kPeriod);
+    }
+    std::uint64_t during_flight = 0;  // watchdog events while inputs came at least once a period
+    for (const std::int64_t t : watchdog_ns) {
+      bool in_silence = false;
+      for (const std::int64_t last : last_before_silence)
+        if (t > last && t < last + (kSilencePeriods + 1) * kPeriod) in_silence = true;
+      if (!in_silence && t < sim.lastInputNs()) ++during_flight;
+    }
+    EXPECT_EQ(during_flight, 0u) << "a watchdog event while the inputs flowed";
+    EXPECT_EQ(executor.stats().overruns.load(), 0u);
+  }
+}
+
+// GIVEN a realtime input-driven executor whose poll, on a watchdog event, takes 3.2 periods
+// THEN the next watchdog events skip ahead on the period grid, counted as overruns.
+TEST(Executor, RealtimeWatchdogOverrunSkipsAheadAndCounts) {
+  constexpr std::int64_t kPeriod = 5'000'000;
+  SimulatedInputs sim({kPeriod});
+  ExecutorConfig c;
+  c.mode = RunMode::kRealtime;
+  c.period_s = 0.005;
+  std::atomic<bool> stop{false};
+  Executor executor(c, sim, stop);
+  std::vector<std::int64_t> watchdog_ns;
+  executor.run([&](Event e) {
+    if (e == Event::kDeadline) {
+      watchdog_ns.push_back(sim.nowNs());
+      if (watchdog_ns.size() == 1) sim.advance(3 * kPeriod + kPeriod / 5);
+    }
+    return watchdog_ns.size() < 3;
+  });
+  ASSERT_EQ(watchdog_ns.size(), 3u);
+  EXPECT_EQ(watchdog_ns[0], kPeriod + kPeriod * 3 / 2);
+  EXPECT_EQ(watchdog_ns[1], watchdog_ns[0] + 4 * kPeriod);  // periods 1-3 after it were missed
+  EXPECT_EQ(watchdog_ns[2], watchdog_ns[1] + kPeriod);
+  EXPECT_EQ(executor.stats().overruns.load(), 3u);
 }
 
 }  // namespace

@@ -4,7 +4,6 @@
 #include <sys/mman.h>
 #include <time.h>
 
-#include <chrono>
 
 #include "fcs/runtime/alloc_count.hpp"
 #include "fcs/runtime/clock.hpp"
@@ -32,7 +31,10 @@ const char* tryRealtimeScheduling(int fifo_priority) {
 }
 
 Executor::Executor(const ExecutorConfig& config, Wakeup& wakeup, const std::atomic<bool>& stop)
-    : config_(config), wakeup_(wakeup), stop_(stop) {}
+    : config_(config), wakeup_wait_(&wakeup), wait_(wakeup_wait_), stop_(stop) {}
+
+Executor::Executor(const ExecutorConfig& config, InputWait& wait, const std::atomic<bool>& stop)
+    : config_(config), wakeup_wait_(nullptr), wait_(wait), stop_(stop) {}
 
 bool Executor::counted(const std::function<bool(Event)>& poll, Event e) {
   if (stats_.wakeups.load(std::memory_order_relaxed) <= config_.warmup_iterations) return poll(e);
@@ -72,20 +74,35 @@ void Executor::runTimer(const std::function<bool(Event)>& poll) {
 }
 
 void Executor::runInput(const std::function<bool(Event)>& poll) {
-  const double wait_s = config_.mode == RunMode::kRealtime ? config_.period_s : config_.lockstep_wait_s;
-  const auto wait = std::chrono::nanoseconds(static_cast<std::int64_t>(wait_s * 1e9));
-  auto deadline = std::chrono::steady_clock::now() + wait;
   const bool realtime = config_.mode == RunMode::kRealtime;
+  const auto period = static_cast<std::int64_t>(config_.period_s * 1e9);
+  // Realtime: the watchdog fires watchdog_periods after the last input (the first
+  // overdue one), then once a period. Lockstep: a bounded wait after every wake-up.
+  const auto after_input = static_cast<std::int64_t>(
+      (realtime ? config_.period_s * config_.watchdog_periods : config_.lockstep_wait_s) * 1e9);
+  std::int64_t deadline = wait_.nowNs() + after_input;
   while (!stop_.load(std::memory_order_relaxed)) {
     std::int64_t notified_ns = 0;
-    const bool input = wakeup_.waitUntil(deadline, &notified_ns);
-    if (input && realtime) lateness_.record(monotonicNs() - notified_ns);
+    const bool input = wait_.waitUntilNs(deadline, &notified_ns);
+    if (stop_.load(std::memory_order_relaxed)) return;  // a stop request interrupts the wait
+    const std::int64_t woke = wait_.nowNs();
+    if (input && realtime) lateness_.record(woke - notified_ns);
     stats_.wakeups.fetch_add(1, std::memory_order_relaxed);
     if (!input) stats_.deadlines.fetch_add(1, std::memory_order_relaxed);
     if (!counted(poll, input ? Event::kInput : Event::kDeadline)) return;
-    if (!input || config_.mode == RunMode::kLockstep) deadline = std::chrono::steady_clock::now() + wait;
-    else deadline += wait;  // realtime watchdog stays on the period grid
-    if (deadline < std::chrono::steady_clock::now()) deadline = std::chrono::steady_clock::now() + wait;
+    // From the wake-up, never from the old deadline: an input can only pull the watchdog
+    // back to 1.5 periods from now, so it is never further ahead than that.
+    if (input || !realtime) {
+      deadline = woke + after_input;
+      continue;
+    }
+    deadline += period;  // silent: once a period on the grid of the first watchdog event
+    const std::int64_t now = wait_.nowNs();
+    if (now >= deadline) {  // the poll overran one or more periods: count them and skip ahead
+      const std::int64_t missed = (now - deadline) / period + 1;
+      stats_.overruns.fetch_add(static_cast<std::uint64_t>(missed), std::memory_order_relaxed);
+      deadline += missed * period;
+    }
   }
 }
 

@@ -9,17 +9,19 @@
 #include "fcs/config/default_dir.hpp"
 #include "fcs/config/load.hpp"
 #include "fcs/runtime/convert.hpp"
+#include "fcs/runtime/stop_relay.hpp"
 #include "fcs/runtime/teardown_watchdog.hpp"
 
 namespace fcs::runtime {
 namespace {
 
-// Only an atomic store: async-signal-safe. (Waking the executor through its
-// mutex hung nodes on a second SIGTERM during shutdown.) The executor checks the
-// flag at every deadline, so a stop takes at most one wait (0.5 s in lockstep).
+// Atomic stores and one write(2): async-signal-safe. (Waking the executor through
+// its mutex here hung nodes on a second SIGTERM during shutdown.) The stop relay's
+// thread interrupts the executor's wait, so a stop is seen at once (stop_relay.hpp).
 void onSignal(int sig) {
   stopSignal().store(sig);
   stopFlag().store(true);
+  relayStopRequest();
 }
 
 std::shared_ptr<spdlog::logger> makeLogger(const std::string& node, const NodeOptions& o) {
@@ -135,6 +137,7 @@ void addNodeOptions(CLI::App& app, NodeOptions& o) {
 }
 
 void installSignalHandlers() {
+  startStopRelay();
   struct sigaction sa{};
   sa.sa_handler = onSignal;
   sigemptyset(&sa.sa_mask);

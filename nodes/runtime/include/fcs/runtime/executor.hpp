@@ -4,12 +4,19 @@
 //    clock_nanosleep(TIMER_ABSTIME): next += period; overruns counted and
 //    skipped ahead.
 //  - realtime, input-driven (noise, EKF, controller): steps on the arrival of
-//    the driving input; the period is the watchdog deadline.
+//    the driving input; a watchdog event (Event::kDeadline) comes 1.5 periods
+//    after the last input, then once a period while none comes. Its deadline is
+//    set from the last wake-up only, never advanced by an input, so it cannot
+//    drift however many inputs come per period (issue 11: it did, by a period
+//    per extra input, and the controller fell silent for seconds).
 //  - lockstep: steps on input only; the deadline is a bounded wait that is reported.
+// A stop request (the stop flag, with the Wakeup interrupted: stop_relay.hpp)
+// ends an input-driven wait at once; a timer-driven one sleeps at most a period.
 #include <atomic>
 #include <cstdint>
 #include <functional>
 
+#include "fcs/runtime/clock.hpp"
 #include "fcs/runtime/latency_log.hpp"
 #include "fcs/runtime/wakeup.hpp"
 
@@ -23,6 +30,8 @@ struct ExecutorConfig {
   Drive drive = Drive::kInput;
   double period_s = 0.005;
   double lockstep_wait_s = 0.5;  ///< poll(kDeadline) after this long without input in lockstep
+  /// Realtime, input-driven: the first watchdog event comes this many periods after the last input.
+  double watchdog_periods = 1.5;
   /// Loop iterations before heap allocations inside poll() are counted.
   std::uint64_t warmup_iterations = 200;
 };
@@ -46,12 +55,25 @@ struct ExecutorStats {
   std::int64_t takeMaxLateness() { return max_lateness_ns.exchange(0, std::memory_order_relaxed); }
 };
 
+/// Where an input-driven executor waits and reads the time: the node's Wakeup on
+/// CLOCK_MONOTONIC, or a simulated clock in tests (tests/runtime/test_executor.cpp).
+class InputWait {
+ public:
+  virtual ~InputWait() = default;
+  virtual std::int64_t nowNs() = 0;
+  /// Until an input is notified (true, with the batch's first notification time),
+  /// the deadline passes, or the wait is interrupted (false).
+  virtual bool waitUntilNs(std::int64_t deadline_ns, std::int64_t* notified_ns) = 0;
+};
+
 /// Requests SCHED_FIFO and mlockall when permitted; returns a one-line report.
 const char* tryRealtimeScheduling(int fifo_priority);
 
 class Executor {
  public:
   Executor(const ExecutorConfig& config, Wakeup& wakeup, const std::atomic<bool>& stop);
+  /// Input-driven runs wait on `wait` (a simulated clock in tests).
+  Executor(const ExecutorConfig& config, InputWait& wait, const std::atomic<bool>& stop);
 
   /// Runs until poll returns false or stop is set.
   void run(const std::function<bool(Event)>& poll);
@@ -66,8 +88,19 @@ class Executor {
   /// poll(e), counting its heap allocations once warmed up.
   bool counted(const std::function<bool(Event)>& poll, Event e);
 
+  /// The real InputWait: the node's Wakeup on CLOCK_MONOTONIC.
+  struct WakeupWait final : InputWait {
+    explicit WakeupWait(Wakeup* w) : wakeup(w) {}
+    std::int64_t nowNs() override { return monotonicNs(); }
+    bool waitUntilNs(std::int64_t deadline_ns, std::int64_t* notified_ns) override {
+      return wakeup->waitUntilNs(deadline_ns, notified_ns);
+    }
+    Wakeup* wakeup;
+  };
+
   ExecutorConfig config_;
-  Wakeup& wakeup_;
+  WakeupWait wakeup_wait_;
+  InputWait& wait_;
   const std::atomic<bool>& stop_;
   ExecutorStats stats_;
   LatencyLog lateness_{200 * 600};

@@ -18,6 +18,7 @@
 #include "fcs/runtime/convert.hpp"
 #include "fcs/runtime/executor.hpp"
 #include "fcs/runtime/latest_box.hpp"
+#include "fcs/runtime/stop_relay.hpp"
 
 namespace fcs::runtime {
 
@@ -113,6 +114,11 @@ class NodeContext {
   const RunMode mode;
   std::shared_ptr<spdlog::logger> log;
   Wakeup wakeup;
+
+ private:
+  StopSubscription stop_wakes_{wakeup};  ///< a SIGINT/SIGTERM interrupts the executor's wait
+
+ public:
   Participant participant;
 
   bool lockstep() const { return mode == RunMode::kLockstep; }
@@ -169,27 +175,21 @@ class NodeContext {
   /// on_sample(sample), and ends after the last step of a lockstep run. In
   /// lockstep the steps must come in order 0, 1, 2, ...: a repeated step is
   /// dropped (counted as rejected), a skipped one is an error.
-  /// In realtime, on_silence(k) is called for step k when a period and a half
-  /// passed without a sample (then once a period), once the first one came.
+  /// In realtime, on_silence(k) is called for step k on each watchdog event of the
+  /// executor: a period and a half without a sample, then once a period (once the first one came).
   template <class T, class Ready, class OnSample, class OnSilence>
   int relay(LatestBox<T>& box, Ready ready, OnSample on_sample, OnSilence on_silence) {
     std::uint64_t seen = 0;
     std::int64_t next = 0;
-    const auto period_ns = static_cast<std::int64_t>(config.plant.Ts_s * 1e9);
-    std::int64_t due_ns = 0;  // realtime: when the next sample is overdue
     waiting_for = [&] { return "the input of step " + std::to_string(next); };
-    return run(Drive::kInput, [&](Event) {
+    return run(Drive::kInput, [&](Event event) {
       if (next == 0) counters().state = ready() ? msg::NODE_READY : msg::NODE_STARTING;
       const Stamped<T>& in = box.read();
       if (in.count == seen) {
-        if (!lockstep() && seen > 0 && monotonicNs() >= due_ns) {
-          on_silence(next++);
-          due_ns += period_ns;
-        }
+        if (!lockstep() && seen > 0 && event == Event::kDeadline) on_silence(next++);
         return true;
       }
       seen = in.count;
-      due_ns = monotonicNs() + period_ns + period_ns / 2;
       const std::int64_t k = stepOf(in.value);
       if (lockstep()) {
         if (k < next) {

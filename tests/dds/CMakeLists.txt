@@ -64,3 +64,27 @@ add_test(NAME dds_process_faults
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_process_faults.py
                  --bin-dir ${CMAKE_BINARY_DIR}/nodes --repo ${PROJECT_SOURCE_DIR})
 set_tests_properties(dds_process_faults PROPERTIES LABELS "dds" TIMEOUT 300 RUN_SERIAL TRUE)
+# Another vendor's DDS sees the set (docs/discovery.md): a Cyclone DDS subscriber (types from our IDL
+# through Cyclone's idlc) discovers the realtime set's participants over loopback multicast and decodes
+# fcs/actuators/command as fcs_record recorded it; a second interface in the namespace sends nothing.
+# Built only where Cyclone DDS and idlc are installed (cyclonedds-dev, cyclonedds-tools: install_deps.sh).
+find_package(CycloneDDS CONFIG QUIET)
+find_program(FCS_IDLC idlc)
+if(CycloneDDS_FOUND AND FCS_IDLC)
+  add_subdirectory(cyclone)
+  add_test(NAME dds_cyclone_interop
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_cyclone_interop.py
+                   --bin-dir ${CMAKE_BINARY_DIR}/nodes --subscriber $<TARGET_FILE:fcs_cyclone_subscriber>)
+  set_tests_properties(dds_cyclone_interop PROPERTIES LABELS "dds" TIMEOUT 180 RUN_SERIAL TRUE)
+else()
+  message(STATUS "Cyclone DDS or its idlc not found (cyclonedds-dev, cyclonedds-tools): dds_cyclone_interop is not built")
+endif()
+# The realtime watchdog and the end of a run (issue 11): 60 s of flight, then every controller
+# input stops (commands go on, hold trim); 10 runs in a row end with their --duration; SIGTERM
+# stops a node that receives nothing at once. Exit 77: the machine never kept time for the gap criterion.
+foreach(_case CommandsGoOnWhenEveryInputStops EveryNodeEndsWithItsRun SigtermStopsAnIdleNodeAtOnce)
+  add_test(NAME dds_watchdog_${_case}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_watchdog.py
+                   --bin-dir ${CMAKE_BINARY_DIR}/nodes --repo ${PROJECT_SOURCE_DIR} ${_case})
+  set_tests_properties(dds_watchdog_${_case} PROPERTIES LABELS "dds" TIMEOUT 900 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+endforeach()

@@ -8,9 +8,9 @@ asserted. Runs in a private network namespace when root.
 
 These criteria hold the machine to a schedule, and a shared VM does not always
 keep one: its hypervisor takes the CPUs away for milliseconds at a time (steal).
-So a control runs beside each flight: a bare 200 Hz sleep loop at SCHED_FIFO 90,
-above every node's executor (80), with nothing else to do, so that only the
-machine can make it late. A flight is judged when the criteria all hold, or when
+So a control runs beside each flight (machine.py): a bare 200 Hz sleep loop at
+SCHED_FIFO 90, above every node's executor (80), with nothing else to do, so that
+only the machine can make it late. A flight is judged when the criteria all hold, or when
 the control kept time (it missed at most HOST_MISS_SHARE of its deadlines by more
 than a period, half the 1 % rate budget): then a miss is the node set's. A flight
 whose control missed more is flown again, up to ATTEMPTS flights; if the machine
@@ -28,11 +28,11 @@ import shutil
 import subprocess
 import sys
 import tempfile
-import time
 import unittest
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
+from machine import cpu_ticks, describe_probe, read_probe, start_probe  # noqa: E402
 from netns import run_isolated  # noqa: E402
 from nodeset import NODES, NodeSet  # noqa: E402
 
@@ -59,36 +59,9 @@ def fly_realtime(run_dir, domain):
             assert rc == 0, f"{name} exited {rc}:\n{ns.log(name)}"
 
 
-def host_probe(seconds, out):
-    """The control: a 200 Hz absolute-deadline sleep loop at SCHED_FIFO 90 (SCHED_OTHER when not
-    permitted), doing nothing else; writes its lateness figures to out as JSON."""
-    try:
-        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(90))
-        sched = "SCHED_FIFO 90"
-    except OSError:
-        sched = "SCHED_OTHER (SCHED_FIFO not permitted)"
-    n = int(seconds / PERIOD_S)
-    late = []
-    nxt = time.monotonic()
-    for _ in range(n):
-        nxt += PERIOD_S
-        time.sleep(max(0.0, nxt - time.monotonic()))
-        late.append(time.monotonic() - nxt)
-    late.sort()
-    Path(out).write_text(json.dumps({"n": n, "sched": sched, "p99_us": late[int(0.99 * (n - 1))] * 1e6,
-                                     "max_us": late[-1] * 1e6,
-                                     "missed": sum(1 for v in late if v > PERIOD_S)}))
-
-
 def read_csv(path):
     with open(path) as f:
         return list(csv.DictReader(f))
-
-
-def cpu_ticks():
-    """(steal, idle + iowait, total) CPU ticks of the machine, from /proc/stat."""
-    f = [int(x) for x in Path("/proc/stat").read_text().split("\n")[0].split()[1:]]
-    return f[7], f[3] + f[4], sum(f)
 
 
 def reports(health, node):
@@ -118,14 +91,13 @@ class Flight:
     def __init__(self, tmp, index, sim_tracking):
         self.dir = tmp / f"flight{index}"
         s0 = cpu_ticks()
-        probe = subprocess.Popen([sys.executable, __file__, "--probe", str(DURATION_S + 8), str(tmp / f"probe{index}.json"),
-                                  "--bin-dir", ARGS.bin_dir, "--fcs-sim", ARGS.fcs_sim])
+        probe = start_probe(DURATION_S + 8, tmp / f"probe{index}.json")
         rc = run_isolated([sys.executable, __file__, "--inner", str(self.dir), str(150 + (os.getpid() + index) % 50),
                            "--bin-dir", ARGS.bin_dir, "--fcs-sim", ARGS.fcs_sim], timeout=DURATION_S + 90)
         s1 = cpu_ticks()
         probe.wait(timeout=60)
         assert rc == 0, "realtime node set run failed"
-        self.host = json.loads((tmp / f"probe{index}.json").read_text())
+        self.host = read_probe(tmp / f"probe{index}.json")
         total = max(1, s1[2] - s0[2])
         self.steal = (s1[0] - s0[0]) / total
         self.busy = 1.0 - (s1[1] - s0[1]) / total
@@ -158,10 +130,8 @@ class Flight:
         return self.host["missed"] > HOST_MISS_SHARE * self.host["n"]
 
     def describe(self):
-        h = self.host
         lines = [f"machine during the flight: {self.steal * 100:.1f} % steal, {self.busy * 100:.0f} % busy; "
-                 f"control loop ({h['sched']}): {h['missed']} of {h['n']} deadlines missed by more than a period, "
-                 f"p99 {h['p99_us']:.0f} us, max {h['max_us']:.0f} us"]
+                 f"{describe_probe(self.host)}"]
         lines += [f"{what}: {line}" for what, line in self.log_lines.items()]
         lines += [f"{n}: {r:.2f} Hz over {sec:.1f} s" for n, (r, sec) in self.rates.items()]
         lines.append(f"controller: {self.stale:.0f} stale inputs in {self.ctl_steps:.0f} steps while the plant ran; "
@@ -227,11 +197,7 @@ if __name__ == "__main__":
     parser.add_argument("--bin-dir", required=True)
     parser.add_argument("--fcs-sim", required=True)
     parser.add_argument("--inner", nargs=2, metavar=("RUN_DIR", "DOMAIN"))
-    parser.add_argument("--probe", nargs=2, metavar=("SECONDS", "OUT"))
     ARGS, rest = parser.parse_known_args()
-    if ARGS.probe:
-        host_probe(float(ARGS.probe[0]), ARGS.probe[1])
-        sys.exit(0)
     if ARGS.inner:
         fly_realtime(Path(ARGS.inner[0]), int(ARGS.inner[1]))
         sys.exit(0)

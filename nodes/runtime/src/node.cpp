@@ -166,7 +166,11 @@ HealthReporter::HealthReporter(Participant& p, const std::string& node, Executor
 
 void HealthReporter::stop() {
   if (!thread_.joinable()) return;
-  quit_.store(true);
+  {
+    std::lock_guard<std::mutex> lock(quit_mutex_);
+    quit_ = true;
+  }
+  quit_cv_.notify_all();
   thread_.join();
   events_.flush(log_, monotonicNs() + 1'000'000'000'000);  // what is left, whenever last logged
 }
@@ -177,8 +181,12 @@ void HealthReporter::loop() {
   msg::NodeHealth m;
   m.node(node_);
   std::int64_t last_steps = 0, last_t = monotonicNs();
-  while (!quit_.load()) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  for (bool quitting = false; !quitting;) {
+    {
+      // stop() ends the wait at once; the report after it is the last one, with the final counts
+      std::unique_lock<std::mutex> lock(quit_mutex_);
+      quitting = quit_cv_.wait_for(lock, std::chrono::milliseconds(100), [this] { return quit_; });
+    }
     const std::int64_t now = monotonicNs();
     const auto steps = static_cast<std::int64_t>(counters_.steps.load());
     stampHeader(m.header(), msg::NODE_HEALTH_VERSION, realtimeNs(), steps);

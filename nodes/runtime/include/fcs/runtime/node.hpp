@@ -4,9 +4,11 @@
 // of a node that turns each new driving sample into one output.
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <condition_variable>
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <spdlog/spdlog.h>
 #include <string>
@@ -98,7 +100,9 @@ class HealthReporter {
   spdlog::logger& log_;
   Counters counters_;
   std::unique_ptr<struct HealthWriter> writer_;
-  std::atomic<bool> quit_{false};
+  std::mutex quit_mutex_;
+  std::condition_variable quit_cv_;  ///< stop() ends the 100 ms wait at once
+  bool quit_ = false;
   std::thread thread_;
 };
 

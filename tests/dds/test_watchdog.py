@@ -218,6 +218,11 @@ class EveryNodeEndsWithItsRun(unittest.TestCase):
                 self.assertEqual(lines[-1], "launcher 0", f"run {i}: {(tmp / f'run{i}.out').read_text()}")
                 ends = dict(line.split() for line in lines[:-1])
                 self.assertEqual(len(ends), 6, f"run {i}: {ends}")
+                lags = {name: float(t_exit) - log_time(first_line(run / f"{name}.log", "] up: ")) - RUN_S
+                        for name, t_exit in ends.items()}
+                print(f"\nrun {i + 1}: exit after --duration: " +
+                      ", ".join(f"{n.replace('fcs_', '').replace('_node', '')} {v * 1e3:.0f} ms"
+                                for n, v in sorted(lags.items())), end="", flush=True)
                 for name, t_exit in ends.items():
                     up = log_time(first_line(run / f"{name}.log", "] up: "))
                     lag = float(t_exit) - up - RUN_S

@@ -17,6 +17,7 @@ add_library(fcs_core
   src/failsafe.cpp
   src/metrics.cpp
   src/validation.cpp
+  src/writer_arbiter.cpp
 )
 add_library(fcs::core ALIAS fcs_core)
 target_include_directories(fcs_core PUBLIC

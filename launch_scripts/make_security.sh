@@ -77,7 +77,8 @@ ALL_TOPICS="$T_CLOCK $T_TRUTH $T_CLEAN $T_MEAS $T_EST $T_REF $T_CMD $T_STATUS $T
 # What each node writes and reads (nodes/*/main.cpp, nodes/tools/*.cpp,
 # examples/sensor_publisher). Every node publishes fcs/health (HealthReporter);
 # the time sources (plant, replay, sensor publisher) read it for their start gate.
-# Only the controller writes fcs/actuators/command; only the plant and the
+# Only the controller (and its hot standby, an identity of its own: --standby) writes
+# fcs/actuators/command, only the EKF and its standby fcs/estimate; only the plant and the
 # sensor sources write fcs/sensors/clean; only the operator tool fcs_fault writes
 # fcs/noise/faults (the injector's fault modes). Monitors and the recorder read only.
 declare -A pub=(
@@ -85,6 +86,8 @@ declare -A pub=(
   [fcs_noise_node]="$T_MEAS $T_HEALTH"
   [fcs_ekf_node]="$T_EST $T_HEALTH"
   [fcs_controller_node]="$T_CMD $T_STATUS $T_HEALTH"
+  [fcs_controller_node_standby]="$T_CMD $T_STATUS $T_HEALTH"
+  [fcs_ekf_node_standby]="$T_EST $T_HEALTH"
   [fcs_reference_node]="$T_REF $T_HEALTH"
   [fcs_record]="$T_HEALTH"
   [fcs_echo]="$T_HEALTH"
@@ -99,6 +102,8 @@ declare -A sub=(
   [fcs_noise_node]="$T_CLEAN $T_FAULTS"
   [fcs_ekf_node]="$T_MEAS"
   [fcs_controller_node]="$T_MEAS $T_EST $T_REF"
+  [fcs_controller_node_standby]="$T_MEAS $T_EST $T_REF"
+  [fcs_ekf_node_standby]="$T_MEAS"
   [fcs_reference_node]="$T_CLOCK"
   [fcs_record]="$T_TRUTH $T_CMD $T_EST $T_CLEAN $T_MEAS $T_REF $T_STATUS $T_HEALTH"
   [fcs_echo]="$ALL_TOPICS"
@@ -109,7 +114,7 @@ declare -A sub=(
   [fcs_intruder]="$T_HEALTH"
 )
 NODES=(fcs_plant_node fcs_noise_node fcs_ekf_node fcs_controller_node fcs_reference_node
-  fcs_record fcs_echo fcs_topics fcs_replay fcs_sensor_publisher fcs_fault fcs_intruder)
+  fcs_controller_node_standby fcs_ekf_node_standby fcs_record fcs_echo fcs_topics fcs_replay fcs_sensor_publisher fcs_fault fcs_intruder)
 
 DAYS=3650
 # Grants are valid from a day ago (clock skew between hosts) to the certificates' end.

@@ -6,6 +6,7 @@
 #       --sensors plant|replay:FILE|external --ekf in|out
 #       [--duration S] [--record DIR] [--domain N] [--config DIR]
 #       [--build DIR] [--run-dir DIR] [--secure DIR] [--respawn]
+#       [--standby controller,ekf]
 #
 # See usage() below, or run it with --help.
 set -euo pipefail
@@ -24,6 +25,7 @@ usage: launch_scripts/start_nodeset.sh --mode lockstep|realtime
            --sensors plant|replay:FILE|external --ekf in|out
            [--duration S] [--record DIR] [--domain N] [--config DIR]
            [--build DIR] [--run-dir DIR] [--secure DIR] [--respawn]
+           [--standby controller,ekf]
 
 Starts fcs_reference_node, fcs_noise_node, fcs_ekf_node, fcs_controller_node,
 fcs_record (with --record) and, last, the sensor source, each with its log
@@ -52,6 +54,11 @@ fcs_record (with --record) and, last, the sensor source, each with its log
                             launch_scripts/make_security.sh DIR; docs/security.md)
   --respawn                 realtime only: restart a node that dies instead of
                             stopping the set (see below)
+  --standby LIST            also start a hot standby of these nodes (controller,
+                            ekf or both, comma separated): fcs_controller_node_standby
+                            / fcs_ekf_node_standby, the same binary with --standby;
+                            it computes every step, and its samples are used only
+                            while the primary is silent (docs/fault-tolerance.md)
 
 The nodes use the local-only DDS profile of <config>/dds/profiles.xml (shared
 memory and UDP on 127.0.0.1; with --respawn UDP on 127.0.0.1 only, fcs_local_udp,
@@ -98,6 +105,7 @@ declare -A allowed=(
   [--config]="a config directory"
   [--build]="a build directory"
   [--run-dir]="a directory for logs and PID files"
+  [--standby]="controller, ekf or controller,ekf"
   [--secure]="a directory made by launch_scripts/make_security.sh"
 )
 
@@ -259,7 +267,7 @@ respawn_summary() {  # sets rs_summary: " (restarted: NAME Nx, ...)", or "" with
 
 # ---------------------------------------------------------------- arguments
 mode="" sensors="" ekf="" duration="" record="" domain=0 config="" build=build run_dir="" respawn=0
-secure=""
+secure="" standby=""
 while (($# > 0)); do
   opt=$1 val="" inline=0
   if [[ $opt == --*=* ]]; then
@@ -276,7 +284,7 @@ while (($# > 0)); do
       shift
       continue
       ;;
-    --mode | --sensors | --ekf | --duration | --record | --domain | --config | --build | --run-dir | --secure)
+    --mode | --sensors | --ekf | --duration | --record | --domain | --config | --build | --run-dir | --secure | --standby)
       if ((!inline)); then
         if (($# < 2)) || [[ $2 == --* ]]; then
           usage_error "$opt needs a value: ${allowed[$opt]}"
@@ -286,7 +294,7 @@ while (($# > 0)); do
       fi
       ;;
     -*)
-      usage_error "unknown option '$opt' (allowed: --mode --sensors --ekf --duration --record --domain --config --build --run-dir --secure --respawn --help)"
+      usage_error "unknown option '$opt' (allowed: --mode --sensors --ekf --duration --record --domain --config --build --run-dir --secure --standby --respawn --help)"
       ;;
     *) usage_error "unexpected argument '$opt' (the script takes options only; see --help)" ;;
   esac
@@ -302,6 +310,7 @@ while (($# > 0)); do
     --build) build=$val ;;
     --run-dir) run_dir=$val ;;
     --secure) secure=$val ;;
+    --standby) standby=$val ;;
   esac
 done
 
@@ -322,6 +331,17 @@ case $sensors in
   "") usage_error "--sensors is required: plant, replay:FILE or external" ;;
   *) usage_error "bad --sensors '$sensors': allowed plant, replay:FILE or external" ;;
 esac
+standby_controller=0 standby_ekf=0
+if [[ -n $standby ]]; then
+  IFS=, read -ra standby_list <<<"$standby"
+  for s in "${standby_list[@]}"; do
+    case $s in
+      controller) standby_controller=1 ;;
+      ekf) standby_ekf=1 ;;
+      *) usage_error "bad --standby '$standby': allowed ${allowed[--standby]}" ;;
+    esac
+  done
+fi
 case $ekf in
   in | out) ;;
   "") usage_error "--ekf is required: in or out" ;;
@@ -421,22 +441,23 @@ describe_exit() {
   fi
 }
 
-# start_node NAME SELF_END ARGS...: starts bin_dir/NAME ARGS... in the
+# start_node NAME SELF_END ARGS...: starts bin_dir/NAME ARGS... (NAME_standby: bin_dir/NAME --standby ARGS...) in the
 # background with its log; SELF_END=1 when it ends by itself at the end of the
 # run. Job control is on for the fork only: the node gets a process group of
 # its own, so a Ctrl-C on the terminal reaches this script only, and each node
 # gets a single SIGTERM, from teardown (a second one can hang or crash a
 # stopping node).
 start_node() {
-  local name=$1 self=$2 pid
+  local name=$1 self=$2 pid bin=${1%_standby}
   shift 2
-  printf '%q ' "$bin_dir/$name" "$@" >>"$run_dir/commands.txt"
+  [[ $bin == "$name" || ${1:-} == --standby ]] || set -- --standby "$@"  # (a respawn passes it again)
+  printf '%q ' "$bin_dir/$bin" "$@" >>"$run_dir/commands.txt"
   printf '\n' >>"$run_dir/commands.txt"
   set -m
   # (the subshell restores SIGPIPE, ignored by this script, then becomes the node)
   (
     trap - PIPE
-    exec "$bin_dir/$name" "$@"
+    exec "$bin_dir/$bin" "$@"
   ) </dev/null >"$(log_of "$name")" 2>&1 3>&- &
   pid=$!
   set +m
@@ -648,6 +669,14 @@ start_node fcs_noise_node "$ends" "${common[@]}"
 start_node fcs_ekf_node "$ends" "${common[@]}"
 start_node fcs_controller_node "$ends" "${common[@]}" --ekf "$ekf"
 expect=(fcs_noise_node fcs_ekf_node fcs_controller_node fcs_reference_node)
+if ((standby_ekf)); then
+  start_node fcs_ekf_node_standby "$ends" "${common[@]}"
+  expect+=(fcs_ekf_node_standby)
+fi
+if ((standby_controller)); then
+  start_node fcs_controller_node_standby "$ends" "${common[@]}" --ekf "$ekf"
+  expect+=(fcs_controller_node_standby)
+fi
 if [[ -n $record ]]; then
   # In lockstep the recorder runs until this script stops it after the run;
   # in realtime it ends with --duration like the others.

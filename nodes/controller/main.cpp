@@ -81,6 +81,12 @@ int main(int argc, char** argv) {
       if (lockstep) {
         // Step k needs measurement, reference and estimate k, the estimate even with EKF out:
         // the whole set advances in unison, so no node can fall behind and miss a sample.
+        // A standby is paced by nobody: when it fell behind, it goes on from the step its inputs agree on.
+        if (ctx.standby() && m.count > 0 && e.count > 0 && r.count > 0 && m.value.step == r.value.step &&
+            m.value.step == e.value.step && m.value.step > next_step) {
+          ctx.counters().stale_inputs += static_cast<std::uint64_t>(m.value.step - next_step);
+          next_step = m.value.step;
+        }
         const auto at = [&](std::uint64_t count, std::int64_t step) { return count > 0 && step == next_step; };
         if (!at(m.count, m.value.step) || !at(r.count, r.value.step) || !at(e.count, e.value.step)) return true;
         k = next_step++;

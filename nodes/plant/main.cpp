@@ -14,6 +14,17 @@
 using namespace fcs;
 using namespace fcs::runtime;
 
+namespace {
+
+/// A command as the plant takes it: its step, the surfaces, and its header stamp (which writer's it was).
+struct CommandIn {
+  std::int64_t step = -1;
+  Vec3 value = Vec3::Zero();
+  std::uint64_t stamp_ns = 0;
+};
+
+}  // namespace
+
 int main(int argc, char** argv) {
   std::vector<std::string> expect{"fcs_noise_node", "fcs_ekf_node", "fcs_controller_node", "fcs_reference_node"};
   const auto options = [&](CLI::App& app) {
@@ -24,7 +35,8 @@ int main(int argc, char** argv) {
     Plant plant = initial.plant();
     SurfaceFailsafe surfaces(ctx.config.plant.Ts_s, initial.plant().truth().servo_rad, ctx.config.validation,
                              ctx.config.failsafe);
-    LatestBox<AtStep<Vec3>> command_box;
+    LatestBox<CommandIn> command_box;
+    std::uint64_t flown_stamp_ns = 0;  // of the last command the failsafe took
     std::uint64_t seen_command = 0;
     // Realtime chain latency: publish stamp of clean sample k -> command k received here.
     std::array<std::atomic<std::int64_t>, 256> clean_stamp_ns{};
@@ -34,10 +46,7 @@ int main(int argc, char** argv) {
     TruthWriter truth(ctx.participant, kTopicTruth);
     SensorWriter clean(ctx.participant, kTopicSensorsClean);
     TickWriter clock(ctx.participant, kTopicClock);
-    const auto storeCommand = ctx.storeIn<msg::ActuatorCommand>(
-        kTopicCommand, command_box, [](const msg::ActuatorCommand& m) { return AtStep<Vec3>{m.header().step(), fromMsg(m)}; });
-    CommandReader command(ctx.participant, kTopicCommand, [&](const msg::ActuatorCommand& m) {
-      storeCommand(m);
+    const auto latency = [&](const msg::ActuatorCommand& m) {  // of the commands used (the owner's)
       const std::int64_t k = m.header().step();
       // Only a command of a step whose clean sample is still in the ring: a controller on its
       // watchdog (hold trim) counts steps on past the newest sample, and its slot is 256 steps old.
@@ -45,7 +54,14 @@ int main(int argc, char** argv) {
       const std::int64_t sent = clean_stamp_ns[static_cast<std::size_t>(k) % clean_stamp_ns.size()].load();
       if (!ctx.lockstep() && sent > 0 && k <= newest && newest - k < static_cast<std::int64_t>(clean_stamp_ns.size()))
         chain_latency.record(realtimeNs() - sent);
-    });
+    };
+    CommandReader command(ctx.participant, kTopicCommand,
+                          ctx.storeIn<msg::ActuatorCommand>(
+                              kTopicCommand, command_box,
+                              [](const msg::ActuatorCommand& m) {
+                                return CommandIn{m.header().step(), fromMsg(m), m.header().stamp_ns()};
+                              },
+                              true, latency));
     const StartGate gate(ctx, expect);
     const bool lockstep = ctx.lockstep();
     // fcs_record is the only reader of fcs/plant/truth: wait for it to have matched this writer.
@@ -58,6 +74,9 @@ int main(int argc, char** argv) {
     };
     const auto publishSample = [&](const PlantTruth& t) {
       msg::PlantTruth tm = toMsg(t);
+      for (std::size_t i = 0; i < 3; ++i)  // what the plant flew on
+        tm.delta_cmd_rad()[i] = surfaces.output().delta_cmd(static_cast<Eigen::Index>(i));
+      tm.delta_cmd_stamp_ns(flown_stamp_ns);
       truth.write(tm);
       msg::SimTick tick;
       stampHeader(tick.header(), msg::SIM_TICK_VERSION, simStampNs(t.t_s), t.step);
@@ -89,7 +108,7 @@ int main(int argc, char** argv) {
         return true;
       }
       const std::int64_t k = plant.truth().step;
-      const Stamped<AtStep<Vec3>>& c = command_box.read();
+      const Stamped<CommandIn>& c = command_box.read();
       if (lockstep && (c.count == 0 || c.value.step != k)) {
         if (event == Event::kDeadline) ctx.log->warn("waiting for the command of step {}", k);
         return true;  // --stall-timeout bounds the wait
@@ -99,6 +118,7 @@ int main(int argc, char** argv) {
       const bool fresh = c.count != seen_command;
       seen_command = c.count;
       const SurfaceState before = surfaces.output().state;
+      if (fresh) flown_stamp_ns = c.value.stamp_ns;
       const SurfaceFailsafeOutput& u = surfaces.step(now_s, fresh ? &c.value.value : nullptr);
       if (!u.rejection.ok()) ctx.reject(kTopicCommand, u.rejection, commandFieldName(u.rejection.field));
       if (u.state_changed) ctx.events().changed("surfaces", surfaceStateName(before), surfaceStateName(u.state), now_s);

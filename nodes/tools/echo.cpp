@@ -92,6 +92,7 @@ void describe(const msg::Header& h, Fields& f) {
   add(f, "sample_stamp_ns", "ns", static_cast<std::uint64_t>(h.sample_stamp_ns()));
   add(f, "seq", "", static_cast<std::uint64_t>(h.seq()));
   add(f, "step", "", static_cast<std::int64_t>(h.step()));
+  add(f, "strength", "", static_cast<std::uint64_t>(h.strength()));
 }
 void describe(const msg::SimTick& m, Fields& f) {
   describe(m.header(), f);
@@ -109,6 +110,8 @@ void describe(const msg::PlantTruth& m, Fields& f) {
   add(f, "alpha_rad", "rad", m.alpha_rad());
   add(f, "beta_rad", "rad", m.beta_rad());
   add(f, "thrust_N", "N", m.thrust_N());
+  addArray(f, "delta_cmd_rad_", m.delta_cmd_rad(), kSurfaces, "rad");
+  add(f, "delta_cmd_stamp_ns", "ns", static_cast<std::uint64_t>(m.delta_cmd_stamp_ns()));
 }
 void describe(const msg::SensorSample& m, Fields& f) {
   describe(m.header(), f);
@@ -168,6 +171,7 @@ void describe(const msg::NodeHealth& m, Fields& f) {
   add(f, "overruns", "", static_cast<std::uint64_t>(m.overruns()));
   add(f, "stale_inputs", "", static_cast<std::uint64_t>(m.stale_inputs()));
   add(f, "rejected_samples", "", static_cast<std::uint64_t>(m.rejected_samples()));
+  add(f, "foreign_samples", "", static_cast<std::uint64_t>(m.foreign_samples()));
   add(f, "period_mean_s", "s", m.period_mean_s());
   add(f, "lateness_max_s", "s", m.lateness_max_s());
 }

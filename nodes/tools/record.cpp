@@ -67,15 +67,15 @@ int main(int argc, char** argv) {
 
     Csv truth_csv(out_dir / "plant_truth.csv",
                   "t_s,pn,pe,pd,u,v,w,phi,theta,psi,p,q,r,servo_a,servo_e,servo_r,servo_rate_a,servo_rate_e,"
-                  "servo_rate_r,surf_a,surf_e,surf_r,V_mps,alpha_rad,beta_rad,thrust_N");
-    Csv cmd_csv(out_dir / "actuators_command.csv", "cmd_da_rad,cmd_de_rad,cmd_dr_rad,mode,seq,stamp_ns,version");
-    Csv est_csv(out_dir / "estimate.csv", "t_s,alpha,beta,p,q,r,P_alpha,P_beta,P_p,P_q,P_r,nu_alpha,nu_beta,nu_p,nu_q,nu_r,nis,valid,updated,outliers");
+                  "servo_rate_r,surf_a,surf_e,surf_r,V_mps,alpha_rad,beta_rad,thrust_N,cmd_a,cmd_e,cmd_r,cmd_stamp_ns");
+    Csv cmd_csv(out_dir / "actuators_command.csv", "cmd_da_rad,cmd_de_rad,cmd_dr_rad,mode,seq,stamp_ns,version,strength,writer");
+    Csv est_csv(out_dir / "estimate.csv", "t_s,alpha,beta,p,q,r,P_alpha,P_beta,P_p,P_q,P_r,nu_alpha,nu_beta,nu_p,nu_q,nu_r,nis,valid,updated,outliers,stamp_ns,strength,writer");
     const char* sensor_cols = "t_s,alpha_rad,beta_rad,p_radps,q_radps,r_radps,phi_rad,theta_rad,psi_rad,V_mps,h_m,servo_a,servo_e,servo_r,thrust_N";
     Csv clean_csv(out_dir / "sensors_clean.csv", sensor_cols);
     Csv meas_csv(out_dir / "sensors_measured.csv", sensor_cols);
     Csv ref_csv(out_dir / "reference.csv", "t_s,phi_rad,alpha_rad,beta_rad");
     Csv health_csv(out_dir / "health.csv",
-                   "node,state,steps,overruns,stale_inputs,rejected_samples,period_mean_s,lateness_max_s");
+                   "node,state,steps,overruns,stale_inputs,rejected_samples,period_mean_s,lateness_max_s,foreign_samples");
     Csv status_csv(out_dir / "controller_status.csv",
                    "t_s,yc_phi,yc_alpha,yc_beta,ydotc_phi,ydotc_alpha,ydotc_beta,x2c_p,x2c_q,x2c_r,z1_phi,z1_alpha,"
                    "z1_beta,z2_p,z2_q,z2_r,zeta1_phi,zeta1_alpha,zeta1_beta,zeta2_p,zeta2_q,zeta2_r,saturated,mode");
@@ -98,18 +98,25 @@ int main(int argc, char** argv) {
       truth_csv.values(m.servo_rate_radps());
       truth_csv.values(m.surface_rad());
       for (double v : {m.V_mps(), m.alpha_rad(), m.beta_rad(), m.thrust_N()}) truth_csv.value(v);
+      truth_csv.values(m.delta_cmd_rad());
+      truth_csv.whole(m.delta_cmd_stamp_ns());
       truth_csv.end();
     });
-    CommandReader command(participant, kTopicCommand, [&](const msg::ActuatorCommand& m) {
-      cmd_csv.begin(m.header());
-      cmd_csv.values(m.delta_cmd_rad());
-      cmd_csv.value(static_cast<double>(m.mode()));
-      cmd_csv.whole(m.header().seq());
-      cmd_csv.whole(m.header().stamp_ns());
-      cmd_csv.whole(m.header().version());
-      cmd_csv.end();
-    });
-    EstimateReader estimate(participant, kTopicEstimate, [&](const msg::StateEstimate& m) {
+    // Every writer's commands, each row naming its writer (a second controller or a standby too).
+    CommandReader command(participant, kTopicCommand,
+                          SampleSink<msg::ActuatorCommand>{[&](const msg::ActuatorCommand& m, const WriterId& w) {
+                                                             cmd_csv.begin(m.header());
+                                                             cmd_csv.values(m.delta_cmd_rad());
+                                                             cmd_csv.value(static_cast<double>(m.mode()));
+                                                             cmd_csv.whole(m.header().seq());
+                                                             cmd_csv.whole(m.header().stamp_ns());
+                                                             cmd_csv.whole(m.header().version());
+                                                             cmd_csv.whole(m.header().strength());
+                                                             cmd_csv.text(writerText(w));
+                                                             cmd_csv.end();
+                                                           },
+                                                           {}});
+    EstimateReader estimate(participant, kTopicEstimate, SampleSink<msg::StateEstimate>{[&](const msg::StateEstimate& m, const WriterId& w) {
       est_csv.begin(m.header());
       est_csv.value(m.t_s());
       est_csv.values(m.x_hat());
@@ -119,8 +126,11 @@ int main(int argc, char** argv) {
       est_csv.value(m.valid() ? 1.0 : 0.0);
       est_csv.value(m.updated() ? 1.0 : 0.0);
       est_csv.value(static_cast<double>(m.outliers()));
+      est_csv.whole(m.header().stamp_ns());
+      est_csv.whole(m.header().strength());
+      est_csv.text(writerText(w));
       est_csv.end();
-    });
+    }, {}});
     SensorReader clean(participant, kTopicSensorsClean, [&](const msg::SensorSample& m) { sensorRow(clean_csv, m); });
     SensorReader measured(participant, kTopicSensorsMeasured, [&](const msg::SensorSample& m) { sensorRow(meas_csv, m); });
     ReferenceReader reference(participant, kTopicReference, [&](const msg::AttitudeReference& m) {
@@ -143,7 +153,7 @@ int main(int argc, char** argv) {
       health_csv.text(m.node().to_string());
       for (double v : {static_cast<double>(m.state()), static_cast<double>(m.steps()), static_cast<double>(m.overruns()),
                        static_cast<double>(m.stale_inputs()), static_cast<double>(m.rejected_samples()),
-                       m.period_mean_s(), m.lateness_max_s()})
+                       m.period_mean_s(), m.lateness_max_s(), static_cast<double>(m.foreign_samples())})
         health_csv.value(v);
       health_csv.end();
     });

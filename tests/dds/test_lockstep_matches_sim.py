@@ -3,7 +3,9 @@
 gives bit-identical actuator commands and truth to fcs_sim for the same config
 and seed, EKF in and EKF out, and with sensor faults (dropouts, spikes): the
 validation and failsafes run on sample time in both, so a fault run is
-deterministic too. Each run stays in its own network namespace."""
+deterministic too; and with a hot standby of the controller and the EKF beside
+them, whose samples the plant and the controller never use while the primaries
+live (writer_arbiter.hpp). Each run stays in its own network namespace."""
 import argparse
 import csv
 import os
@@ -38,19 +40,31 @@ FAULTS = """faults:
 """
 
 
-def fly_lockstep(run_dir, ekf, domain, config=None):
-    """Inside the namespace: recorder, four nodes, then the plant; returns the plant's wall time."""
+STANDBYS = ("ekf", "controller")
+
+
+def fly_lockstep(run_dir, ekf, domain, config=None, standby=False):
+    """Inside the namespace: recorder, four nodes (and their standbys), then the plant; returns the plant's wall time."""
     cfg = ["--config", config] if config else []
     with NodeSet(ARGS.bin_dir, run_dir, domain) as ns:
         ns.start("fcs_record", "--out", str(run_dir / "rec"), "--count", str(STEPS), *cfg)
         for node in NODES:
             ns.start_node(node, *(["--ekf", ekf] if node == "controller" else []), *cfg)
+        standbys = []
+        if standby:
+            for node in STANDBYS:
+                name = f"fcs_{node}_node"
+                with open(run_dir / f"{name}_standby.log", "w") as log:
+                    ns.procs[f"{name}_standby"] = subprocess.Popen(
+                        [str(Path(ARGS.bin_dir) / name), "--standby", "--domain", str(domain), "--mode", "lockstep",
+                         *(["--ekf", ekf] if node == "controller" else []), *cfg], stdout=log, stderr=subprocess.STDOUT)
+                standbys.append(f"{name}_standby")
         t0 = time.monotonic()
-        ns.start_node("plant", "--expect", *[f"fcs_{n}_node" for n in NODES], "fcs_record", *cfg)
+        ns.start_node("plant", "--expect", *[f"fcs_{n}_node" for n in NODES], "fcs_record", *standbys, *cfg)
         rc = ns.wait("fcs_plant_node", timeout=120)
         wall = time.monotonic() - t0
         assert rc == 0, f"plant exited {rc}:\n{ns.log('fcs_plant_node')}"
-        for name in ["fcs_record"] + [f"fcs_{n}_node" for n in NODES]:
+        for name in ["fcs_record"] + [f"fcs_{n}_node" for n in NODES] + standbys:
             assert ns.wait(name, timeout=20) == 0, f"{name} failed:\n{ns.log(name)}"
     (run_dir / "wall_s").write_text(f"{wall:.3f}\n")
 
@@ -82,15 +96,18 @@ class LockstepMatchesSim(unittest.TestCase):
         if not os.environ.get("FCS_KEEP_TEST_DIRS"):
             shutil.rmtree(cls.tmp)
 
-    def check(self, ekf, domain, faults=False):
-        run_dir = self.tmp / f"nodeset_{ekf}{'_faults' if faults else ''}"
+    def check(self, ekf, domain, faults=False, standby=False):
+        run_dir = self.tmp / f"nodeset_{ekf}{'_faults' if faults else ''}{'_standby' if standby else ''}"
         rc = run_isolated([sys.executable, __file__, "--inner", str(run_dir), ekf, str(domain), "--bin-dir",
-                           ARGS.bin_dir, "--fcs-sim", ARGS.fcs_sim, *(["--config", str(self.faults)] if faults else [])],
+                           ARGS.bin_dir, "--fcs-sim", ARGS.fcs_sim, *(["--config", str(self.faults)] if faults else []),
+                           *(["--standby"] if standby else [])],
                           timeout=300)
         self.assertEqual(rc, 0, "node set run failed")
         sim = read_csv(self.tmp / ("sim_faults" if faults else "sim") / f"trace_ekf_{ekf}.csv")
         truth = read_csv(run_dir / "rec" / "plant_truth.csv")
-        cmd = read_csv(run_dir / "rec" / "actuators_command.csv")
+        every_cmd = read_csv(run_dir / "rec" / "actuators_command.csv")
+        cmd = [c for c in every_cmd if c["strength"] == "2"]  # the primary's (the recorder keeps every writer's)
+        self.assertEqual(len({c["writer"] for c in cmd}), 1, "one primary command writer")
         self.assertEqual((len(sim), len(truth), len(cmd)), (STEPS, STEPS, STEPS))
         for k, (s, t, c) in enumerate(zip(sim, truth, cmd)):
             self.assertEqual((int(t["step"]), int(c["step"])), (k, k))
@@ -98,7 +115,19 @@ class LockstepMatchesSim(unittest.TestCase):
                 self.assertTrue(exact(s[a], t[b]), f"truth {a} differs at step {k}: {s[a]} vs {t[b]}")
             for col in CMD_COLUMNS:
                 self.assertTrue(exact(s[col], c[col]), f"{col} differs at step {k}: {s[col]} vs {c[col]}")
-        print(f"EKF {ekf}: {STEPS} steps bit-identical, lockstep wall {(run_dir / 'wall_s').read_text().strip()} s")
+        # The plant flew step k on the primary's command k-1, never on another writer's.
+        for k in range(1, STEPS):
+            flown = [truth[k][f"cmd_{x}"] for x in "aer"]
+            self.assertEqual([float(v).hex() for v in flown], [float(cmd[k - 1][c]).hex() for c in CMD_COLUMNS],
+                             f"the plant's command at step {k}")
+        if standby:
+            standby_rows = [c for c in every_cmd if c["strength"] == "1"]
+            self.assertGreater(len(standby_rows), STEPS // 2, "the standby controller commanded along")
+            health = read_csv(run_dir / "rec" / "health.csv")
+            for node in ("fcs_plant_node", "fcs_controller_node"):  # they saw the standbys' samples, used none
+                self.assertGreater(max(int(float(h["foreign_samples"])) for h in health if h["node"] == node), 0, node)
+        print(f"EKF {ekf}{' + standbys' if standby else ''}: {STEPS} steps bit-identical, "
+              f"lockstep wall {(run_dir / 'wall_s').read_text().strip()} s")
 
     def test_ekf_in_is_bit_identical(self):
         self.check("in", 40 + os.getpid() % 50)
@@ -109,6 +138,9 @@ class LockstepMatchesSim(unittest.TestCase):
     def test_with_sensor_faults_is_bit_identical(self):
         self.check("in", 160 + os.getpid() % 50, faults=True)
 
+    def test_with_a_standby_controller_and_ekf_is_bit_identical(self):
+        self.check("in", 210 + os.getpid() % 20, standby=True)
+
 
 if __name__ == "__main__":
     parser = argparse.ArgumentParser()
@@ -116,8 +148,9 @@ if __name__ == "__main__":
     parser.add_argument("--fcs-sim", required=True)
     parser.add_argument("--inner", nargs=3, metavar=("RUN_DIR", "EKF", "DOMAIN"))
     parser.add_argument("--config", help="config directory of the run (--inner)")
+    parser.add_argument("--standby", action="store_true", help="with standbys of the EKF and controller (--inner)")
     ARGS, rest = parser.parse_known_args()
     if ARGS.inner:
-        fly_lockstep(Path(ARGS.inner[0]), ARGS.inner[1], int(ARGS.inner[2]), ARGS.config)
+        fly_lockstep(Path(ARGS.inner[0]), ARGS.inner[1], int(ARGS.inner[2]), ARGS.config, ARGS.standby)
         sys.exit(0)
     unittest.main(argv=[sys.argv[0], *rest], verbosity=2)

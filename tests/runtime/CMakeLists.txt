@@ -16,7 +16,7 @@ add_executable(fcs_runtime_tests
   ${_rt}/src/stop_relay.cpp
   ${_rt}/src/teardown_watchdog.cpp
   ${_rt}/src/alloc_count.cpp)
-target_include_directories(fcs_runtime_tests PRIVATE ${_rt}/include)
+target_include_directories(fcs_runtime_tests PRIVATE ${_rt}/include ${PROJECT_SOURCE_DIR}/core/include)
 target_link_libraries(fcs_runtime_tests PRIVATE GTest::gtest_main Threads::Threads)
 
 # queued_writer.hpp includes the Fast DDS headers (dds.hpp), whose static constants

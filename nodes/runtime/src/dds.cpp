@@ -1,6 +1,8 @@
 #include "fcs/runtime/dds.hpp"
 
+#include <cstdlib>
 #include <optional>
+#include <vector>
 
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 
@@ -37,10 +39,46 @@ void checkProfiles(const std::filesystem::path& file, const std::string& partici
   }
 }
 
+namespace {
+
+// A participant's ownership strength travels in its user data, "fcs.strength=N", so that a
+// consumer knows a writer's strength from discovery, before its first sample (lockstep).
+constexpr char kStrengthKey[] = "fcs.strength=";
+
+}  // namespace
+
+void PeerDirectory::on_participant_discovery(dds::DomainParticipant*,
+                                             eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) {
+  using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
+  std::array<std::uint8_t, 12> prefix{};
+  for (std::size_t i = 0; i < prefix.size(); ++i) prefix[i] = info.info.m_guid.guidPrefix.value[i];
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (info.status == Status::REMOVED_PARTICIPANT || info.status == Status::DROPPED_PARTICIPANT) {
+    peers_.erase(prefix);
+    return;
+  }
+  Peer peer;
+  peer.name = info.info.m_participantName.c_str();
+  const std::vector<eprosima::fastrtps::rtps::octet>& data = info.info.m_userData.data_vec();
+  const std::string text(data.begin(), data.end());
+  if (text.rfind(kStrengthKey, 0) == 0) peer.strength = static_cast<std::uint16_t>(std::atoi(text.c_str() + sizeof kStrengthKey - 1));
+  peers_[prefix] = peer;
+}
+
+PeerDirectory::Peer PeerDirectory::peerOf(const WriterId& w) const {
+  std::array<std::uint8_t, 12> prefix{};
+  for (std::size_t i = 0; i < prefix.size(); ++i) prefix[i] = w[i];
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = peers_.find(prefix);
+  return it == peers_.end() ? Peer{} : it->second;
+}
+
 Participant::Participant(const DdsOptions& o)
     : reader_profile_(o.reader_profile),
       publish_thread_(o.publish_thread),
-      publisher_fifo_priority_(o.publisher_fifo_priority) {
+      publisher_fifo_priority_(o.publisher_fifo_priority),
+      strength_(o.strength),
+      peers_(std::make_unique<PeerDirectory>()) {
   // Checked first: a missing security file is a configuration error, before any entity exists.
   const std::optional<SecurityFiles> security =
       o.secure_dir.empty() ? std::nullopt : std::optional(securityFiles(o.secure_dir, o.name));
@@ -51,8 +89,12 @@ Participant::Participant(const DdsOptions& o)
       eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
     throw std::runtime_error("no participant profile '" + o.participant_profile + "' in " + o.profiles_file.string());
   qos.name(o.name);
+  const std::string strength = kStrengthKey + std::to_string(o.strength);
+  qos.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(strength.begin(), strength.end()));
   if (security) enableSecurity(qos, *security);
-  participant_ = factory->create_participant(static_cast<dds::DomainId_t>(o.domain), qos);
+  // The listener takes discovery callbacks only (no status: the readers' own listeners get their data).
+  participant_ = factory->create_participant(static_cast<dds::DomainId_t>(o.domain), qos, peers_.get(),
+                                             dds::StatusMask::none());
   if (!participant_)
     throw std::runtime_error("cannot create DDS participant on domain " + std::to_string(o.domain) +
                              (security ? " (DDS-Security: see the SECURITY errors above; are the files of " +

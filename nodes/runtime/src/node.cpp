@@ -52,6 +52,7 @@ DdsOptions ddsOptions(const std::string& node, const NodeOptions& o) {
   d.publish_thread = o.mode == "realtime" && o.publish == "thread";
   d.publisher_fifo_priority = o.sched == "fifo" ? 79 : 0;
   d.secure_dir = o.secure_dir;
+  d.strength = o.standby ? kStandbyStrength : kPrimaryStrength;
   loadProfiles(d.profiles_file);
   checkProfiles(d.profiles_file, d.participant_profile);
   return d;
@@ -131,6 +132,8 @@ void addNodeOptions(CLI::App& app, NodeOptions& o) {
       ->check(CLI::IsMember({"inline", "thread"}));
   app.add_option("--latency-dir", o.latency_dir, "realtime: write latency samples (us, one per line) there at the end");
   // No CLI check on DIR: the participant checks each file and names the one missing (exit 2).
+  app.add_flag("--standby", o.standby,
+               "hot standby: named <node>_standby, its samples used only while no primary lives (docs/fault-tolerance.md)");
   app.add_option("--secure", o.secure_dir,
                  "DDS-Security: DIR/ca_cert.pem, DIR/governance.smime, DIR/<node>/ identity and permissions "
                  "(launch_scripts/make_security.sh DIR)");
@@ -158,6 +161,7 @@ std::atomic<int>& stopSignal() {
 HealthReporter::HealthReporter(Participant& p, const std::string& node, ExecutorStats& executor, EventLog& events,
                                spdlog::logger& log)
     : node_(node),
+      name_of_([&p](const WriterId& w) { return p.peerOf(w).name; }),
       executor_(executor),
       events_(events),
       log_(log),
@@ -195,12 +199,13 @@ void HealthReporter::loop() {
     m.overruns(executor_.overruns.load());
     m.stale_inputs(counters_.stale_inputs.load());
     m.rejected_samples(counters_.rejected_samples.load());
+    m.foreign_samples(counters_.foreign_samples.load());
     m.period_mean_s(steps > last_steps
                         ? static_cast<double>(now - last_t) * 1e-9 / static_cast<double>(steps - last_steps)
                         : 0.0);
     m.lateness_max_s(static_cast<double>(executor_.takeMaxLateness()) * 1e-9);
     writer_->writer.write(m);
-    events_.flush(log_, now);
+    events_.flush(log_, now, name_of_);
     last_steps = steps;
     last_t = now;
   }
@@ -293,13 +298,14 @@ int runNode(const std::string& name, const std::string& description, int argc, c
     return app.exit(e) == 0 ? 0 : 2;
   }
   installSignalHandlers();  // before any DDS entity: a stop request is never lost
+  const std::string node = options.standby ? name + "_standby" : name;
   const auto failed = [&](const std::exception& e) {
     const bool config = dynamic_cast<const config::ConfigError*>(&e) != nullptr;
-    std::fprintf(stderr, config ? "%s: %s\n" : "%s: error: %s\n", name.c_str(), e.what());
+    std::fprintf(stderr, config ? "%s: %s\n" : "%s: error: %s\n", node.c_str(), e.what());
     return config ? 2 : 1;
   };
   try {
-    NodeContext ctx(name, options);
+    NodeContext ctx(node, options);
     int rc = 0;
     try {
       rc = body(ctx);

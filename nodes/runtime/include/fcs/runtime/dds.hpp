@@ -4,6 +4,7 @@
 // delete what they created. QoS comes from the XML profiles (config/dds/).
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -15,9 +16,12 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
+#include "fcs/core/writer_arbiter.hpp"
 #include "fcs/runtime/alloc_count.hpp"
 
 namespace fcs::runtime {
@@ -36,6 +40,9 @@ struct DdsOptions {
   bool publish_thread = false;
   /// ... with this SCHED_FIFO priority when permitted (0: SCHED_OTHER).
   int publisher_fifo_priority = 0;
+  /// Ownership strength of every writer of this participant (writer_arbiter.hpp): in each
+  /// sample's header, and in the participant's user data for the consumers' discovery.
+  std::uint16_t strength = 2;
   /// DDS-Security on when set: the files of identity `name` in this directory
   /// (launch_scripts/make_security.sh, security.hpp). Empty: no security.
   std::filesystem::path secure_dir;
@@ -48,6 +55,30 @@ void loadProfiles(const std::filesystem::path& file);
 /// writer/reader profiles the nodes use; throws config::ConfigError naming the
 /// file and the missing profile (before any entity exists).
 void checkProfiles(const std::filesystem::path& file, const std::string& participant_profile);
+
+/// A DDS writer's GUID, from a sample's SampleInfo or a match status.
+inline WriterId writerId(const eprosima::fastrtps::rtps::InstanceHandle_t& handle) {
+  WriterId w{};
+  for (std::size_t i = 0; i < w.size(); ++i) w[i] = handle.value[i];
+  return w;
+}
+
+/// Who the other participants are, from discovery: name and ownership strength by GUID prefix.
+class PeerDirectory : public dds::DomainParticipantListener {
+ public:
+  struct Peer {
+    std::string name;
+    std::uint16_t strength = 0;
+  };
+  void on_participant_discovery(dds::DomainParticipant* participant,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
+  /// The participant of writer w ("" and strength 0 when not discovered).
+  Peer peerOf(const WriterId& w) const;
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<std::array<std::uint8_t, 12>, Peer> peers_;
+};
 
 class Participant {
  public:
@@ -62,6 +93,9 @@ class Participant {
   const std::string& readerProfile() const { return reader_profile_; }
   bool publishThread() const { return publish_thread_; }
   int publisherFifoPriority() const { return publisher_fifo_priority_; }
+  std::uint16_t strength() const { return strength_; }
+  /// The node and strength of writer w, from discovery.
+  PeerDirectory::Peer peerOf(const WriterId& w) const { return peers_->peerOf(w); }
   /// Waits (at most max_wait_s) until every matched reader has acknowledged every
   /// sample written so far; false on timeout. A node calls it before it exits:
   /// deleting a RELIABLE writer drops what is not yet delivered (a recorder lost
@@ -88,6 +122,8 @@ class Participant {
   std::string reader_profile_;
   bool publish_thread_;
   int publisher_fifo_priority_;
+  std::uint16_t strength_;
+  std::unique_ptr<PeerDirectory> peers_;  // outlives the participant (its listener)
   std::map<std::string, dds::Topic*> topics_;
 };
 
@@ -95,7 +131,7 @@ template <class Msg, class PubSubType>
 class Writer {
  public:
   Writer(Participant& p, const std::string& topic_name, const std::string& profile = "fcs_state_writer")
-      : publisher_(p.publisher()) {
+      : publisher_(p.publisher()), strength_(p.strength()) {
     writer_ = publisher_->create_datawriter_with_profile(p.topic<PubSubType>(topic_name), profile);
     if (!writer_) throw std::runtime_error("cannot create writer for " + topic_name + " (profile " + profile + ")");
   }
@@ -103,9 +139,10 @@ class Writer {
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
 
-  /// Stamps header.seq and publishes. Returns false if DDS refused the sample.
+  /// Stamps header.seq and header.strength and publishes. Returns false if DDS refused the sample.
   bool write(Msg& msg) {
     msg.header().seq(++seq_);
+    msg.header().strength(strength_);
     const DdsSection dds_call;
     return writer_->write(&msg);
   }
@@ -119,6 +156,15 @@ class Writer {
   dds::Publisher* publisher_;
   dds::DataWriter* writer_ = nullptr;
   std::uint64_t seq_ = 0;
+  std::uint16_t strength_;
+};
+
+/// What a Reader hands its samples to: each sample with its writer, and (optional) each
+/// writer's match (true) and unmatch (false), on the listener thread.
+template <class Msg>
+struct SampleSink {
+  std::function<void(const Msg&, const WriterId&)> on_sample;
+  std::function<void(const WriterId&, bool)> on_match;
 };
 
 /// Takes every sample as it arrives (listener thread) and hands it to on_sample.
@@ -128,9 +174,11 @@ class Reader : public dds::DataReaderListener {
  public:
   using Callback = std::function<void(const Msg&)>;
 
-  Reader(Participant& p, const std::string& topic_name, Callback on_sample,
-         const std::string& profile = "")
-      : subscriber_(p.subscriber()), on_sample_(std::move(on_sample)) {
+  Reader(Participant& p, const std::string& topic_name, Callback on_sample, const std::string& profile = "")
+      : Reader(p, topic_name,
+               SampleSink<Msg>{[f = std::move(on_sample)](const Msg& m, const WriterId&) { f(m); }, {}}, profile) {}
+  Reader(Participant& p, const std::string& topic_name, SampleSink<Msg> sink, const std::string& profile = "")
+      : subscriber_(p.subscriber()), sink_(std::move(sink)) {
     const std::string& name = profile.empty() ? p.readerProfile() : profile;
     reader_ = subscriber_->create_datareader_with_profile(p.topic<PubSubType>(topic_name), name, this);
     if (!reader_) throw std::runtime_error("cannot create reader for " + topic_name + " (profile " + name + ")");
@@ -151,13 +199,17 @@ class Reader : public dds::DataReaderListener {
   void on_data_available(dds::DataReader* reader) override {
     dds::SampleInfo info;
     while (reader->take_next_sample(&buffer_, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
-      if (info.valid_data) on_sample_(buffer_);
+      if (info.valid_data) sink_.on_sample(buffer_, writerId(info.publication_handle));
+  }
+  void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& status) override {
+    if (sink_.on_match && status.current_count_change != 0)
+      sink_.on_match(writerId(status.last_publication_handle), status.current_count_change > 0);
   }
 
  private:
   dds::Subscriber* subscriber_;
   dds::DataReader* reader_ = nullptr;
-  Callback on_sample_;
+  SampleSink<Msg> sink_;
   Msg buffer_;
 };
 

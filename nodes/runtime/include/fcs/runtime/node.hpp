@@ -40,7 +40,13 @@ struct NodeOptions {
   std::filesystem::path latency_dir;    ///< realtime: write the latency samples there at the end (bench/)
   std::string publish = "inline";       ///< realtime: inline (the executor writes) or thread (queued_writer.hpp)
   std::filesystem::path secure_dir;     ///< DDS-Security files (make_security.sh); empty: no security
+  /// A hot standby (writer_arbiter.hpp): the node's name gets "_standby", its writers strength 1
+  /// (a primary's: 2), so consumers use its samples only while no primary lives.
+  bool standby = false;
 };
+
+/// The ownership strength of a primary node's writers and of a standby's.
+constexpr std::uint16_t kPrimaryStrength = 2, kStandbyStrength = 1;
 
 /// --config DIR --domain N --profile NAME --mode lockstep|realtime --log-level L (+ a few more).
 void addNodeOptions(CLI::App& app, NodeOptions& options);
@@ -81,7 +87,7 @@ struct LoopOptions {
 class HealthReporter {
  public:
   struct Counters {
-    std::atomic<std::uint64_t> steps{0}, stale_inputs{0}, rejected_samples{0};
+    std::atomic<std::uint64_t> steps{0}, stale_inputs{0}, rejected_samples{0}, foreign_samples{0};
     std::atomic<int> state{0};  ///< msg::NodeState
   };
   HealthReporter(Participant& participant, const std::string& node, ExecutorStats& executor, EventLog& events,
@@ -95,6 +101,7 @@ class HealthReporter {
  private:
   void loop();
   std::string node_;
+  std::function<std::string(const WriterId&)> name_of_;  ///< a writer's node, for the log
   ExecutorStats& executor_;
   EventLog& events_;
   spdlog::logger& log_;
@@ -126,6 +133,8 @@ class NodeContext {
   Participant participant;
 
   bool lockstep() const { return mode == RunMode::kLockstep; }
+  /// A hot standby: nothing waits for it, so in lockstep it may miss a step (skipped, counted stale).
+  bool standby() const { return options.standby; }
   /// Index of the last step of a lockstep run.
   std::int64_t lastStep() const { return scenarioSteps(config) - 1; }
   HealthReporter::Counters& counters() { return health_->counters(); }
@@ -141,26 +150,55 @@ class NodeContext {
   /// What the node is waiting for, for the lockstep stall message (default: its next step).
   std::function<std::string()> waiting_for;
 
-  /// Listener callback: checks each sample's header (sequence, stamps:
-  /// validation.hpp StreamCheck), converts it, stores it in `box`, and wakes the
-  /// executor when `wake` is set. A rejected sample is counted and never stored;
-  /// its content is checked by the core component that consumes it.
-  template <class Msg, class T, class Convert>
-  std::function<void(const Msg&)> storeIn(const char* topic, LatestBox<T>& box, Convert convert, bool wake = true) {
-    auto stream = std::make_shared<StreamCheck>();
-    return [this, topic, stream, &box, convert, wake](const Msg& m) {
-      const SampleHeader h{m.header().stamp_ns(), m.header().seq()};
-      const Verdict v = stream->check(h, realtimeNs(), !lockstep(), config.validation);
-      if (!v.ok()) {
-        reject(topic, v, "header");
-        return;
+  /// The reader's sink of a single-writer topic: follows one writer (WriterArbiter: the
+  /// strongest live one; a second writer's or a standby's samples are counted in
+  /// foreign_samples and not used, each such writer logged once with its node), checks each
+  /// sample's header against that writer's own sequence and stamps (validation.hpp
+  /// StreamCheck), converts it, stores it in `box`, and wakes the executor when `wake` is
+  /// set, then calls stored(m). A rejected sample is counted and never stored; its content is
+  /// checked by the core component that consumes it.
+  template <class Msg, class T, class Convert, class Stored = void (*)(const Msg&)>
+  SampleSink<Msg> storeIn(const char* topic, LatestBox<T>& box, Convert convert, bool wake = true,
+                          Stored stored = [](const Msg&) {}) {
+    auto writers = std::make_shared<TopicWriters>(arbiterConfig());
+    SampleSink<Msg> sink;
+    sink.on_sample = [this, topic, writers, &box, convert, wake, stored](const Msg& m, const WriterId& w) {
+      {
+        std::lock_guard<std::mutex> lock(writers->mutex);
+        const bool had_owner = writers->arbiter.hasOwner();
+        const WriterId before = had_owner ? writers->arbiter.owner() : WriterId{};
+        const std::uint16_t before_strength = had_owner ? writers->arbiter.ownerStrength() : 0;
+        const WriterArbiter::Verdict verdict = writers->arbiter.admit(w, m.header().strength(), monotonicS());
+        if (verdict == WriterArbiter::Verdict::kForeign) {
+          counters().foreign_samples++;
+          if (writers->firstForeign(w) && writers->arbiter.hasOwner())
+            events_.writer(topic, false, writers->arbiter.owner(), writers->arbiter.ownerStrength(), w,
+                           m.header().strength());
+          return;
+        }
+        if (verdict == WriterArbiter::Verdict::kTakeOver && had_owner)
+          events_.writer(topic, true, before, before_strength, w, m.header().strength());
+        const SampleHeader h{m.header().stamp_ns(), m.header().seq()};
+        StreamCheck& stream = writers->stream(w);
+        const Verdict v = stream.check(h, realtimeNs(), !lockstep(), config.validation);
+        if (!v.ok()) {
+          reject(topic, v, "header");
+          return;
+        }
+        const std::uint64_t resyncs = stream.resyncs();
+        stream.accept(h);
+        if (stream.resyncs() != resyncs) events_.resynced(topic);
       }
-      const std::uint64_t resyncs = stream->resyncs();
-      stream->accept(h);
-      if (stream->resyncs() != resyncs) events_.resynced(topic);
       box.write(convert(m), monotonicNs());
       if (wake) wakeup.notify();
+      stored(m);
     };
+    sink.on_match = [this, writers](const WriterId& w, bool matched) {
+      std::lock_guard<std::mutex> lock(writers->mutex);
+      if (matched) writers->arbiter.matched(w, participant.peerOf(w).strength);
+      else writers->arbiter.left(w);
+    };
+    return sink;
   }
 
   /// Runs the executor until poll returns false, a signal, or --duration; returns the exit code:
@@ -178,7 +216,7 @@ class NodeContext {
   /// no check, a late subscriber still gets them in lockstep, TRANSIENT_LOCAL) (RUNNING from the first sample), calls
   /// on_sample(sample), and ends after the last step of a lockstep run. In
   /// lockstep the steps must come in order 0, 1, 2, ...: a repeated step is
-  /// dropped (counted as rejected), a skipped one is an error.
+  /// dropped (counted as rejected), a skipped one is an error (a standby's: counted stale).
   /// In realtime, on_silence(k) is called for step k on each watchdog event of the
   /// executor: a period and a half without a sample, then once a period (once the first one came).
   template <class T, class Ready, class OnSample, class OnSilence>
@@ -200,7 +238,8 @@ class NodeContext {
           counters().rejected_samples++;
           return true;
         }
-        if (k > next)
+        if (k > next && standby()) counters().stale_inputs += static_cast<std::uint64_t>(k - next);
+        else if (k > next)
           throw std::runtime_error("lockstep: step " + std::to_string(k) + " came before step " +
                                    std::to_string(next));
       }
@@ -217,6 +256,41 @@ class NodeContext {
   }
 
  private:
+  /// The writers of one single-writer topic: the arbiter and each writer's stream check
+  /// (the oldest slot is reused past kMaxWriters), under a mutex (listener threads).
+  struct TopicWriters {
+    explicit TopicWriters(const ArbiterConfig& c) : arbiter(c) {}
+    std::mutex mutex;
+    WriterArbiter arbiter;
+    std::array<WriterId, WriterArbiter::kMaxWriters> ids{};
+    std::array<StreamCheck, WriterArbiter::kMaxWriters> streams{};
+    std::array<bool, WriterArbiter::kMaxWriters> reported{};
+    std::size_t used = 0, next = 0;
+    std::size_t slot(const WriterId& w) {
+      for (std::size_t i = 0; i < used; ++i)
+        if (ids[i] == w) return i;
+      const std::size_t i = used < ids.size() ? used++ : next++ % ids.size();
+      ids[i] = w;
+      streams[i] = StreamCheck{};
+      reported[i] = false;
+      return i;
+    }
+    StreamCheck& stream(const WriterId& w) { return streams[slot(w)]; }
+    /// True the first time this writer's sample was not used.
+    bool firstForeign(const WriterId& w) {
+      const std::size_t i = slot(w);
+      const bool first = !reported[i];
+      reported[i] = true;
+      return first;
+    }
+  };
+  ArbiterConfig arbiterConfig() const {
+    ArbiterConfig c;
+    c.lockstep = lockstep();
+    c.standby_lease_s = 2.0 * config.plant.Ts_s;
+    return c;
+  }
+
   EventLog events_;
   std::optional<HealthReporter> health_;
 };

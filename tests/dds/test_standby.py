@@ -1,0 +1,302 @@
+#!/usr/bin/env python3
+"""One command stream per vehicle, and hot standbys (issue 18; writer_arbiter.hpp).
+
+Realtime sets, each in a private network namespace when root:
+- SecondControllerJoins: GIVEN a flying set, WHEN a second fcs_controller_node (same
+  strength) joins for 5 s, THEN the plant flies the first controller's commands only
+  (every step's command in fcs/plant/truth is one the first controller published),
+  the plant names the second writer in its log within 1 s of its start and counts its
+  samples on fcs/health, and no writer restart is logged.
+- StandbyController: GIVEN a set with a standby controller, WHEN the primary is killed
+  (SIGKILL), THEN the standby's commands reach the plant within 3 periods of the
+  primary's last one, the attitude error around the switch stays within 0.5 deg of a
+  run without the kill (10 runs); WHEN the primary is stopped (SIGSTOP) the same holds,
+  and after SIGCONT command goes back to the primary (the policy: the strongest live
+  writer; 10 runs).
+- StandbyEkf: the same for the EKF standby: the controller stays nominal through the
+  kill of the primary EKF, on the standby's estimates.
+The failover figures (p50 and max), the transient and the standby's CPU are printed.
+"""
+import argparse
+import csv
+import math
+import os
+import shutil
+import signal
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).parent))
+from netns import run_isolated  # noqa: E402
+from nodeset import NODES, NodeSet  # noqa: E402
+
+ARGS = None
+PERIOD_S = 0.005
+FLY_S, FAULT_AT_S, AFTER_S = 8.0, 4.0, 3.0   # plant --duration; when the fault comes (after step 0); SIGCONT after 1 s
+RUNS = 10
+FAILOVER_MAX_S = 3 * PERIOD_S
+TRANSIENT_TOL_DEG = 0.5
+WINDOW_S = (-0.2, 1.0)                         # around the fault, for the attitude error
+
+
+def read_csv(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def wait_for_line(path, what, timeout_s):
+    end = time.monotonic() + timeout_s
+    while time.monotonic() < end:
+        if Path(path).exists() and what in Path(path).read_text():
+            return
+        time.sleep(0.01)
+    raise AssertionError(f"no '{what}' in {path} within {timeout_s} s")
+
+
+def cpu_s(pid):
+    f = Path(f"/proc/{pid}/stat").read_text().rsplit(") ", 1)[1].split()
+    return (int(f[11]) + int(f[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def fly(run_dir, domain, standby=(), fault=None, target="controller", intruder=False):
+    """In the namespace: a realtime set (+ standbys); fault: kill or stop of the primary `target`
+    FAULT_AT_S after step 0 (stop: SIGCONT 1 s later); intruder: a second controller for 5 s.
+    Writes fault_ns (CLOCK_REALTIME of the fault) and cpu (CPU seconds of each controller)."""
+    with NodeSet(ARGS.bin_dir, run_dir, domain, mode="realtime") as ns:
+        ns.start("fcs_record", "--mode", "realtime", "--out", str(run_dir / "rec"))
+        for node in NODES:
+            ns.start_node(node, "--duration", str(FLY_S + 30))
+        expect = [f"fcs_{n}_node" for n in NODES] + ["fcs_record"]
+        for node in standby:
+            name = f"fcs_{node}_node"
+            with open(run_dir / f"{name}_standby.log", "w") as log:
+                ns.procs[f"{name}_standby"] = subprocess.Popen(
+                    [str(Path(ARGS.bin_dir) / name), "--standby", "--mode", "realtime", "--domain", str(domain),
+                     "--duration", str(FLY_S + 30)], stdout=log, stderr=subprocess.STDOUT)
+            expect.append(f"{name}_standby")
+        ns.start_node("plant", "--duration", str(FLY_S), "--expect", *expect)
+        wait_for_line(run_dir / "fcs_plant_node.log", "node set ready: step 0", 60)
+        time.sleep(FAULT_AT_S)
+        victim = ns.procs[f"fcs_{target}_node"]
+        (run_dir / "fault_ns").write_text(str(time.time_ns()))
+        if fault == "kill":
+            victim.kill()
+        elif fault == "stop":
+            victim.send_signal(signal.SIGSTOP)
+            time.sleep(1.0)
+            (run_dir / "cont_ns").write_text(str(time.time_ns()))
+            victim.send_signal(signal.SIGCONT)
+        if intruder:
+            with open(run_dir / "intruder.log", "w") as log:
+                ns.procs["intruder"] = subprocess.Popen(
+                    [str(Path(ARGS.bin_dir) / "fcs_controller_node"), "--mode", "realtime", "--domain", str(domain),
+                     "--duration", "5"], stdout=log, stderr=subprocess.STDOUT)
+            (run_dir / "intruder_ns").write_text(str(time.time_ns()))
+        cpu = {n: cpu_s(p.pid) for n, p in ns.procs.items() if "controller" in n and p.poll() is None}
+        (run_dir / "cpu").write_text("".join(f"{n} {v:.3f} {time.monotonic():.3f}\n" for n, v in cpu.items()))
+        assert ns.wait("fcs_plant_node", timeout=FLY_S + 60) == 0, ns.log("fcs_plant_node")
+        time.sleep(0.5)
+        ns.stop_all()
+
+
+def flight(tmp, name, **kw):
+    run_dir = tmp / name
+    rc = run_isolated([sys.executable, __file__, "--inner", str(run_dir), str(30 + (os.getpid() + len(name) * 7 +
+                                                                                    hash(name) % 50) % 90),
+                       "--bin-dir", ARGS.bin_dir, "--kw", repr(kw)], timeout=FLY_S + 120)
+    assert rc == 0, f"flight {name} failed (exit {rc})"
+    return run_dir
+
+
+class Flown:
+    """What a recorded flight says: which writer each flown command came from, the attitude error."""
+
+    def __init__(self, run_dir):
+        self.dir = run_dir
+        self.cmd = read_csv(run_dir / "rec" / "actuators_command.csv")
+        self.truth = read_csv(run_dir / "rec" / "plant_truth.csv")
+        self.ref = {int(r["step"]): r for r in read_csv(run_dir / "rec" / "reference.csv")}
+        self.est = read_csv(run_dir / "rec" / "estimate.csv")
+        self.fault_ns = int((run_dir / "fault_ns").read_text())
+        self.writer_of = {int(c["stamp_ns"]): c["writer"] for c in self.cmd}  # a command's stamp -> its writer
+        self.values = {c["cmd_da_rad"] for c in self.cmd}
+        self.writers = {c["writer"]: c["strength"] for c in self.cmd}
+
+    def flown(self):
+        """[(truth row, writer or None, command stamp)] for every step after the first: the command the
+        plant flew on, by its header stamp (fcs/plant/truth delta_cmd_stamp_ns)."""
+        out = []
+        for t in self.truth[1:]:
+            s = int(t["cmd_stamp_ns"])
+            if s:  # (0: no command had come yet)
+                out.append((t, self.writer_of.get(s), s))
+        return out
+
+    def failover_s(self, primary, standby):
+        """First flown standby command's stamp minus the primary's last command stamp before it."""
+        flown = self.flown()
+        first = next((s for _, w, s in flown if w == standby and s > self.fault_ns - int(1e9)), None)
+        last = max(int(c["stamp_ns"]) for c in self.cmd if c["writer"] == primary and int(c["stamp_ns"]) < first)
+        return (first - last) * 1e-9
+
+    def attitude_error_deg(self, t_from_fault):
+        """Max |phi, alpha, beta - reference| (deg) over the steps whose truth was sent in the window."""
+        worst = 0.0
+        for t in self.truth:
+            k = int(t["step"])
+            if k not in self.ref:
+                continue
+            # (the truth's sample stamp is sim time; the command stamps are wall clock: use the step time
+            # relative to the fault's step, found from the commands)
+            worst = max(worst, *(abs(float(t[a]) - float(self.ref[k][b])) for a, b in
+                                 (("phi", "phi_rad"), ("alpha_rad", "alpha_rad"), ("beta_rad", "beta_rad")))) \
+                if t_from_fault(k) else worst
+        return math.degrees(worst)
+
+    def fault_step(self):
+        """The plant step whose command was published last before the fault."""
+        before = [int(c["step"]) for c in self.cmd if int(c["stamp_ns"]) <= self.fault_ns]
+        return max(before)
+
+
+def window(step0):
+    lo, hi = step0 + int(WINDOW_S[0] / PERIOD_S), step0 + int(WINDOW_S[1] / PERIOD_S)
+    return lambda k: lo <= k <= hi
+
+
+def primary_and_standby(f, strength_key="strength", rows=None):
+    rows = rows if rows is not None else f.cmd
+    p = {r["writer"] for r in rows if r[strength_key] == "2"}
+    s = {r["writer"] for r in rows if r[strength_key] == "1"}
+    assert len(p) == 1 and len(s) == 1, f"writers: {p} {s}"
+    return p.pop(), s.pop()
+
+
+class SecondControllerJoins(unittest.TestCase):
+    def test_the_plant_keeps_following_the_first_controller(self):
+        tmp = Path(tempfile.mkdtemp(prefix="fcs_second_"))
+        try:
+            f = Flown(flight(tmp, "intruder", intruder=True))
+            intruder_ns = int((f.dir / "intruder_ns").read_text())
+            writers = {c["writer"] for c in f.cmd}
+            self.assertEqual(len(writers), 2, "the second controller published")
+            first = next(c["writer"] for c in f.cmd)
+            second = (writers - {first}).pop()
+            second_rows = [c for c in f.cmd if c["writer"] == second]
+            self.assertGreater(len(second_rows), 500)
+            flown = f.flown()
+            sources = {w for _, w, _ in flown}
+            self.assertEqual(sources, {first}, "every step flew a command of the first controller")
+            log = (f.dir / "fcs_plant_node.log").read_text()
+            self.assertNotIn("a writer restarted", log)
+            line = next(ln for ln in log.splitlines() if "a second writer" in ln)
+            self.assertIn(second, line)
+            self.assertIn(first, line)
+            import datetime
+            at = datetime.datetime.strptime(line[1:24], "%Y-%m-%d %H:%M:%S.%f").timestamp()
+            first_sample = min(int(c["stamp_ns"]) for c in second_rows) * 1e-9
+            print(f"\nsecond writer reported {(at - first_sample) * 1e3:.0f} ms after its first sample "
+                  f"({(at - intruder_ns * 1e-9) * 1e3:.0f} ms after its start); {len(second_rows)} of its samples "
+                  f"recorded, none flown", flush=True)
+            self.assertLess(at - first_sample, 1.0)
+            health = [h for h in read_csv(f.dir / "rec" / "health.csv") if h["node"] == "fcs_plant_node"]
+            self.assertGreater(int(float(health[-1]["foreign_samples"])), 0)
+        finally:
+            if not os.environ.get("FCS_KEEP_TEST_DIRS"):
+                shutil.rmtree(tmp)
+
+
+class StandbyController(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = Path(tempfile.mkdtemp(prefix="fcs_standby_"))
+        cls.reference = Flown(flight(cls.tmp, "no_fault", standby=("controller",)))
+
+    @classmethod
+    def tearDownClass(cls):
+        if not os.environ.get("FCS_KEEP_TEST_DIRS"):
+            shutil.rmtree(cls.tmp)
+
+    def runs(self, fault):
+        failovers, transients = [], []
+        for i in range(RUNS):
+            f = Flown(flight(self.tmp, f"{fault}{i}", standby=("controller",), fault=fault))
+            primary, standby = primary_and_standby(f)
+            failovers.append(f.failover_s(primary, standby))
+            step0 = f.fault_step()
+            err = f.attitude_error_deg(window(step0))
+            ref = self.reference.attitude_error_deg(window(step0))
+            transients.append(err - ref)
+            self.assertLessEqual(failovers[-1], FAILOVER_MAX_S, f"run {i}: failover {failovers[-1] * 1e3:.1f} ms")
+            self.assertLessEqual(err - ref, TRANSIENT_TOL_DEG, f"run {i}: attitude error {err:.3f} vs {ref:.3f} deg")
+            unknown = sum(1 for _, w, _ in f.flown() if w is None)
+            self.assertEqual(unknown, 0, f"run {i}: steps flown on a command the recorder did not see")
+            ramped = sum(1 for t, _, _ in f.flown() if t["cmd_a"] not in f.values)
+            self.assertEqual(ramped, 0, f"run {i}: steps flown on the plant's failsafe (ramp to trim)")
+            if fault == "stop":
+                cont_ns = int((f.dir / "cont_ns").read_text())
+                after = [(s, w) for _, w, s in f.flown() if s and s > cont_ns]
+                back = next((s for s, w in after if w == primary), None)
+                self.assertIsNotNone(back, f"run {i}: command never went back to the primary")
+                self.assertLess((back - cont_ns) * 1e-9, 0.1, f"run {i}: back to the primary late")
+                self.assertTrue(all(w == primary for s, w in after if s > back), f"run {i}: flapped after SIGCONT")
+        print(f"\n{fault}: failover p50 {statistics.median(failovers) * 1e3:.1f} ms, max {max(failovers) * 1e3:.1f} ms "
+              f"over {RUNS} runs; attitude error around the switch minus the unfaulted run's: "
+              f"p50 {statistics.median(transients):+.3f} deg, max {max(transients):+.3f} deg", flush=True)
+        return f
+
+    def test_kill_9_of_the_primary_fails_over_within_three_periods(self):
+        self.runs("kill")
+
+    def test_sigstop_of_the_primary_fails_over_and_sigcont_takes_it_back(self):
+        self.runs("stop")
+
+    def test_a_warm_standby_costs_what_the_primary_costs(self):
+        cpu = dict(line.split()[:2] for line in (self.reference.dir / "cpu").read_text().splitlines())
+        p, s = float(cpu["fcs_controller_node"]), float(cpu["fcs_controller_node_standby"])
+        print(f"\nCPU after {FAULT_AT_S:.0f} s of flight: primary {p:.2f} s, standby {s:.2f} s", flush=True)
+        self.assertGreater(s, 0.3 * p, "the standby computes every step")
+
+
+class StandbyEkf(unittest.TestCase):
+    def test_kill_9_of_the_primary_ekf_keeps_the_controller_nominal(self):
+        tmp = Path(tempfile.mkdtemp(prefix="fcs_standby_ekf_"))
+        try:
+            failovers = []
+            for i in range(RUNS):
+                f = Flown(flight(tmp, f"ekf{i}", standby=("ekf",), fault="kill", target="ekf"))
+                primary, standby = primary_and_standby(f, rows=f.est)
+                last = max(int(e["stamp_ns"]) for e in f.est if e["writer"] == primary)
+                first = min(int(e["stamp_ns"]) for e in f.est if e["writer"] == standby and int(e["stamp_ns"]) >
+                            last + int(2 * PERIOD_S * 1e9))
+                failovers.append((first - last) * 1e-9)
+                after = [c for c in f.cmd if int(c["stamp_ns"]) > f.fault_ns]
+                modes = {c["mode"] for c in after}
+                self.assertEqual(modes, {"0"}, f"run {i}: the controller left nominal ({modes})")
+                log = (f.dir / "fcs_controller_node.log").read_text()
+                self.assertIn("fcs/estimate: writer", log)
+                self.assertLessEqual(failovers[-1], FAILOVER_MAX_S, f"run {i}")
+            print(f"\nEKF kill: the standby's estimates from {statistics.median(failovers) * 1e3:.1f} ms (p50), "
+                  f"{max(failovers) * 1e3:.1f} ms (max) after the primary's last, over {RUNS} runs; "
+                  f"controller nominal throughout", flush=True)
+        finally:
+            if not os.environ.get("FCS_KEEP_TEST_DIRS"):
+                shutil.rmtree(tmp)
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--bin-dir", required=True)
+    parser.add_argument("--inner", nargs=2, metavar=("RUN_DIR", "DOMAIN"))
+    parser.add_argument("--kw", default="{}")
+    ARGS, rest = parser.parse_known_args()
+    if ARGS.inner:
+        import ast
+        fly(Path(ARGS.inner[0]), int(ARGS.inner[1]), **ast.literal_eval(ARGS.kw))
+        sys.exit(0)
+    unittest.main(argv=[sys.argv[0], *rest], verbosity=2)

@@ -54,11 +54,17 @@ WriterArbiter::Verdict WriterArbiter::admit(const WriterId& w, std::uint16_t str
   e.strength = strength;
   const double owner_silence_s =
       owner_ >= 0 && owner_ != i ? now_s - writers_[static_cast<std::size_t>(owner_)].last_s : 0.0;
+  if (!e.sent || now_s - e.last_s > config_.standby_lease_s) e.live_since_s = now_s;
+  e.sent = true;
   e.last_s = now_s;
   if (owner_ == i) return Verdict::kOwner;
-  const auto takeOver = [&] {
-    if (owner_ >= 0) ++take_overs_;
+  const auto takeOver = [&](bool owner_silent) {
+    if (owner_ >= 0) {
+      ++take_overs_;
+      writers_[static_cast<std::size_t>(owner_)].displaced = owner_silent;
+    }
     owner_ = i;
+    e.displaced = false;
     return Verdict::kTakeOver;
   };
   if (owner_ < 0) {
@@ -67,13 +73,14 @@ WriterArbiter::Verdict WriterArbiter::admit(const WriterId& w, std::uint16_t str
       ++foreign_;
       return Verdict::kForeign;
     }
-    return takeOver();
+    return takeOver(false);
   }
   const std::uint16_t owner_strength = writers_[static_cast<std::size_t>(owner_)].strength;
-  if (strength > owner_strength) return takeOver();
+  if (strength > owner_strength && (!e.displaced || now_s - e.live_since_s >= config_.return_s))
+    return takeOver(false);
   if (!config_.lockstep) {
     const double lease = strength < owner_strength ? config_.standby_lease_s : config_.owner_lost_s;
-    if (owner_silence_s > lease) return takeOver();
+    if (owner_silence_s > lease) return takeOver(true);
   }
   ++foreign_;
   return Verdict::kForeign;

@@ -24,7 +24,7 @@ constexpr std::uint16_t kPrimary = 2, kStandby = 1;
 
 ArbiterConfig realtime() {
   ArbiterConfig c;
-  c.standby_lease_s = 2 * kTs;
+  c.standby_lease_s = 1.5 * kTs;
   c.owner_lost_s = 0.5;
   return c;
 }
@@ -69,8 +69,9 @@ TEST(WriterArbiter, EqualWriterWaitsForTheOwnerToBeLost) {
 }
 
 // GIVEN a primary and a warm standby sending every period WHEN the primary falls silent
-// THEN the standby's sample 2 periods + 1 later is used (at most 3 periods without a used
-// sample), and when the primary comes back it takes command again at once.
+// THEN the standby's first sample more than 1.5 periods after the primary's last is used (its
+// second one after it: 2 periods); when the primary comes back it takes command back once it
+// has sent without a gap for return_s, and a gap in that time starts the proof over.
 TEST(WriterArbiter, StandbyTakesOverAfterTheLeaseAndThePrimaryTakesItBack) {
   WriterArbiter a(realtime());
   const WriterId P = writer(1), S = writer(2);
@@ -84,11 +85,20 @@ TEST(WriterArbiter, StandbyTakesOverAfterTheLeaseAndThePrimaryTakesItBack) {
   double used_at = 0.0;
   for (; used_at == 0.0; ++k)
     if (a.admit(S, kStandby, k * kTs + 0.0002) == V::kTakeOver) used_at = k * kTs + 0.0002;
-  EXPECT_GT(used_at - last_primary, 2 * kTs);
-  EXPECT_LE(used_at - last_primary, 3 * kTs);
-  EXPECT_EQ(a.admit(S, kStandby, k * kTs), V::kOwner);
-  EXPECT_EQ(a.admit(P, kPrimary, k * kTs + 0.001), V::kTakeOver);  // back: the stronger one
-  EXPECT_EQ(a.admit(S, kStandby, (k + 1) * kTs), V::kForeign);
+  EXPECT_GT(used_at - last_primary, 1.5 * kTs);
+  EXPECT_LE(used_at - last_primary, 2 * kTs + 0.0002);
+  // The primary resumes: 0.2 s of samples, a 10 ms gap, then steady: back 0.5 s after the gap.
+  const double resumed = (k + 10) * kTs;
+  double t = resumed, back = 0.0;
+  for (int n = 0; back == 0.0 && n < 1000; ++n, t += kTs) {
+    if (t > resumed + 0.2 && t < resumed + 0.21) continue;  // the gap
+    const bool standby_owns = a.owner() == S;
+    EXPECT_EQ(a.admit(S, kStandby, t - 0.0002), standby_owns ? V::kOwner : V::kForeign);
+    if (a.admit(P, kPrimary, t) == V::kTakeOver) back = t;
+  }
+  EXPECT_GE(back - (resumed + 0.21), 0.5);
+  EXPECT_LE(back - (resumed + 0.21), 0.5 + kTs);
+  EXPECT_EQ(a.admit(S, kStandby, back + kTs), V::kForeign);
   EXPECT_EQ(a.takeOvers(), 2u);
 }
 

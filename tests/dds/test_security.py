@@ -13,6 +13,9 @@ the plant must have received nothing from them: the recorded trace is
 bit-identical to fcs_sim's, which one bogus command would break. (c) must still
 have joined the domain (it gets fcs/health samples): its refusal comes from
 Access-Permissions, not from a broken setup.
+Beside them fly an enrolled hot standby of the controller (its own identity and
+grant: its commands reach the recorder, the plant never flies them) and a third
+controller nobody enrolled (no --secure): it receives nothing and reaches nobody.
 Positive control: the same intruder (a) against a NON-secure set matches the
 plant and the recorder and receives truth, so a count of 0 above is a result.
 Missing security files exit 2 naming the file. Each run stays in a private
@@ -97,6 +100,15 @@ def fly(run_dir, domain, secure, intruders):
         ns.start("fcs_record", "--out", str(run_dir / "rec"), "--count", str(STEPS))
         for node in NODES:
             ns.start_node(node, *(["--ekf", "in"] if node == "controller" else []))
+        if secure:
+            # a hot standby, enrolled with a grant of its own (make_security.sh), and a third
+            # controller nobody enrolled (no --secure): it must match nobody
+            for name, extra in (("fcs_controller_node_standby", ["--standby", "--secure", str(secure)]),
+                                ("third_controller", [])):
+                with open(run_dir / f"{name}.log", "w") as log:
+                    ns.procs[name] = subprocess.Popen(
+                        [str(Path(ARGS.bin_dir) / "fcs_controller_node"), "--mode", "lockstep", "--domain",
+                         str(domain), "--ekf", "in", *profile_args(), *extra], stdout=log, stderr=subprocess.STDOUT)
         t0 = time.monotonic()
         ns.start_node("plant", "--expect", *NODE_NAMES, "fcs_record")
         rc = ns.wait("fcs_plant_node", timeout=200)
@@ -106,6 +118,10 @@ def fly(run_dir, domain, secure, intruders):
             assert ns.wait(name, timeout=60) == 0, f"{name} failed:\n{ns.log(name)}"
         lo1 = lo_bytes()
         stop_intruders(ns, intruders)
+        if secure:
+            assert ns.wait("fcs_controller_node_standby", timeout=60) == 0, ns.log("fcs_controller_node_standby")
+            ns.procs["third_controller"].send_signal(signal.SIGTERM)
+            ns.procs["third_controller"].wait(timeout=20)
     (run_dir / "run.json").write_text(json.dumps({"wall_s": wall, "lo_tx_bytes": lo1 - lo0}))
 
 
@@ -163,7 +179,15 @@ class Security(unittest.TestCase):
         self.assertEqual(rc, 0, "secure node set run failed")
         sim = read_csv(self.tmp / "sim" / "trace_ekf_in.csv")
         truth = read_csv(run_dir / "rec" / "plant_truth.csv")
-        cmd = read_csv(run_dir / "rec" / "actuators_command.csv")
+        every_cmd = read_csv(run_dir / "rec" / "actuators_command.csv")
+        cmd = [c for c in every_cmd if c["strength"] == "2"]
+        # the enrolled standby commanded along (never flown: truth is bit-identical); the third reached nobody
+        self.assertEqual({c["strength"] for c in every_cmd}, {"1", "2"})
+        self.assertEqual(len({c["writer"] for c in every_cmd}), 2, "a third command writer was recorded")
+        self.assertGreater(sum(1 for c in every_cmd if c["strength"] == "1"), STEPS // 2)
+        self.assertIn("after 0 steps", (run_dir / "third_controller.log").read_text(),
+                      "the unenrolled controller received inputs")
+        self.assertIn("standby writer", (run_dir / "fcs_plant_node.log").read_text())
         self.assertEqual((len(sim), len(truth), len(cmd)), (STEPS, STEPS, STEPS))
         for k, (s, t, c) in enumerate(zip(sim, truth, cmd)):
             self.assertEqual((int(t["step"]), int(c["step"])), (k, k))
@@ -191,7 +215,8 @@ class Security(unittest.TestCase):
         self.assertTrue(r["health_reader"], r)
         self.assertGreater(r["health_samples"], 0, r)
         run = json.loads((run_dir / "run.json").read_text())
-        print(f"secure: {STEPS} steps bit-identical with 3 intruders alongside; lockstep wall {run['wall_s']:.2f} s, "
+        print(f"secure: {STEPS} steps bit-identical with 3 intruders, an enrolled standby and an unenrolled "
+              f"third controller alongside; lockstep wall {run['wall_s']:.2f} s, "
               f"{run['lo_tx_bytes']} bytes on loopback; intruders: {json.dumps(reports)}")
 
     def test_positive_control_intruder_matches_a_non_secure_set(self):

@@ -11,8 +11,8 @@ Realtime sets, each in a private network namespace when root:
   (SIGKILL), THEN the standby's commands reach the plant within 3 periods of the
   primary's last one, the attitude error around the switch stays within 0.5 deg of a
   run without the kill (10 runs); WHEN the primary is stopped (SIGSTOP) the same holds,
-  and after SIGCONT command goes back to the primary (the policy: the strongest live
-  writer; 10 runs).
+  and after SIGCONT command goes back to the primary once it has sent steadily for
+  0.5 s, and stays there (the policy; 10 runs).
 - StandbyEkf: the same for the EKF standby: the controller stays nominal through the
   kill of the primary EKF, on the standby's estimates.
 The failover figures (p50 and max), the transient and the standby's CPU are printed.
@@ -42,6 +42,7 @@ RUNS = 10
 FAILOVER_MAX_S = 3 * PERIOD_S
 TRANSIENT_TOL_DEG = 0.5
 WINDOW_S = (-0.2, 1.0)                         # around the fault, for the attitude error
+RETURN_S = 0.5                                 # a displaced primary's proof of life (ArbiterConfig::return_s)
 
 
 def read_csv(path):
@@ -223,7 +224,7 @@ class StandbyController(unittest.TestCase):
             shutil.rmtree(cls.tmp)
 
     def runs(self, fault):
-        failovers, transients = [], []
+        failovers, transients, backs = [], [], []
         for i in range(RUNS):
             f = Flown(flight(self.tmp, f"{fault}{i}", standby=("controller",), fault=fault))
             primary, standby = primary_and_standby(f)
@@ -243,11 +244,15 @@ class StandbyController(unittest.TestCase):
                 after = [(s, w) for _, w, s in f.flown() if s and s > cont_ns]
                 back = next((s for s, w in after if w == primary), None)
                 self.assertIsNotNone(back, f"run {i}: command never went back to the primary")
-                self.assertLess((back - cont_ns) * 1e-9, 0.1, f"run {i}: back to the primary late")
+                backs.append((back - cont_ns) * 1e-9)
+                self.assertLess(backs[-1], RETURN_S + 0.3, f"run {i}: back to the primary late")
+                self.assertGreaterEqual(backs[-1], RETURN_S, f"run {i}: back before its proof of life")
                 self.assertTrue(all(w == primary for s, w in after if s > back), f"run {i}: flapped after SIGCONT")
         print(f"\n{fault}: failover p50 {statistics.median(failovers) * 1e3:.1f} ms, max {max(failovers) * 1e3:.1f} ms "
               f"over {RUNS} runs; attitude error around the switch minus the unfaulted run's: "
-              f"p50 {statistics.median(transients):+.3f} deg, max {max(transients):+.3f} deg", flush=True)
+              f"p50 {statistics.median(transients):+.3f} deg, max {max(transients):+.3f} deg" +
+              (f"; back to the primary {statistics.median(backs):.3f} s (p50), {max(backs):.3f} s (max) after SIGCONT"
+               if backs else ""), flush=True)
         return f
 
     def test_kill_9_of_the_primary_fails_over_within_three_periods(self):
@@ -273,9 +278,10 @@ class StandbyEkf(unittest.TestCase):
                 primary, standby = primary_and_standby(f, rows=f.est)
                 last = max(int(e["stamp_ns"]) for e in f.est if e["writer"] == primary)
                 first = min(int(e["stamp_ns"]) for e in f.est if e["writer"] == standby and int(e["stamp_ns"]) >
-                            last + int(2 * PERIOD_S * 1e9))
+                            last + int(1.5 * PERIOD_S * 1e9))
                 failovers.append((first - last) * 1e-9)
-                after = [c for c in f.cmd if int(c["stamp_ns"]) > f.fault_ns]
+                last_step = max(int(t["step"]) for t in f.truth)  # (after it the controller holds trim: no plant)
+                after = [c for c in f.cmd if int(c["stamp_ns"]) > f.fault_ns and int(c["step"]) <= last_step]
                 modes = {c["mode"] for c in after}
                 self.assertEqual(modes, {"0"}, f"run {i}: the controller left nominal ({modes})")
                 log = (f.dir / "fcs_controller_node.log").read_text()

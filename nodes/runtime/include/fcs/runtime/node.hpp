@@ -287,7 +287,7 @@ class NodeContext {
   ArbiterConfig arbiterConfig() const {
     ArbiterConfig c;
     c.lockstep = lockstep();
-    c.standby_lease_s = 2.0 * config.plant.Ts_s;
+    c.standby_lease_s = 1.5 * config.plant.Ts_s;  // as the executor's watchdog: the first overdue sample
     return c;
   }
 

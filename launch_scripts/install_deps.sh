@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev
   python3 python3-matplotlib
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools libssl-dev openssl iproute2
+  cyclonedds-dev cyclonedds-tools  # another vendor's DDS (C library + idlc): tests/dds/test_cyclone_interop.py
 )
 if (($#)); then
   echo "install_deps.sh: takes no arguments (got: $*)" >&2

@@ -1,9 +1,18 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!-- Fast DDS 2.9 profiles of the fcs node set.
      fcs_local (the default) is local-only: shared memory plus UDPv4 restricted to
-     127.0.0.1; discovery by unicast to 127.0.0.1 (no multicast locators), so no
-     packet leaves loopback. The multi-host profile is separate and opt-in:
-     config/dds/profiles_multihost.xml. -->
+     127.0.0.1 (interfaceWhiteList), so no packet leaves loopback. Discovery (SPDP):
+     the nodes announce themselves by unicast to the 127.0.0.1 initial peers, so they
+     find each other even where lo has no MULTICAST flag (the Linux default), and they
+     also listen on the standard SPDP multicast group 239.255.0.1 (port 7400 + 250 x
+     domain), joined on lo only (the whitelist pins it to 127.0.0.1). A participant of
+     another DDS implementation on the same host (Cyclone DDS, ROS 2 tools) announces
+     itself there and every node answers it by unicast, so it discovers the set: it
+     needs lo with multicast on and to use interface lo (docs/discovery.md;
+     tests/dds/test_cyclone_interop.py). fcs_local_udp: the same without shared memory.
+     fcs_local_unicast: the unicast-only discovery of before (nothing joined or sent on a
+     multicast group; another vendor then needs a unicast configuration).
+     The multi-host profile is separate and opt-in: config/dds/profiles_multihost.xml. -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <transport_descriptors>
@@ -49,6 +58,16 @@
           <metatrafficUnicastLocatorList>
             <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
           </metatrafficUnicastLocatorList>
+          <!-- The standard SPDP multicast locator (port 0 becomes 7400 + 250 x domain), joined
+               on the whitelisted 127.0.0.1 only: another vendor's participant announces itself
+               there, and each node answers it by unicast on 127.0.0.1. -->
+          <metatrafficMulticastLocatorList>
+            <locator><udpv4><address>239.255.0.1</address></udpv4></locator>
+          </metatrafficMulticastLocatorList>
+          <!-- The nodes announce themselves by unicast to 127.0.0.1 (participant ids 0..31,
+               maxInitialPeersRange), not to the group: Fast DDS 2.9 expands a port-0 initial peer
+               to those unicast ports even for a multicast address, and a fixed port would be
+               domain 0's only (docs/discovery.md: what that means for a restarted node). -->
           <initialPeersList>
             <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
           </initialPeersList>
@@ -71,6 +90,50 @@
           <!-- A node that restarts must be found fast (rejoin within 1 s): announce every
                0.25 s (default 3 s; a lost first exchange waited for the next announcement,
                up to 3 s) and 10 times at 50 ms after start; a dead node is forgotten after 5 s. -->
+          <discovery_config>
+            <leaseDuration><sec>5</sec></leaseDuration>
+            <leaseAnnouncement><sec>0</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+            <initialAnnouncements>
+              <count>10</count>
+              <period><sec>0</sec><nanosec>50000000</nanosec></period>
+            </initialAnnouncements>
+          </discovery_config>
+          <metatrafficUnicastLocatorList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </metatrafficUnicastLocatorList>
+          <!-- The standard SPDP multicast locator (port 0 becomes 7400 + 250 x domain), joined
+               on the whitelisted 127.0.0.1 only: another vendor's participant announces itself
+               there, and each node answers it by unicast on 127.0.0.1. -->
+          <metatrafficMulticastLocatorList>
+            <locator><udpv4><address>239.255.0.1</address></udpv4></locator>
+          </metatrafficMulticastLocatorList>
+          <!-- The nodes announce themselves by unicast to 127.0.0.1 (participant ids 0..31,
+               maxInitialPeersRange), not to the group: Fast DDS 2.9 expands a port-0 initial peer
+               to those unicast ports even for a multicast address, and a fixed port would be
+               domain 0's only (docs/discovery.md: what that means for a restarted node). -->
+          <initialPeersList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </initialPeersList>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!-- fcs_local with unicast discovery only (the default before issue 11): no multicast
+         locator, nothing sent to or joined on a multicast group, on any interface. Fast DDS
+         nodes still find each other (initial peers 127.0.0.1); a participant of another
+         vendor with its default, multicast discovery does not: Cyclone DDS 0.10.2 on lo found
+         0 participants of a running set. One configured for unicast (peer 127.0.0.1,
+         participant index auto) does (docs/discovery.md). For hosts that want no multicast
+         at all, even on lo. -->
+    <participant profile_name="fcs_local_unicast">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>fcs_shm</transport_id>
+          <transport_id>fcs_udp_loopback</transport_id>
+        </userTransports>
+        <builtin>
+          <!-- the discovery timings of fcs_local (fast rejoin) -->
           <discovery_config>
             <leaseDuration><sec>5</sec></leaseDuration>
             <leaseAnnouncement><sec>0</sec><nanosec>250000000</nanosec></leaseAnnouncement>

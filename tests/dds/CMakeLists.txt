@@ -77,7 +77,7 @@ if(CycloneDDS_FOUND AND FCS_IDLC)
                    --bin-dir ${CMAKE_BINARY_DIR}/nodes --subscriber $<TARGET_FILE:fcs_cyclone_subscriber>)
   set_tests_properties(dds_cyclone_interop PROPERTIES LABELS "dds" TIMEOUT 180 RUN_SERIAL TRUE)
 else()
-  message(STATUS "Cyclone DDS or its idlc not found (cyclonedds-dev, cyclonedds-tools): dds_cyclone_interop is not built")
+  message(STATUS "Cyclone DDS or idlc not found (cyclonedds-dev, cyclonedds-tools): dds_cyclone_interop not built")
 endif()
 # The realtime watchdog and the end of a run (issue 11): 60 s of flight, then every controller
 # input stops (commands go on, hold trim); 10 runs in a row end with their --duration; SIGTERM

@@ -54,8 +54,6 @@ WriterArbiter::Verdict WriterArbiter::admit(const WriterId& w, std::uint16_t str
   e.strength = strength;
   const double owner_silence_s =
       owner_ >= 0 && owner_ != i ? now_s - writers_[static_cast<std::size_t>(owner_)].last_s : 0.0;
-  if (!e.sent || now_s - e.last_s > config_.standby_lease_s) e.live_since_s = now_s;
-  e.sent = true;
   e.last_s = now_s;
   if (owner_ == i) return Verdict::kOwner;
   const auto takeOver = [&](bool owner_silent) {
@@ -76,10 +74,9 @@ WriterArbiter::Verdict WriterArbiter::admit(const WriterId& w, std::uint16_t str
     return takeOver(false);
   }
   const std::uint16_t owner_strength = writers_[static_cast<std::size_t>(owner_)].strength;
-  if (strength > owner_strength && (!e.displaced || now_s - e.live_since_s >= config_.return_s))
-    return takeOver(false);
+  if (strength > owner_strength && !e.displaced) return takeOver(false);
   if (!config_.lockstep) {
-    const double lease = strength < owner_strength ? config_.standby_lease_s : config_.owner_lost_s;
+    const double lease = strength != owner_strength ? config_.standby_lease_s : config_.owner_lost_s;
     if (owner_silence_s > lease) return takeOver(true);
   }
   ++foreign_;

@@ -70,9 +70,9 @@ TEST(WriterArbiter, EqualWriterWaitsForTheOwnerToBeLost) {
 
 // GIVEN a primary and a warm standby sending every period WHEN the primary falls silent
 // THEN the standby's first sample more than 1.5 periods after the primary's last is used (its
-// second one after it: 2 periods); when the primary comes back it takes command back once it
-// has sent without a gap for return_s, and a gap in that time starts the proof over.
-TEST(WriterArbiter, StandbyTakesOverAfterTheLeaseAndThePrimaryTakesItBack) {
+// second one after it: 2 periods); WHEN the primary comes back THEN the standby keeps command
+// (non-revertive), and the primary takes it again only when the standby falls silent.
+TEST(WriterArbiter, StandbyTakesOverAfterTheLeaseAndKeepsCommandWhenThePrimaryReturns) {
   WriterArbiter a(realtime());
   const WriterId P = writer(1), S = writer(2);
   a.admit(P, kPrimary, 0.0);
@@ -87,18 +87,16 @@ TEST(WriterArbiter, StandbyTakesOverAfterTheLeaseAndThePrimaryTakesItBack) {
     if (a.admit(S, kStandby, k * kTs + 0.0002) == V::kTakeOver) used_at = k * kTs + 0.0002;
   EXPECT_GT(used_at - last_primary, 1.5 * kTs);
   EXPECT_LE(used_at - last_primary, 2 * kTs + 0.0002);
-  // The primary resumes: 0.2 s of samples, a 10 ms gap, then steady: back 0.5 s after the gap.
-  const double resumed = (k + 10) * kTs;
-  double t = resumed, back = 0.0;
-  for (int n = 0; back == 0.0 && n < 1000; ++n, t += kTs) {
-    if (t > resumed + 0.2 && t < resumed + 0.21) continue;  // the gap
-    const bool standby_owns = a.owner() == S;
-    EXPECT_EQ(a.admit(S, kStandby, t - 0.0002), standby_owns ? V::kOwner : V::kForeign);
-    if (a.admit(P, kPrimary, t) == V::kTakeOver) back = t;
+  for (int n = 0; n < 1000; ++n, ++k) {  // the primary is back for 5 s: the standby keeps command
+    EXPECT_EQ(a.admit(S, kStandby, k * kTs), V::kOwner);
+    EXPECT_EQ(a.admit(P, kPrimary, k * kTs + 0.001), V::kForeign);
   }
-  EXPECT_GE(back - (resumed + 0.21), 0.5);
-  EXPECT_LE(back - (resumed + 0.21), 0.5 + kTs);
-  EXPECT_EQ(a.admit(S, kStandby, back + kTs), V::kForeign);
+  // the standby falls silent: the primary takes over after the lease
+  double back = 0.0;
+  for (const double silent_from = k * kTs; back == 0.0; ++k)
+    if (a.admit(P, kPrimary, k * kTs + 0.001) == V::kTakeOver) back = k * kTs + 0.001 - silent_from;
+  EXPECT_GT(back, 1.5 * kTs - kTs);
+  EXPECT_LE(back, 2 * kTs + 0.001);
   EXPECT_EQ(a.takeOvers(), 2u);
 }
 

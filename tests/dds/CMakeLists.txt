@@ -88,3 +88,12 @@ foreach(_case CommandsGoOnWhenEveryInputStops EveryNodeEndsWithItsRun SigtermSto
                    --bin-dir ${CMAKE_BINARY_DIR}/nodes --repo ${PROJECT_SOURCE_DIR} ${_case})
   set_tests_properties(dds_watchdog_${_case} PROPERTIES LABELS "dds" TIMEOUT 900 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
 endforeach()
+# One command stream per vehicle and hot standbys (issue 18, writer_arbiter.hpp): a second controller
+# never takes the surfaces; a standby controller or EKF takes over a killed or stopped primary within
+# 3 periods (10 runs each), command goes back after SIGCONT.
+foreach(_case SecondControllerJoins StandbyController StandbyEkf)
+  add_test(NAME dds_standby_${_case}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_standby.py
+                   --bin-dir ${CMAKE_BINARY_DIR}/nodes ${_case})
+  set_tests_properties(dds_standby_${_case} PROPERTIES LABELS "dds" TIMEOUT 900 RUN_SERIAL TRUE)
+endforeach()

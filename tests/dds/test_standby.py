@@ -11,8 +11,7 @@ Realtime sets, each in a private network namespace when root:
   (SIGKILL), THEN the standby's commands reach the plant within 3 periods of the
   primary's last one, the attitude error around the switch stays within 0.5 deg of a
   run without the kill (10 runs); WHEN the primary is stopped (SIGSTOP) the same holds,
-  and after SIGCONT command goes back to the primary once it has sent steadily for
-  0.5 s, and stays there (the policy; 10 runs).
+  and after SIGCONT the standby keeps command (the policy: non-revertive; 10 runs).
 - StandbyEkf: the same for the EKF standby: the controller stays nominal through the
   kill of the primary EKF, on the standby's estimates.
 The failover figures (p50 and max), the transient and the standby's CPU are printed.
@@ -33,7 +32,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
 from netns import run_isolated  # noqa: E402
-from nodeset import NODES, NodeSet  # noqa: E402
+from nodeset import NODES, NodeSet, remove_leaked_shm, shm_files  # noqa: E402
 
 ARGS = None
 PERIOD_S = 0.005
@@ -42,7 +41,6 @@ RUNS = 10
 FAILOVER_MAX_S = 3 * PERIOD_S
 TRANSIENT_TOL_DEG = 0.5
 WINDOW_S = (-0.2, 1.0)                         # around the fault, for the attitude error
-RETURN_S = 0.5                                 # a displaced primary's proof of life (ArbiterConfig::return_s)
 
 
 def read_csv(path):
@@ -68,6 +66,7 @@ def fly(run_dir, domain, standby=(), fault=None, target="controller", intruder=F
     """In the namespace: a realtime set (+ standbys); fault: kill or stop of the primary `target`
     FAULT_AT_S after step 0 (stop: SIGCONT 1 s later); intruder: a second controller for 5 s.
     Writes fault_ns (CLOCK_REALTIME of the fault) and cpu (CPU seconds of each controller)."""
+    shm_before = shm_files()
     with NodeSet(ARGS.bin_dir, run_dir, domain, mode="realtime") as ns:
         ns.start("fcs_record", "--mode", "realtime", "--out", str(run_dir / "rec"))
         for node in NODES:
@@ -103,6 +102,7 @@ def fly(run_dir, domain, standby=(), fault=None, target="controller", intruder=F
         assert ns.wait("fcs_plant_node", timeout=FLY_S + 60) == 0, ns.log("fcs_plant_node")
         time.sleep(0.5)
         ns.stop_all()
+    remove_leaked_shm(shm_before)  # the killed node's own segments
 
 
 def flight(tmp, name, **kw):
@@ -224,7 +224,7 @@ class StandbyController(unittest.TestCase):
             shutil.rmtree(cls.tmp)
 
     def runs(self, fault):
-        failovers, transients, backs = [], [], []
+        failovers, transients = [], []
         for i in range(RUNS):
             f = Flown(flight(self.tmp, f"{fault}{i}", standby=("controller",), fault=fault))
             primary, standby = primary_and_standby(f)
@@ -240,19 +240,16 @@ class StandbyController(unittest.TestCase):
             ramped = sum(1 for t, _, _ in f.flown() if t["cmd_a"] not in f.values)
             self.assertEqual(ramped, 0, f"run {i}: steps flown on the plant's failsafe (ramp to trim)")
             if fault == "stop":
+                # non-revertive: the standby keeps command after SIGCONT; the primary is the standby now
                 cont_ns = int((f.dir / "cont_ns").read_text())
-                after = [(s, w) for _, w, s in f.flown() if s and s > cont_ns]
-                back = next((s for s, w in after if w == primary), None)
-                self.assertIsNotNone(back, f"run {i}: command never went back to the primary")
-                backs.append((back - cont_ns) * 1e-9)
-                self.assertLess(backs[-1], RETURN_S + 0.3, f"run {i}: back to the primary late")
-                self.assertGreaterEqual(backs[-1], RETURN_S, f"run {i}: back before its proof of life")
-                self.assertTrue(all(w == primary for s, w in after if s > back), f"run {i}: flapped after SIGCONT")
+                after = [w for _, w, s in f.flown() if s > cont_ns]
+                self.assertGreater(len(after), 100, f"run {i}")
+                self.assertEqual(set(after), {standby}, f"run {i}: command moved after SIGCONT")
+                last = max(int(c["stamp_ns"]) for c in f.cmd if c["writer"] == primary)
+                self.assertGreater(last, cont_ns, f"run {i}: the resumed primary published again")
         print(f"\n{fault}: failover p50 {statistics.median(failovers) * 1e3:.1f} ms, max {max(failovers) * 1e3:.1f} ms "
               f"over {RUNS} runs; attitude error around the switch minus the unfaulted run's: "
-              f"p50 {statistics.median(transients):+.3f} deg, max {max(transients):+.3f} deg" +
-              (f"; back to the primary {statistics.median(backs):.3f} s (p50), {max(backs):.3f} s (max) after SIGCONT"
-               if backs else ""), flush=True)
+              f"p50 {statistics.median(transients):+.3f} deg, max {max(transients):+.3f} deg", flush=True)
         return f
 
     def test_kill_9_of_the_primary_fails_over_within_three_periods(self):

@@ -42,7 +42,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).parent))
 from machine import cpu_ticks, describe_probe, read_probe, start_probe  # noqa: E402
 from netns import run_isolated  # noqa: E402
-from nodeset import NODES, NodeSet  # noqa: E402
+from nodeset import NODES, NodeSet, remove_leaked_shm, shm_files  # noqa: E402
 
 ARGS = None
 PERIOD_S = 0.005
@@ -82,6 +82,7 @@ def wait_for_line(path, what, timeout_s):
 
 def fly_then_cut_inputs(run_dir, domain):
     """In the namespace: FLIGHT_S of flight, SIGKILL noise and EKF, CUT_S more, stop; writes the kill time."""
+    shm_before = shm_files()
     with NodeSet(ARGS.bin_dir, run_dir, domain, mode="realtime") as ns:
         ns.start("fcs_record", "--mode", "realtime", "--out", str(run_dir / "rec"))
         for node in NODES:
@@ -100,6 +101,7 @@ def fly_then_cut_inputs(run_dir, domain):
         for name in ["fcs_plant_node", "fcs_reference_node", "fcs_controller_node", "fcs_record"]:
             rc = ns.procs[name].returncode
             assert rc == 0, f"{name} exited {rc}:\n{ns.log(name)}"
+    remove_leaked_shm(shm_before)  # the killed nodes' own segments
 
 
 class CutFlight:

@@ -60,6 +60,9 @@ void EventLog::flush(spdlog::logger& log, std::int64_t now_ns,
       if (e.took_over)
         log.warn("{}: writer {} took over from {}", e.topic, who(e.other, e.other_strength),
                  who(e.owner, e.owner_strength));
+      else if (e.other_strength > e.owner_strength)
+        log.warn("{}: writer {} is back; {} keeps command (non-revertive) while it lives",
+                 e.topic, who(e.other, e.other_strength), who(e.owner, e.owner_strength));
       else if (e.other_strength < e.owner_strength)
         log.info("{}: standby writer {} behind the owner {}: its samples are not used while the owner lives",
                  e.topic, who(e.other, e.other_strength), who(e.owner, e.owner_strength));

@@ -6,13 +6,15 @@
 //  - the owner is the strongest live writer; between equally strong ones the
 //    incumbent keeps it (a second controller started by mistake never takes the
 //    surfaces while the first flies: DDS would pick by GUID);
-//  - a stronger writer takes over at once (a primary over a standby that sent first);
-//    one that lost command by falling silent takes it back once it has sent without a
-//    gap for return_s (the policy "goes back", after a proof of life: a primary resumed
-//    from SIGSTOP first works through a backlog of stale inputs, and flew degraded or
-//    fell silent again meanwhile; measured in tests/dds/test_standby.py);
-//  - realtime: a weaker writer (a declared standby) takes over once the owner has
-//    been silent for standby_lease_s (1.5 periods: a killed or stopped primary); an
+//  - a stronger writer takes over at once (a primary over a standby that sent first),
+//    unless it lost command by falling silent: switching is non-revertive, the writer
+//    that took over keeps command while it lives, and the one that came back is the
+//    standby now (a primary resumed from SIGSTOP first sends ~0.9 s of hold-trim
+//    commands from its backlog of stale inputs; taking it back after 0.5 s of steady
+//    samples made the plant switch back and forth 5 times in 3 s: test_standby.py);
+//  - realtime: a writer of another strength (a declared standby, or a displaced primary)
+//    takes over once the owner has been silent for standby_lease_s (1.5 periods: a
+//    killed or stopped primary); an
 //    equally strong one once it has been silent for owner_lost_s (a restarted
 //    node: it has a new writer GUID), or at once when the owner left (DDS unmatched);
 //  - lockstep: nothing is judged by time; a weaker writer's sample is not used while
@@ -30,7 +32,6 @@ struct ArbiterConfig {
   bool lockstep = false;
   double standby_lease_s = 0.0075;  ///< realtime: silence of the owner after which a weaker writer takes over
   double owner_lost_s = 0.5;       ///< realtime: silence after which an equally strong writer takes over
-  double return_s = 0.5;           ///< realtime: steady sending after which a displaced stronger writer takes back
 };
 
 class WriterArbiter {
@@ -64,10 +65,8 @@ class WriterArbiter {
     WriterId id{};
     std::uint16_t strength = 0;
     bool used = false, is_matched = false;
-    bool sent = false;        // a sample came
     bool displaced = false;   // lost command by falling silent (realtime)
     double last_s = 0.0;
-    double live_since_s = 0.0;  // its first sample after its last gap longer than standby_lease_s
     std::uint64_t order = 0;  // when it was first seen
   };
   int find(const WriterId& w) const;

@@ -91,9 +91,9 @@ endforeach()
 # One command stream per vehicle and hot standbys (issue 18, writer_arbiter.hpp): a second controller
 # never takes the surfaces; a standby controller or EKF takes over a killed or stopped primary within
 # 3 periods (10 runs each), command goes back after SIGCONT.
-foreach(_case SecondControllerJoins StandbyController StandbyEkf)
+foreach(_case SecondControllerJoins StandbyController StandbyEkf LauncherStartsStandbys)
   add_test(NAME dds_standby_${_case}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_standby.py
-                   --bin-dir ${CMAKE_BINARY_DIR}/nodes ${_case})
+                   --bin-dir ${CMAKE_BINARY_DIR}/nodes --repo ${PROJECT_SOURCE_DIR} ${_case})
   set_tests_properties(dds_standby_${_case} PROPERTIES LABELS "dds" TIMEOUT 900 RUN_SERIAL TRUE)
 endforeach()

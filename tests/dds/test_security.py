@@ -95,12 +95,15 @@ def fly(run_dir, domain, secure, intruders):
     secure = Path(secure) if secure != "none" else None
     with SecureSet(run_dir, domain, secure) as ns:
         for name in intruders:
-            ns.start_intruder(name, INTRUDERS[name](secure), seconds=250)
+            if name in INTRUDERS:
+                ns.start_intruder(name, INTRUDERS[name](secure), seconds=250)
         lo0 = lo_bytes()
         ns.start("fcs_record", "--out", str(run_dir / "rec"), "--count", str(STEPS))
         for node in NODES:
             ns.start_node(node, *(["--ekf", "in"] if node == "controller" else []))
-        if secure:
+        extras = "standby_and_third" in intruders
+        intruders = [n for n in intruders if n != "standby_and_third"]
+        if extras:
             # a hot standby, enrolled with a grant of its own (make_security.sh), and a third
             # controller nobody enrolled (no --secure): it must match nobody
             for name, extra in (("fcs_controller_node_standby", ["--standby", "--secure", str(secure)]),
@@ -118,7 +121,7 @@ def fly(run_dir, domain, secure, intruders):
             assert ns.wait(name, timeout=60) == 0, f"{name} failed:\n{ns.log(name)}"
         lo1 = lo_bytes()
         stop_intruders(ns, intruders)
-        if secure:
+        if extras:
             assert ns.wait("fcs_controller_node_standby", timeout=60) == 0, ns.log("fcs_controller_node_standby")
             ns.procs["third_controller"].send_signal(signal.SIGTERM)
             ns.procs["third_controller"].wait(timeout=20)
@@ -179,15 +182,7 @@ class Security(unittest.TestCase):
         self.assertEqual(rc, 0, "secure node set run failed")
         sim = read_csv(self.tmp / "sim" / "trace_ekf_in.csv")
         truth = read_csv(run_dir / "rec" / "plant_truth.csv")
-        every_cmd = read_csv(run_dir / "rec" / "actuators_command.csv")
-        cmd = [c for c in every_cmd if c["strength"] == "2"]
-        # the enrolled standby commanded along (never flown: truth is bit-identical); the third reached nobody
-        self.assertEqual({c["strength"] for c in every_cmd}, {"1", "2"})
-        self.assertEqual(len({c["writer"] for c in every_cmd}), 2, "a third command writer was recorded")
-        self.assertGreater(sum(1 for c in every_cmd if c["strength"] == "1"), STEPS // 2)
-        self.assertIn("after 0 steps", (run_dir / "third_controller.log").read_text(),
-                      "the unenrolled controller received inputs")
-        self.assertIn("standby writer", (run_dir / "fcs_plant_node.log").read_text())
+        cmd = read_csv(run_dir / "rec" / "actuators_command.csv")
         self.assertEqual((len(sim), len(truth), len(cmd)), (STEPS, STEPS, STEPS))
         for k, (s, t, c) in enumerate(zip(sim, truth, cmd)):
             self.assertEqual((int(t["step"]), int(c["step"])), (k, k))
@@ -215,9 +210,30 @@ class Security(unittest.TestCase):
         self.assertTrue(r["health_reader"], r)
         self.assertGreater(r["health_samples"], 0, r)
         run = json.loads((run_dir / "run.json").read_text())
-        print(f"secure: {STEPS} steps bit-identical with 3 intruders, an enrolled standby and an unenrolled "
-              f"third controller alongside; lockstep wall {run['wall_s']:.2f} s, "
+        print(f"secure: {STEPS} steps bit-identical with 3 intruders alongside; lockstep wall {run['wall_s']:.2f} s, "
               f"{run['lo_tx_bytes']} bytes on loopback; intruders: {json.dumps(reports)}")
+
+    def test_an_enrolled_standby_commands_along_and_an_unenrolled_controller_reaches_nobody(self):
+        # (a flight of its own: the unenrolled controller's plain fcs/health would reach intruder (a))
+        run_dir = self.tmp / "standby"
+        rc = run_isolated(inner_argv("--inner-fly", str(run_dir), str(110 + os.getpid() % 30), str(self.sec),
+                                     "standby_and_third"), timeout=240)
+        self.assertEqual(rc, 0, "secure node set run with a standby failed")
+        sim = read_csv(self.tmp / "sim" / "trace_ekf_in.csv")
+        truth = read_csv(run_dir / "rec" / "plant_truth.csv")
+        every_cmd = read_csv(run_dir / "rec" / "actuators_command.csv")
+        cmd = [c for c in every_cmd if c["strength"] == "2"]
+        self.assertEqual(len({c["writer"] for c in every_cmd}), 2, "a third command writer was recorded")
+        self.assertGreater(sum(1 for c in every_cmd if c["strength"] == "1"), STEPS // 2, "the standby commanded")
+        self.assertIn("after 0 steps", (run_dir / "third_controller.log").read_text(),
+                      "the unenrolled controller received inputs")
+        self.assertIn("standby writer", (run_dir / "fcs_plant_node.log").read_text())
+        self.assertEqual((len(truth), len(cmd)), (STEPS, STEPS))
+        for k, (s, t, c) in enumerate(zip(sim, truth, cmd)):  # the standby's commands were never flown
+            for a, b in TRUTH_PAIRS:
+                self.assertTrue(exact(s[a], t[b]), f"truth {a} differs at step {k}: {s[a]} vs {t[b]}")
+            for col in CMD_COLUMNS:
+                self.assertTrue(exact(s[col], c[col]), f"{col} differs at step {k}: {s[col]} vs {c[col]}")
 
     def test_positive_control_intruder_matches_a_non_secure_set(self):
         run_dir = self.tmp / "control"

@@ -292,9 +292,38 @@ class StandbyEkf(unittest.TestCase):
                 shutil.rmtree(tmp)
 
 
+class LauncherStartsStandbys(unittest.TestCase):
+    """start_nodeset.sh --standby controller,ekf: a lockstep run with both standbys ends 0; a bad list exits 2."""
+
+    def test_a_lockstep_run_with_both_standbys_ends_0(self):
+        tmp = Path(tempfile.mkdtemp(prefix="fcs_standby_launch_"))
+        try:
+            script = str(Path(ARGS.repo) / "launch_scripts" / "start_nodeset.sh")
+            build = str(Path(ARGS.bin_dir).parent)
+            rc = run_isolated([script, "--mode", "lockstep", "--sensors", "plant", "--ekf", "in", "--standby",
+                               "controller,ekf", "--record", str(tmp / "rec"), "--run-dir", str(tmp / "run"),
+                               "--domain", str(20 + os.getpid() % 10), "--build", build], timeout=300)
+            self.assertEqual(rc, 0, (tmp / "run" / "launcher.log").read_text())
+            for name in ("fcs_controller_node_standby", "fcs_ekf_node_standby"):
+                self.assertIn("stopping after", (tmp / "run" / f"{name}.log").read_text(), name)
+                self.assertIn("--standby", (tmp / "run" / "commands.txt").read_text())
+            strengths = {c["strength"] for c in read_csv(tmp / "rec" / "actuators_command.csv")}
+            self.assertEqual(strengths, {"1", "2"})
+            self.assertIn("standby writer", (tmp / "run" / "fcs_plant_node.log").read_text())
+            self.assertIn("standby writer", (tmp / "run" / "fcs_controller_node.log").read_text())  # fcs/estimate
+            bad = subprocess.run([script, "--mode", "lockstep", "--sensors", "plant", "--ekf", "in", "--standby",
+                                  "plant", "--build", build], capture_output=True, text=True, timeout=30)
+            self.assertEqual(bad.returncode, 2)
+            self.assertIn("bad --standby 'plant': allowed controller, ekf or controller,ekf", bad.stderr)
+        finally:
+            if not os.environ.get("FCS_KEEP_TEST_DIRS"):
+                shutil.rmtree(tmp)
+
+
 if __name__ == "__main__":
     parser = argparse.ArgumentParser()
     parser.add_argument("--bin-dir", required=True)
+    parser.add_argument("--repo", default=str(Path(__file__).resolve().parents[2]))
     parser.add_argument("--inner", nargs=2, metavar=("RUN_DIR", "DOMAIN"))
     parser.add_argument("--kw", default="{}")
     ARGS, rest = parser.parse_known_args()

@@ -171,7 +171,7 @@ class NodeContext {
         const WriterArbiter::Verdict verdict = writers->arbiter.admit(w, m.header().strength(), monotonicS());
         if (verdict == WriterArbiter::Verdict::kForeign) {
           counters().foreign_samples++;
-          if (writers->firstForeign(w) && writers->arbiter.hasOwner())
+          if (writers->arbiter.hasOwner() && writers->firstForeign(w))  // (lockstep: maybe no owner yet)
             events_.writer(topic, false, writers->arbiter.owner(), writers->arbiter.ownerStrength(), w,
                            m.header().strength());
           return;

@@ -76,7 +76,9 @@ WriterArbiter::Verdict WriterArbiter::admit(const WriterId& w, std::uint16_t str
   const std::uint16_t owner_strength = writers_[static_cast<std::size_t>(owner_)].strength;
   if (strength > owner_strength && !e.displaced) return takeOver(false);
   if (!config_.lockstep) {
-    const double lease = strength != owner_strength ? config_.standby_lease_s : config_.owner_lost_s;
+    // A declared standby (weaker) takes over fast; a displaced writer or an equal only once the owner is lost.
+    const double lease =
+        strength < owner_strength && !e.displaced ? config_.standby_lease_s : config_.owner_lost_s;
     if (owner_silence_s > lease) return takeOver(true);
   }
   ++foreign_;

@@ -71,7 +71,7 @@ TEST(WriterArbiter, EqualWriterWaitsForTheOwnerToBeLost) {
 // GIVEN a primary and a warm standby sending every period WHEN the primary falls silent
 // THEN the standby's first sample more than 1.5 periods after the primary's last is used (its
 // second one after it: 2 periods); WHEN the primary comes back THEN the standby keeps command
-// (non-revertive), and the primary takes it again only when the standby falls silent.
+// (non-revertive), and the primary takes it again only once the standby is lost (0.5 s silent).
 TEST(WriterArbiter, StandbyTakesOverAfterTheLeaseAndKeepsCommandWhenThePrimaryReturns) {
   WriterArbiter a(realtime());
   const WriterId P = writer(1), S = writer(2);
@@ -91,12 +91,12 @@ TEST(WriterArbiter, StandbyTakesOverAfterTheLeaseAndKeepsCommandWhenThePrimaryRe
     EXPECT_EQ(a.admit(S, kStandby, k * kTs), V::kOwner);
     EXPECT_EQ(a.admit(P, kPrimary, k * kTs + 0.001), V::kForeign);
   }
-  // the standby falls silent: the primary takes over after the lease
+  // the standby falls silent: the displaced primary takes over once it is lost, not after 1.5 periods
   double back = 0.0;
   for (const double silent_from = k * kTs; back == 0.0; ++k)
     if (a.admit(P, kPrimary, k * kTs + 0.001) == V::kTakeOver) back = k * kTs + 0.001 - silent_from;
-  EXPECT_GT(back, 1.5 * kTs - kTs);
-  EXPECT_LE(back, 2 * kTs + 0.001);
+  EXPECT_GT(back, 0.5 - kTs);
+  EXPECT_LE(back, 0.5 + kTs);
   EXPECT_EQ(a.takeOvers(), 2u);
 }
 

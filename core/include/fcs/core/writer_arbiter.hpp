@@ -12,9 +12,10 @@
 //    standby now (a primary resumed from SIGSTOP first sends ~0.9 s of hold-trim
 //    commands from its backlog of stale inputs; taking it back after 0.5 s of steady
 //    samples made the plant switch back and forth 5 times in 3 s: test_standby.py);
-//  - realtime: a writer of another strength (a declared standby, or a displaced primary)
-//    takes over once the owner has been silent for standby_lease_s (1.5 periods: a
-//    killed or stopped primary); an
+//  - realtime: a weaker writer (a declared standby) takes over once the owner has been
+//    silent for standby_lease_s (1.5 periods: a killed or stopped primary); a displaced
+//    one (a primary resumed with stale state; CI saw it retake command when the busy
+//    machine delayed the standby by 7.5 ms) and an
 //    equally strong one once it has been silent for owner_lost_s (a restarted
 //    node: it has a new writer GUID), or at once when the owner left (DDS unmatched);
 //  - lockstep: nothing is judged by time; a weaker writer's sample is not used while

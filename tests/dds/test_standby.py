@@ -40,7 +40,11 @@ ARGS = None
 PERIOD_S = 0.005
 FLY_S, FAULT_AT_S, AFTER_S = 8.0, 4.0, 3.0   # plant --duration; when the fault comes (after step 0); SIGCONT after 1 s
 RUNS = 10
-FAILOVER_MAX_S = 3 * PERIOD_S
+# The failover is judged in periods: the steps (sensor samples) between the primary's last sample and
+# the first of the standby's that is used, i.e. the control steps without a fresh sample. Its wall-clock
+# time is printed too: 2 periods (10 ms) plus however late the machine ran the standby just then, which
+# a busy 2-core CI machine once made 16.3 ms for an EKF standby.
+FAILOVER_MAX_STEPS = 3
 TRANSIENT_TOL_DEG = 0.5
 WINDOW_S = (-0.2, 1.0)                         # around the fault, for the attitude error
 
@@ -140,12 +144,20 @@ class Flown:
                 out.append((t, self.writer_of.get(s), s))
         return out
 
-    def failover_s(self, primary, standby):
-        """First flown standby command's stamp minus the primary's last command stamp before it."""
+    def failover(self, primary, standby):
+        """(steps, seconds): the first flown standby command against the primary's last command before
+        it, in the steps they were computed for and in their header stamps (wall clock)."""
         flown = self.flown()
         first = next((s for _, w, s in flown if w == standby and s > self.fault_ns - int(1e9)), None)
+        if first is None:
+            after = [w for _, w, s in flown if s > self.fault_ns]
+            raise AssertionError(f"{self.dir.name}: the plant never flew the standby's commands after the fault: "
+                                 f"{len(after)} steps flown after it, {after.count(primary)} of them the primary's, "
+                                 f"{after.count(None)} of commands the recorder did not see; the standby published "
+                                 f"{sum(1 for c in self.cmd if c['writer'] == standby)} commands")
         last = max(int(c["stamp_ns"]) for c in self.cmd if c["writer"] == primary and int(c["stamp_ns"]) < first)
-        return (first - last) * 1e-9
+        step = {int(c["stamp_ns"]): int(c["step"]) for c in self.cmd}
+        return step[first] - step[last], (first - last) * 1e-9
 
     def attitude_error_deg(self, t_from_fault):
         """Max |phi, alpha, beta - reference| (deg) over the steps whose truth was sent in the window."""
@@ -226,16 +238,18 @@ class StandbyController(unittest.TestCase):
             shutil.rmtree(cls.tmp)
 
     def runs(self, fault):
-        failovers, transients = [], []
+        failovers, steps, transients = [], [], []
         for i in range(RUNS):
             f = Flown(flight(self.tmp, f"{fault}{i}", standby=("controller",), fault=fault))
             primary, standby = primary_and_standby(f)
-            failovers.append(f.failover_s(primary, standby))
+            n, s = f.failover(primary, standby)
+            steps.append(n)
+            failovers.append(s)
             step0 = f.fault_step()
             err = f.attitude_error_deg(window(step0))
             ref = self.reference.attitude_error_deg(window(step0))
             transients.append(err - ref)
-            self.assertLessEqual(failovers[-1], FAILOVER_MAX_S, f"run {i}: failover {failovers[-1] * 1e3:.1f} ms")
+            self.assertLessEqual(steps[-1], FAILOVER_MAX_STEPS, f"run {i}: failover {n} periods ({s * 1e3:.1f} ms)")
             self.assertLessEqual(err - ref, TRANSIENT_TOL_DEG, f"run {i}: attitude error {err:.3f} vs {ref:.3f} deg")
             unknown = sum(1 for _, w, _ in f.flown() if w is None)
             self.assertEqual(unknown, 0, f"run {i}: steps flown on a command the recorder did not see")
@@ -249,8 +263,8 @@ class StandbyController(unittest.TestCase):
                 self.assertEqual(set(after), {standby}, f"run {i}: command moved after SIGCONT")
                 last = max(int(c["stamp_ns"]) for c in f.cmd if c["writer"] == primary)
                 self.assertGreater(last, cont_ns, f"run {i}: the resumed primary published again")
-        print(f"\n{fault}: failover p50 {statistics.median(failovers) * 1e3:.1f} ms, max {max(failovers) * 1e3:.1f} ms "
-              f"over {RUNS} runs; attitude error around the switch minus the unfaulted run's: "
+        print(f"\n{fault}: failover {max(steps)} periods at most ({steps}); p50 {statistics.median(failovers) * 1e3:.1f} ms, "
+              f"max {max(failovers) * 1e3:.1f} ms over {RUNS} runs; attitude error around the switch minus the unfaulted run's: "
               f"p50 {statistics.median(transients):+.3f} deg, max {max(transients):+.3f} deg", flush=True)
         return f
 
@@ -272,24 +286,29 @@ class StandbyEkf(unittest.TestCase):
         tmp = Path(tempfile.mkdtemp(prefix="fcs_standby_ekf_"))
         try:
             reference = Flown(flight(tmp, "no_fault", standby=("ekf",)))
-            failovers, transients, degraded = [], [], []
+            failovers, steps, transients, degraded = [], [], [], []
             for i in range(RUNS):
                 f = Flown(flight(tmp, f"ekf{i}", standby=("ekf",), fault="kill", target="ekf"))
                 primary, standby = primary_and_standby(f, rows=f.est)
-                last = max(int(e["stamp_ns"]) for e in f.est if e["writer"] == primary)
-                first = min(int(e["stamp_ns"]) for e in f.est if e["writer"] == standby and int(e["stamp_ns"]) >
-                            last + int(1.5 * PERIOD_S * 1e9))
-                failovers.append((first - last) * 1e-9)
+                # (stamp, step) of the primary's last estimate and of the standby's first after the primary's
+                # lease (1.5 periods): the first the controller takes
+                last = max((int(e["stamp_ns"]), int(e["step"])) for e in f.est if e["writer"] == primary)
+                first = min((int(e["stamp_ns"]), int(e["step"])) for e in f.est if e["writer"] == standby and
+                            int(e["stamp_ns"]) > last[0] + int(1.5 * PERIOD_S * 1e9))
+                failovers.append((first[0] - last[0]) * 1e-9)
+                steps.append(first[1] - last[1])
                 step0 = f.fault_step()
                 transients.append(f.attitude_error_deg(window(step0)) - reference.attitude_error_deg(window(step0)))
                 last_step = max(int(t["step"]) for t in f.truth)  # (after it the controller holds trim: no plant)
                 after = [c for c in f.cmd if int(c["stamp_ns"]) > f.fault_ns and int(c["step"]) <= last_step]
                 degraded.append(sum(1 for c in after if c["mode"] != "0"))  # the failsafe on raw measurements
                 self.assertIn("fcs/estimate: writer", (f.dir / "fcs_controller_node.log").read_text())
-                self.assertLessEqual(failovers[-1], FAILOVER_MAX_S, f"run {i}")
+                self.assertLessEqual(steps[-1], FAILOVER_MAX_STEPS,
+                                     f"run {i}: failover {steps[-1]} periods ({failovers[-1] * 1e3:.1f} ms)")
                 self.assertLessEqual(transients[-1], TRANSIENT_TOL_DEG, f"run {i}")
                 self.assertEqual(after[-1]["mode"], "0", f"run {i}: the controller did not return to nominal")
-            print(f"\nEKF kill: the standby's estimates from {statistics.median(failovers) * 1e3:.1f} ms (p50), "
+            print(f"\nEKF kill: the standby's estimates from {max(steps)} periods at most ({steps}) after the "
+                  f"primary's last; {statistics.median(failovers) * 1e3:.1f} ms (p50), "
                   f"{max(failovers) * 1e3:.1f} ms (max) after the primary's last, over {RUNS} runs; attitude error "
                   f"around the switch minus the unfaulted run's: max {max(transients):+.3f} deg; controller steps "
                   f"off nominal after the kill: {degraded}", flush=True)

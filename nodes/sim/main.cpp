@@ -3,11 +3,14 @@
 //   fcs_sim trim --speed V [--uncertainty F] [--config DIR]
 //   fcs_sim linearize --speed V [--uncertainty F] [--config DIR]
 //   fcs_sim metrics --ekf-in REC_DIR [--ekf-out REC_DIR] [--json FILE]   (node-set recordings)
-//   fcs_sim montecarlo --runs N --jobs J --seed S --out DIR [--ekf in|out|both] [--campaign FILE]
+//   fcs_sim montecarlo --runs N --jobs J --seed S --out DIR [--ekf in|out|both] [--campaign FILE] [--scenario X]
+//                      [--duration S] [--shard I/N]   (only runs [floor(I*R/N), floor((I+1)*R/N)) of R)
+//   fcs_sim montecarlo merge OUT DIR...   (shard directories -> OUT/summary.json + runs.csv, as one machine writes them)
 // Exit codes: 0 success, 1 runtime failure, 2 bad configuration or usage.
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <optional>
+#include <vector>
 
 #include "fcs/config/default_dir.hpp"
 #include "fcs/config/load.hpp"
@@ -62,11 +65,22 @@ int main(int argc, char** argv) {
   mc_cmd->add_option("--seed", mc.seed, "campaign seed: run i draws from (seed, i)");
   mc_cmd->add_option("--ekf", mc.ekf, "fly each run with the EKF in, out, or both")
       ->check(CLI::IsMember({"in", "out", "both"}));
-  mc_cmd->add_option("--out", mc.out_dir, "output directory for summary.json and runs.csv")->required();
+  // Not ->required(): `montecarlo merge` takes none; checked below.
+  mc_cmd->add_option("--out", mc.out_dir,
+                     "output directory for summary.json and runs.csv (with --shard: runs.csv and shard.json)");
   mc_cmd->add_option("--campaign", mc.campaign_file, "campaign ranges (default <config>/montecarlo.yaml)");
   mc_cmd->add_option("--duration", mc.duration_s, "simulated seconds per run (overrides the scenario)")
       ->check(CLI::Range(0.005, 3600.0));
+  mc_cmd->add_option("--shard", mc.shard, "I/N: fly only shard I (0..N-1) of N, runs [floor(I*R/N), floor((I+1)*R/N))");
   mc_cmd->add_flag("!--no-progress", mc.progress, "no progress bar");
+  std::filesystem::path merge_out;
+  std::vector<std::filesystem::path> merge_dirs;
+  CLI::App* merge_cmd =
+      mc_cmd->add_subcommand("merge", "join shard directories into the campaign's summary.json and runs.csv");
+  merge_cmd->add_option("OUT", merge_out, "output directory for summary.json and runs.csv")->required();
+  merge_cmd->add_option("DIR", merge_dirs, "shard directories (fcs_sim montecarlo --shard I/N --out DIR)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
 
   double speed = 22.0;
   CLI::App* trim_cmd = app.add_subcommand("trim", "level trim at a speed, as JSON");
@@ -87,9 +101,29 @@ int main(int argc, char** argv) {
   try {
     if (run_cmd->parsed()) return runCommand(common, run, std::cout);
     if (metrics_cmd->parsed()) return metricsCommand(common, metrics, std::cout);
-    if (mc_cmd->parsed()) return monteCarloCommand(common, mc, std::cout);
+    if (merge_cmd->parsed()) {
+      // The campaign comes from the shards: an option given with merge would be silently ignored.
+      for (const CLI::Option* opt : mc_cmd->get_options())
+        if (opt->count() > 0) {
+          std::cerr << "fcs_sim: montecarlo merge takes only OUT and shard directories (the campaign comes from "
+                       "their shard.json); put "
+                    << opt->get_name() << " on the shards' command line instead\n";
+          return kExitUsage;
+        }
+      return monteCarloMergeCommand(merge_out, merge_dirs, std::cout);
+    }
+    if (mc_cmd->parsed()) {
+      if (mc.out_dir.empty()) {
+        std::cerr << "fcs_sim: montecarlo: --out DIR is required (or: fcs_sim montecarlo merge OUT DIR...)\n";
+        return kExitUsage;
+      }
+      return monteCarloCommand(common, mc, std::cout);
+    }
     if (trim_cmd->parsed()) return trimCommand(common, speed, false, std::cout);
     return trimCommand(common, speed, true, std::cout);
+  } catch (const MonteCarloUsageError& e) {
+    std::cerr << "fcs_sim: montecarlo: " << e.what() << "\n";
+    return kExitUsage;
   } catch (const fcs::config::ConfigError& e) {
     std::cerr << "fcs_sim: " << e.what() << "\n";
     return kExitUsage;

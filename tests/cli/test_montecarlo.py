@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """fcs_sim montecarlo: the same campaign gives the same runs whatever --jobs,
 every draw lies in the configured ranges, the summary covers every metric, and
-a bad campaign file exits 2 naming the file and the key."""
+a bad campaign file exits 2 naming the file and the key. Sharded campaigns
+(--shard I/N, then merge) give the one-machine campaign's files byte for byte,
+and merge refuses shards of another campaign, missing and duplicate runs."""
 import argparse
 import csv
 import json
@@ -93,6 +95,123 @@ class MonteCarlo(unittest.TestCase):
             self.assertIn(str(path), r.stderr, name)
             self.assertIn(key, r.stderr, name)
             self.assertFalse((out / "runs.csv").exists(), f"{name}: nothing may be written")
+
+
+# The sharded campaign: 10 runs in 4 shards hold runs 0..1, 2..4, 5..6 and 7..9.
+# 14 s reaches past the noise switch-on at 12 s, so the tracking RMS is not all zeros.
+SHARDED = ("--runs", "10", "--seed", "5", "--duration", "14", "--ekf", "both", "--no-progress")
+
+
+def fcs_sim(*args):
+    return subprocess.run([ARGS.fcs_sim, *args], capture_output=True, text=True, timeout=300)
+
+
+class ShardedCampaign(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = Path(tempfile.mkdtemp(prefix="fcs_mc_shards_"))
+        cls.whole = fcs_sim("montecarlo", *SHARDED, "--jobs", "2", "--out", str(cls.tmp / "whole"))
+        cls.shards = [fcs_sim("montecarlo", *SHARDED, "--jobs", "1", "--shard", f"{i}/4", "--out",
+                              str(cls.tmp / f"s{i}")) for i in range(4)]
+        cls.dirs = [str(cls.tmp / f"s{i}") for i in range(4)]
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def setUp(self):
+        self.assertEqual(self.whole.returncode, 0, self.whole.stderr)
+        for r in self.shards:
+            self.assertEqual(r.returncode, 0, r.stderr)
+
+    def merge(self, name, *dirs):
+        out = self.tmp / name
+        return fcs_sim("montecarlo", "merge", str(out), *dirs), out
+
+    def test_a_shard_flies_only_its_block_of_runs_and_says_so(self):
+        """GIVEN a 10-run campaign split in 4 shards
+        WHEN shard 1/4 is flown
+        THEN its runs.csv holds runs 2..4 with both feeds, rows identical to the one-machine campaign's,
+        its shard.json names the campaign hash, the shard and the runs it holds, and its table says shard 1/4."""
+        shard = self.tmp / "s1"
+        meta = json.loads((shard / "shard.json").read_text())
+        self.assertEqual((meta["shard"], meta["shards"], meta["first_run"], meta["run_count"]), (1, 4, 2, 3))
+        self.assertEqual(meta["campaign"]["runs"], 10)
+        self.assertRegex(meta["campaign_hash"], r"^sha256:[0-9a-f]{64}$")
+        whole_summary = json.loads((self.tmp / "whole" / "summary.json").read_text())
+        self.assertEqual(meta["campaign_hash"], whole_summary["campaign_hash"])
+        whole_rows = (self.tmp / "whole" / "runs.csv").read_text().splitlines()
+        shard_rows = (shard / "runs.csv").read_text().splitlines()
+        self.assertEqual(shard_rows[0], whole_rows[0], "same header")
+        self.assertEqual(shard_rows[1:], whole_rows[1 + 2 * 2:1 + 5 * 2], "runs 2..4, each with ekf_in and ekf_out")
+        self.assertIn("shard 1/4", self.shards[1].stdout)
+        self.assertIn("EKF in: 3 runs", self.shards[1].stdout)
+        self.assertFalse((shard / "summary.json").exists(), "a shard's summary is not the campaign's")
+
+    def test_merging_four_shards_gives_the_one_machine_campaign_byte_for_byte(self):
+        """GIVEN the 4 shards of a campaign, each flown with another --jobs than the one-machine campaign
+        WHEN they are merged, in any order
+        THEN OUT/summary.json and OUT/runs.csv are byte for byte the one-machine campaign's, and so is the table."""
+        r, out = self.merge("merged", self.dirs[2], self.dirs[0], self.dirs[3], self.dirs[1])
+        self.assertEqual(r.returncode, 0, r.stderr)
+        for name in ("summary.json", "runs.csv"):
+            self.assertEqual((out / name).read_bytes(), (self.tmp / "whole" / name).read_bytes(), name)
+        table = self.whole.stdout[:self.whole.stdout.rindex("\n\n")]
+        self.assertIn(table, r.stdout)
+        self.assertEqual(sorted(p.name for p in out.iterdir()), ["runs.csv", "summary.json"], "no temporary file left")
+
+    def test_a_shard_of_another_campaign_is_refused_naming_it_and_both_hashes(self):
+        """GIVEN shards 0, 2, 3 of the campaign and shard 1 of the same campaign with another seed
+        WHEN they are merged
+        THEN merge exits 2 naming the other campaign's shard directory and both campaign hashes, and writes nothing."""
+        other = self.tmp / "other_seed"
+        args = list(SHARDED)
+        args[args.index("--seed") + 1] = "6"
+        r = fcs_sim("montecarlo", *args, "--shard", "1/4", "--out", str(other))
+        self.assertEqual(r.returncode, 0, r.stderr)
+        r, out = self.merge("merged_other", self.dirs[0], str(other), self.dirs[2], self.dirs[3])
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn(str(other), r.stderr)
+        for d in (self.dirs[0], str(other)):
+            self.assertIn(json.loads((Path(d) / "shard.json").read_text())["campaign_hash"], r.stderr)
+        self.assertIn("seed", r.stderr)
+        self.assertFalse(out.exists())
+
+    def test_a_missing_shard_is_refused_naming_the_missing_runs_and_the_shard(self):
+        """GIVEN shards 0, 1 and 3 of 4
+        WHEN they are merged
+        THEN merge exits 2 naming runs 5..6 and shard 2/4, which should hold them, and writes nothing."""
+        r, out = self.merge("merged_missing", self.dirs[0], self.dirs[1], self.dirs[3])
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("5..6", r.stderr)
+        self.assertIn("shard 2/4", r.stderr)
+        self.assertFalse(out.exists())
+
+    def test_a_duplicate_shard_is_refused_naming_the_run_and_both_directories(self):
+        """GIVEN the 4 shards and a copy of shard 1 in another directory
+        WHEN all 5 are merged
+        THEN merge exits 2 naming run 2 and both directories that hold it, and writes nothing."""
+        copy = self.tmp / "s1_copy"
+        shutil.copytree(self.dirs[1], copy, dirs_exist_ok=True)
+        r, out = self.merge("merged_duplicate", *self.dirs, str(copy))
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("run 2 ", r.stderr)
+        self.assertIn(self.dirs[1] + " ", r.stderr)
+        self.assertIn(str(copy), r.stderr)
+        self.assertFalse(out.exists())
+
+    def test_bad_shard_values_exit_2_naming_the_value_and_what_is_allowed(self):
+        """GIVEN --runs 10
+        WHEN --shard is not I/N with 0 <= I < N <= 10
+        THEN fcs_sim exits 2 naming the value and the allowed range, before flying or writing anything."""
+        for value, allowed in (("4/4", "0..3"), ("0/11", "1..10"), ("1/0", "1..10"), ("-1/4", "0 <= I < N"),
+                               ("abc", "I/N"), ("1/4x", "I/N"), ("", "I/N")):
+            out = self.tmp / "bad_shard"
+            r = fcs_sim("montecarlo", *SHARDED, "--shard", value, "--out", str(out))
+            self.assertEqual(r.returncode, 2, f"--shard {value!r}: {r.stderr}")
+            self.assertIn(f"--shard '{value}'", r.stderr)
+            self.assertIn(allowed, r.stderr, value)
+            self.assertFalse(out.exists(), value)
 
 
 if __name__ == "__main__":

@@ -6,6 +6,8 @@ foreach(tool record echo topics replay fault)
   add_executable(fcs_${tool} ${tool}.cpp)
   target_link_libraries(fcs_${tool} PRIVATE fcs::runtime)
 endforeach()
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(fcs_topics PRIVATE nlohmann_json::nlohmann_json)
 # Next to the node executables: the multi-process tests take one --bin-dir.
 set_target_properties(fcs_record fcs_echo fcs_topics fcs_replay fcs_fault
                       PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/..)

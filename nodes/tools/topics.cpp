@@ -1,17 +1,23 @@
-// fcs_topics [--duration S] [--json]: like `ros2 topic list` + `ros2 topic hz`.
+// fcs_topics [--duration S] [--json] [--vehicle NAME|'*']: like `ros2 topic list` + `ros2 topic hz`.
 // Subscribes to every fcs topic for S seconds (default 2), then prints one row
 // per topic: name, type, publishers (most writers matched at once), samples received and
-// the measured rate.
+// the measured rate. With --vehicle '*' it watches every vehicle of the domain (a ground
+// station, docs/fleets.md): one row per vehicle and topic, the vehicle told from each
+// writer's participant (discovery), publishers the writers seen.
 //
 // It publishes nothing itself (no executor, hence no fcs/health report), so
 // it never counts itself as a publisher of fcs/health.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "fcs/runtime/node.hpp"
 #include "fcs/runtime/topics.hpp"
@@ -21,17 +27,22 @@ using namespace fcs::runtime;
 
 namespace {
 
-/// Arrival statistics of one topic, updated from its listener thread.
+/// Arrival statistics of one topic (of one vehicle), updated from its listener thread.
 class Arrivals {
  public:
-  void record(std::int64_t now_ns) {
+  void record(std::int64_t now_ns, const WriterId& writer) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (samples_++ == 0) first_ns_ = now_ns;
     last_ns_ = now_ns;
+    writers_.insert(writer);
   }
   std::uint64_t samples() {
     std::lock_guard<std::mutex> lock(mutex_);
     return samples_;
+  }
+  int writers() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return static_cast<int>(writers_.size());
   }
   /// Mean rate over the intervals between the samples seen (0 with fewer than two).
   double rateHz() {
@@ -44,24 +55,47 @@ class Arrivals {
   std::mutex mutex_;
   std::uint64_t samples_ = 0;
   std::int64_t first_ns_ = 0, last_ns_ = 0;
+  std::set<WriterId> writers_;
 };
 
 struct Probe {
+  explicit Probe(Participant& p) : participant(p) {}
   virtual ~Probe() = default;
   virtual int matchedWriters() const = 0;
   /// Publishers: the most writers matched at once during the window, so a run
   /// that ends inside the window still shows who published.
   void sample() { publishers = std::max(publishers, matchedWriters()); }
+  void record(const WriterId& w) {
+    const std::int64_t now = monotonicNs();
+    all.record(now, w);
+    Arrivals* of_vehicle = nullptr;
+    {
+      const std::string vehicle = participant.peerOf(w).vehicle;
+      std::lock_guard<std::mutex> lock(mutex);
+      of_vehicle = &by_vehicle[vehicle];  // (std::map: the element stays where it is)
+    }
+    of_vehicle->record(now, w);
+  }
+  std::map<std::string, Arrivals*> vehicles() {
+    std::lock_guard<std::mutex> lock(mutex);
+    std::map<std::string, Arrivals*> out;
+    for (auto& [v, a] : by_vehicle) out[v] = &a;
+    return out;
+  }
+  Participant& participant;
   std::string topic, type;
-  Arrivals arrivals;
+  Arrivals all;
   int publishers = 0;
+  std::mutex mutex;
+  std::map<std::string, Arrivals> by_vehicle;
 };
 
 template <class Msg, class PubSubType>
 struct ProbeOf : Probe {
   ProbeOf(Participant& p, const char* name)
       // VOLATILE: the measured rate is of live samples, not of a writer's history
-      : reader(p, name, [this](const Msg&) { arrivals.record(monotonicNs()); }, "fcs_state_reader") {
+      : Probe(p), reader(p, name, SampleSink<Msg>{[this](const Msg&, const WriterId& w) { record(w); }, {}},
+                         "fcs_state_reader") {
     topic = name;
     type = PubSubType().getName();
   }
@@ -74,7 +108,13 @@ std::unique_ptr<Probe> probe(Participant& p, const char* name) {
   return std::make_unique<ProbeOf<Msg, PubSubType>>(p, name);
 }
 
-std::string jsonString(const std::string& s) { return "\"" + s + "\""; }  // topic and type names need no escaping
+/// One row of the report: a topic, of one vehicle when every vehicle is watched.
+struct Row {
+  std::string vehicle, topic, type;
+  int publishers;
+  std::uint64_t samples;
+  double rate_hz;
+};
 
 }  // namespace
 
@@ -106,22 +146,35 @@ int main(int argc, char** argv) {
     }
     const double listened_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-    if (json) {
-      std::printf("{\"duration_s\":%.3f,\"topics\":[", listened_s);
-      for (std::size_t i = 0; i < probes.size(); ++i) {
-        Probe& pr = *probes[i];
-        std::printf("%s{\"topic\":%s,\"type\":%s,\"publishers\":%d,\"samples\":%llu,\"rate_hz\":%.3f}", i ? "," : "",
-                    jsonString(pr.topic).c_str(), jsonString(pr.type).c_str(), pr.publishers,
-                    static_cast<unsigned long long>(pr.arrivals.samples()), pr.arrivals.rateHz());
+    const bool every_vehicle = ctx.options.vehicle == kEveryVehicle;
+    std::vector<Row> rows;
+    for (const auto& pr : probes) {
+      if (!every_vehicle) {
+        rows.push_back({ctx.options.vehicle, pr->topic, pr->type, pr->publishers, pr->all.samples(), pr->all.rateHz()});
+        continue;
       }
-      std::printf("]}\n");
+      for (const auto& [vehicle, a] : pr->vehicles())
+        rows.push_back({vehicle, pr->topic, pr->type, a->writers(), a->samples(), a->rateHz()});
+    }
+    if (json) {
+      nlohmann::json doc{{"duration_s", listened_s}, {"topics", nlohmann::json::array()}};
+      for (const Row& r : rows) {
+        nlohmann::json t{{"topic", r.topic}, {"type", r.type}, {"publishers", r.publishers},
+                         {"samples", r.samples}, {"rate_hz", r.rate_hz}};
+        if (every_vehicle) t["vehicle"] = r.vehicle;
+        doc["topics"].push_back(std::move(t));
+      }
+      std::printf("%s\n", doc.dump().c_str());
       return 0;
     }
+    if (every_vehicle) std::printf("%-16s ", "vehicle");
     std::printf("%-24s %-30s %10s %9s %10s\n", "topic", "type", "publishers", "samples", "rate [Hz]");
-    for (const auto& pr : probes)
-      std::printf("%-24s %-30s %10d %9llu %10.1f\n", pr->topic.c_str(), pr->type.c_str(), pr->publishers,
-                  static_cast<unsigned long long>(pr->arrivals.samples()), pr->arrivals.rateHz());
+    for (const Row& r : rows) {
+      if (every_vehicle) std::printf("%-16s ", r.vehicle.empty() ? "(default)" : r.vehicle.c_str());
+      std::printf("%-24s %-30s %10d %9llu %10.1f\n", r.topic.c_str(), r.type.c_str(), r.publishers,
+                  static_cast<unsigned long long>(r.samples), r.rate_hz);
+    }
     std::printf("(listened %.2f s)\n", listened_s);
     return 0;
-  });
+  }, NodeRole::kMonitor);
 }

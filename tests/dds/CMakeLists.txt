@@ -50,6 +50,15 @@ add_test(NAME dds_multihost
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_multihost.py
                  --bin-dir ${CMAKE_BINARY_DIR}/nodes --fcs-sim $<TARGET_FILE:fcs_sim>)
 set_tests_properties(dds_multihost PROPERTIES LABELS "dds" TIMEOUT 600 RUN_SERIAL TRUE)
+# A fleet over a Fast DDS Discovery Server (issue 17): four vehicles on two hosts and a ground, kept
+# apart by --vehicle partitions, bit-identical to fcs_sim through a server stopped mid-run; a late
+# vehicle joins through the restarted server; the discovery traffic against unicast initial peers.
+foreach(_case FleetFlies DiscoveryTraffic)
+  add_test(NAME dds_fleet_${_case}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_fleet.py
+                   --bin-dir ${CMAKE_BINARY_DIR}/nodes --fcs-sim $<TARGET_FILE:fcs_sim> ${_case})
+  set_tests_properties(dds_fleet_${_case} PROPERTIES LABELS "dds" TIMEOUT 600 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+endforeach()
 # start_nodeset.sh --respawn: a killed node is restarted; one that keeps dying is given up.
 add_test(NAME dds_respawn
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_respawn.py

@@ -42,8 +42,11 @@ void checkProfiles(const std::filesystem::path& file, const std::string& partici
 namespace {
 
 // A participant's ownership strength travels in its user data, "fcs.strength=N", so that a
-// consumer knows a writer's strength from discovery, before its first sample (lockstep).
+// consumer knows a writer's strength from discovery, before its first sample (lockstep);
+// its vehicle follows, " fcs.vehicle=NAME", so that a monitor of every vehicle can tell
+// whose samples it sees (a sample does not carry its writer's partition).
 constexpr char kStrengthKey[] = "fcs.strength=";
+constexpr char kVehicleKey[] = " fcs.vehicle=";
 
 }  // namespace
 
@@ -62,6 +65,7 @@ void PeerDirectory::on_participant_discovery(dds::DomainParticipant*,
   const std::vector<eprosima::fastrtps::rtps::octet>& data = info.info.m_userData.data_vec();
   const std::string text(data.begin(), data.end());
   if (text.rfind(kStrengthKey, 0) == 0) peer.strength = static_cast<std::uint16_t>(std::atoi(text.c_str() + sizeof kStrengthKey - 1));
+  if (const auto at = text.find(kVehicleKey); at != std::string::npos) peer.vehicle = text.substr(at + sizeof kVehicleKey - 1);
   peers_[prefix] = peer;
 }
 
@@ -89,8 +93,8 @@ Participant::Participant(const DdsOptions& o)
       eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
     throw std::runtime_error("no participant profile '" + o.participant_profile + "' in " + o.profiles_file.string());
   qos.name(o.name);
-  const std::string strength = kStrengthKey + std::to_string(o.strength);
-  qos.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(strength.begin(), strength.end()));
+  const std::string user = kStrengthKey + std::to_string(o.strength) + (o.vehicle.empty() ? "" : kVehicleKey + o.vehicle);
+  qos.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(user.begin(), user.end()));
   if (security) enableSecurity(qos, *security);
   // The listener takes discovery callbacks only (no status: the readers' own listeners get their data).
   participant_ = factory->create_participant(static_cast<dds::DomainId_t>(o.domain), qos, peers_.get(),
@@ -100,8 +104,15 @@ Participant::Participant(const DdsOptions& o)
                              (security ? " (DDS-Security: see the SECURITY errors above; are the files of " +
                                              o.secure_dir.string() + " one set?)"
                                        : std::string()));
-  publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
-  subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+  dds::PublisherQos pub_qos = dds::PUBLISHER_QOS_DEFAULT;
+  dds::SubscriberQos sub_qos = dds::SUBSCRIBER_QOS_DEFAULT;
+  if (!o.vehicle.empty()) {
+    // (a writer in a wildcard partition would match every vehicle's readers: a monitor's never is)
+    pub_qos.partition().push_back(o.vehicle == kEveryVehicle ? kMonitorPartition : o.vehicle.c_str());
+    sub_qos.partition().push_back(o.vehicle.c_str());
+  }
+  publisher_ = participant_->create_publisher(pub_qos);
+  subscriber_ = participant_->create_subscriber(sub_qos);
   if (!publisher_ || !subscriber_) {
     participant_->delete_contained_entities();
     factory->delete_participant(participant_);

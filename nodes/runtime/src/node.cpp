@@ -53,6 +53,7 @@ DdsOptions ddsOptions(const std::string& node, const NodeOptions& o) {
   d.publisher_fifo_priority = o.sched == "fifo" ? 79 : 0;
   d.secure_dir = o.secure_dir;
   d.strength = o.standby ? kStandbyStrength : kPrimaryStrength;
+  d.vehicle = o.vehicle;
   loadProfiles(d.profiles_file);
   checkProfiles(d.profiles_file, d.participant_profile);
   return d;
@@ -134,6 +135,18 @@ void addNodeOptions(CLI::App& app, NodeOptions& o) {
   // No CLI check on DIR: the participant checks each file and names the one missing (exit 2).
   app.add_flag("--standby", o.standby,
                "hot standby: named <node>_standby, its samples used only while no primary lives (docs/fault-tolerance.md)");
+  app.add_option("--vehicle", o.vehicle,
+                 "the vehicle this node belongs to, a DDS partition: nodes of other vehicles on the domain never "
+                 "match it (docs/fleets.md); '*': a monitor that watches every vehicle")
+      ->check(CLI::Validator(
+          [](const std::string& v) -> std::string {
+            const bool named = !v.empty() && v.size() <= 64 && v.find_first_not_of(
+                "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-.") == std::string::npos;
+            return named || v == kEveryVehicle ? std::string()
+                                               : "bad vehicle name '" + v + "': allowed 1 to 64 letters, digits, "
+                                                 "'_', '-' or '.' (or '*', every vehicle, for a monitor)";
+          },
+          "NAME"));
   app.add_option("--secure", o.secure_dir,
                  "DDS-Security: DIR/ca_cert.pem, DIR/governance.smime, DIR/<node>/ identity and permissions "
                  "(launch_scripts/make_security.sh DIR)");
@@ -287,7 +300,8 @@ void NodeContext::writeLatency(const std::string& what, const LatencyLog& sample
 }
 
 int runNode(const std::string& name, const std::string& description, int argc, char** argv,
-            const std::function<void(CLI::App&)>& add_options, const std::function<int(NodeContext&)>& body) {
+            const std::function<void(CLI::App&)>& add_options, const std::function<int(NodeContext&)>& body,
+            NodeRole role) {
   CLI::App app{name + ": " + description};
   NodeOptions options;
   addNodeOptions(app, options);
@@ -296,6 +310,11 @@ int runNode(const std::string& name, const std::string& description, int argc, c
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
+  }
+  if (role == NodeRole::kFlight && options.vehicle == kEveryVehicle) {
+    std::fprintf(stderr, "%s: --vehicle '*' (every vehicle) is for monitors such as fcs_topics; a flight node "
+                         "belongs to one vehicle: give its name\n", name.c_str());
+    return 2;
   }
   installSignalHandlers();  // before any DDS entity: a stop request is never lost
   const std::string node = options.standby ? name + "_standby" : name;

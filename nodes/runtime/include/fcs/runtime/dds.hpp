@@ -28,6 +28,11 @@ namespace fcs::runtime {
 
 namespace dds = eprosima::fastdds::dds;
 
+/// The --vehicle of a monitor that watches every vehicle (a partition wildcard).
+inline constexpr char kEveryVehicle[] = "*";
+/// The partition of a watching monitor's own writers ('/' is not allowed in a vehicle name).
+inline constexpr char kMonitorPartition[] = "fcs/monitor";
+
 struct DdsOptions {
   std::filesystem::path profiles_file;   ///< Fast DDS XML profiles
   std::string participant_profile = "fcs_local";
@@ -43,6 +48,12 @@ struct DdsOptions {
   /// Ownership strength of every writer of this participant (writer_arbiter.hpp): in each
   /// sample's header, and in the participant's user data for the consumers' discovery.
   std::uint16_t strength = 2;
+  /// The vehicle this participant belongs to: the DDS partition of its publisher and
+  /// subscriber, so that node sets of several vehicles on one domain never match each
+  /// other's endpoints (docs/fleets.md). "": the default partition (a single vehicle).
+  /// kEveryVehicle (monitors only): the subscriber matches every vehicle's writers, and
+  /// the publisher is in a partition of its own, which no vehicle reads.
+  std::string vehicle;
   /// DDS-Security on when set: the files of identity `name` in this directory
   /// (launch_scripts/make_security.sh, security.hpp). Empty: no security.
   std::filesystem::path secure_dir;
@@ -69,6 +80,7 @@ class PeerDirectory : public dds::DomainParticipantListener {
   struct Peer {
     std::string name;
     std::uint16_t strength = 0;
+    std::string vehicle;  ///< its --vehicle ("" for the default partition)
   };
   void on_participant_discovery(dds::DomainParticipant* participant,
                                 eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
@@ -94,7 +106,7 @@ class Participant {
   bool publishThread() const { return publish_thread_; }
   int publisherFifoPriority() const { return publisher_fifo_priority_; }
   std::uint16_t strength() const { return strength_; }
-  /// The node and strength of writer w, from discovery.
+  /// The node, strength and vehicle of writer w, from discovery.
   PeerDirectory::Peer peerOf(const WriterId& w) const { return peers_->peerOf(w); }
   /// Waits (at most max_wait_s) until every matched reader has acknowledged every
   /// sample written so far; false on timeout. A node calls it before it exits:

@@ -43,7 +43,13 @@ struct NodeOptions {
   /// A hot standby (writer_arbiter.hpp): the node's name gets "_standby", its writers strength 1
   /// (a primary's: 2), so consumers use its samples only while no primary lives.
   bool standby = false;
+  /// The vehicle (DDS partition) of the node (DdsOptions::vehicle); "" the default partition.
+  std::string vehicle;
 };
+
+/// What a node is to a vehicle: a flight node belongs to one vehicle; a monitor may
+/// watch every vehicle (--vehicle '*').
+enum class NodeRole { kFlight, kMonitor };
 
 /// The ownership strength of a primary node's writers and of a standby's.
 constexpr std::uint16_t kPrimaryStrength = 2, kStandbyStrength = 1;
@@ -298,6 +304,7 @@ class NodeContext {
 /// Parses the common command line (plus the node's own options), builds the
 /// context and runs body. Exit codes: 0 success, 1 failure, 2 bad usage or configuration.
 int runNode(const std::string& name, const std::string& description, int argc, char** argv,
-            const std::function<void(CLI::App&)>& add_options, const std::function<int(NodeContext&)>& body);
+            const std::function<void(CLI::App&)>& add_options, const std::function<int(NodeContext&)>& body,
+            NodeRole role = NodeRole::kFlight);
 
 }  // namespace fcs::runtime

@@ -6,7 +6,7 @@
 #       --sensors plant|replay:FILE|external --ekf in|out
 #       [--duration S] [--record DIR] [--domain N] [--config DIR]
 #       [--build DIR] [--run-dir DIR] [--secure DIR] [--respawn]
-#       [--standby controller,ekf]
+#       [--standby controller,ekf] [--vehicle NAME]
 #
 # See usage() below, or run it with --help.
 set -euo pipefail
@@ -25,7 +25,7 @@ usage: launch_scripts/start_nodeset.sh --mode lockstep|realtime
            --sensors plant|replay:FILE|external --ekf in|out
            [--duration S] [--record DIR] [--domain N] [--config DIR]
            [--build DIR] [--run-dir DIR] [--secure DIR] [--respawn]
-           [--standby controller,ekf]
+           [--standby controller,ekf] [--vehicle NAME]
 
 Starts fcs_reference_node, fcs_noise_node, fcs_ekf_node, fcs_controller_node,
 fcs_record (with --record) and, last, the sensor source, each with its log
@@ -59,6 +59,10 @@ fcs_record (with --record) and, last, the sensor source, each with its log
                             / fcs_ekf_node_standby, the same binary with --standby;
                             it computes every step, and its samples are used only
                             while the primary is silent (docs/fault-tolerance.md)
+  --vehicle NAME            every node gets --vehicle NAME: the set's endpoints are in
+                            that DDS partition, so several sets share a domain without
+                            matching each other (a fleet, docs/fleets.md); an external
+                            sensor source must publish with the same partition
 
 The nodes use the local-only DDS profile of <config>/dds/profiles.xml (shared
 memory and UDP on 127.0.0.1; with --respawn UDP on 127.0.0.1 only, fcs_local_udp,
@@ -107,6 +111,7 @@ declare -A allowed=(
   [--run-dir]="a directory for logs and PID files"
   [--standby]="controller, ekf or controller,ekf"
   [--secure]="a directory made by launch_scripts/make_security.sh"
+  [--vehicle]="a vehicle name, 1 to 64 letters, digits, '_', '-' or '.'"
 )
 
 # ---------------------------------------------------------------- respawn (--respawn)
@@ -267,7 +272,7 @@ respawn_summary() {  # sets rs_summary: " (restarted: NAME Nx, ...)", or "" with
 
 # ---------------------------------------------------------------- arguments
 mode="" sensors="" ekf="" duration="" record="" domain=0 config="" build=build run_dir="" respawn=0
-secure="" standby=""
+secure="" standby="" vehicle=""
 while (($# > 0)); do
   opt=$1 val="" inline=0
   if [[ $opt == --*=* ]]; then
@@ -284,7 +289,7 @@ while (($# > 0)); do
       shift
       continue
       ;;
-    --mode | --sensors | --ekf | --duration | --record | --domain | --config | --build | --run-dir | --secure | --standby)
+    --mode | --sensors | --ekf | --duration | --record | --domain | --config | --build | --run-dir | --secure | --standby | --vehicle)
       if ((!inline)); then
         if (($# < 2)) || [[ $2 == --* ]]; then
           usage_error "$opt needs a value: ${allowed[$opt]}"
@@ -294,7 +299,7 @@ while (($# > 0)); do
       fi
       ;;
     -*)
-      usage_error "unknown option '$opt' (allowed: --mode --sensors --ekf --duration --record --domain --config --build --run-dir --secure --standby --respawn --help)"
+      usage_error "unknown option '$opt' (allowed: --mode --sensors --ekf --duration --record --domain --config --build --run-dir --secure --standby --vehicle --respawn --help)"
       ;;
     *) usage_error "unexpected argument '$opt' (the script takes options only; see --help)" ;;
   esac
@@ -311,6 +316,7 @@ while (($# > 0)); do
     --run-dir) run_dir=$val ;;
     --secure) secure=$val ;;
     --standby) standby=$val ;;
+    --vehicle) vehicle=$val ;;
   esac
 done
 
@@ -367,6 +373,9 @@ if ! [[ $domain =~ ^[0-9]+$ ]] || ((10#$domain > 232)); then
   usage_error "bad --domain '$domain': allowed ${allowed[--domain]}"
 fi
 domain=$((10#$domain))
+if [[ -n $vehicle && ! $vehicle =~ ^[A-Za-z0-9_.-]{1,64}$ ]]; then
+  usage_error "bad --vehicle '$vehicle': allowed ${allowed[--vehicle]}"
+fi
 if [[ -n $config ]]; then
   [[ -d $config ]] || usage_error "--config '$config' is not a directory"
   config=$(realpath -m -- "$config")
@@ -652,12 +661,13 @@ trap 'on_signal HUP 1' HUP
 # instead of killing this script by SIGPIPE with its nodes left running.
 trap '' PIPE
 say "run directory: $run_dir"
-say "mode $mode, sensors $sensors, EKF $ekf, domain $domain${duration:+, $duration s}${secure:+, DDS-Security $secure}"
+say "mode $mode, sensors $sensors, EKF $ekf, domain $domain${vehicle:+, vehicle $vehicle}${duration:+, $duration s}${secure:+, DDS-Security $secure}"
 
 common=(--mode "$mode" --domain "$domain")
 [[ -n $config ]] && common+=(--config "$config")
 [[ -n $duration ]] && common+=(--duration "$duration")
 [[ -n $secure ]] && common+=(--secure "$secure")
+[[ -n $vehicle ]] && common+=(--vehicle "$vehicle")
 # A restarted node rejoins over UDP in well under a second; over shared memory it waits 1 s
 # for the health check of the dead node's port first (config/dds/profiles.xml fcs_local_udp).
 ((respawn)) && common+=(--profile fcs_local_udp)

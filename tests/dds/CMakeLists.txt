@@ -53,7 +53,7 @@ set_tests_properties(dds_multihost PROPERTIES LABELS "dds" TIMEOUT 600 RUN_SERIA
 # A fleet over a Fast DDS Discovery Server (issue 17): four vehicles on two hosts and a ground, kept
 # apart by --vehicle partitions, bit-identical to fcs_sim through a server stopped mid-run; a late
 # vehicle joins through the restarted server; the discovery traffic against unicast initial peers.
-foreach(_case FleetFlies DiscoveryTraffic)
+foreach(_case FleetFlies OneHostFleet DiscoveryTraffic)
   add_test(NAME dds_fleet_${_case}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_fleet.py
                    --bin-dir ${CMAKE_BINARY_DIR}/nodes --fcs-sim $<TARGET_FILE:fcs_sim> ${_case})

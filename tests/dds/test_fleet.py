@@ -20,6 +20,8 @@ Every participant is a Discovery Server client (multihost_profile.py
   no foreign sample on fcs/health) and the ground saw all four vehicles' commands;
   WHEN the server is started again, THEN a late vehicle v5 joins and flies
   bit-identical too (the time it took to match is printed).
+- OneHostFleet: two start_nodeset.sh sets, --vehicle v1 and v2, on one host and one domain (the
+  local profile, no server): both bit-identical to fcs_sim, each with its own command writer only.
 - DiscoveryTraffic: the bytes on the veths in the first 10 s of the four vehicles'
   discovery (every node up but the plants, so no sample flows), with the server
   and with unicast initial peers (SIMPLE discovery, multihost_profile.py --peer);
@@ -203,18 +205,11 @@ class FleetTest(unittest.TestCase):
         self.assertIsNone(p.poll(), (self.tmp / log_name).read_text())
         return p
 
-    def stop(self, p):
-        p.send_signal(signal.SIGTERM)
-        try:
-            p.wait(timeout=5)
-        except subprocess.TimeoutExpired:
-            p.kill()
-            p.wait()
-
-
-class FleetFlies(FleetTest):
     def assertMatchesSim(self, rec, vehicle):
-        sim = read_csv(self.sim / "trace_ekf_in.csv")
+        if not (self.tmp / "sim").exists():
+            subprocess.run([ARGS.fcs_sim, "run", "--ekf", "in", "--out", str(self.tmp / "sim")], check=True,
+                           stdout=subprocess.DEVNULL, timeout=300)
+        sim = read_csv(self.tmp / "sim" / "trace_ekf_in.csv")
         truth = read_csv(rec / "plant_truth.csv")
         cmd = read_csv(rec / "actuators_command.csv")
         self.assertEqual((len(sim), len(truth), len(cmd)), (STEPS, STEPS, STEPS), vehicle)
@@ -226,10 +221,17 @@ class FleetFlies(FleetTest):
                 self.assertTrue(exact(s[col], c[col]), f"{vehicle}: {col} differs at step {k}: {s[col]} vs {c[col]}")
         return {c["writer"] for c in cmd}
 
+    def stop(self, p):
+        p.send_signal(signal.SIGTERM)
+        try:
+            p.wait(timeout=5)
+        except subprocess.TimeoutExpired:
+            p.kill()
+            p.wait()
+
+
+class FleetFlies(FleetTest):
     def test_four_vehicles_fly_apart_and_a_late_one_joins_after_a_server_restart(self):
-        self.sim = self.tmp / "sim"
-        subprocess.run([ARGS.fcs_sim, "run", "--ekf", "in", "--out", str(self.sim)], check=True,
-                       stdout=subprocess.DEVNULL, timeout=300)
         profile = {side: write_profile(self.tmp / f"profiles_{side}.xml", side, "server") for side in ADDR}
         server = self.start_server("server.log")
         vehicles = {v: Vehicle(self.tmp, v, side, self.lan, self.domain, profile[side]) for v, side in VEHICLES.items()}
@@ -292,6 +294,28 @@ class FleetFlies(FleetTest):
         finally:
             for v in vehicles.values():
                 v.stop_all()
+
+
+class OneHostFleet(FleetTest):
+    def test_two_launcher_sets_on_one_domain_fly_apart(self):
+        """start_nodeset.sh --vehicle v1 and --vehicle v2 on one host and one domain (the local profile):
+        both end 0, each recording bit-identical to fcs_sim with its own single command writer."""
+        script = str(REPO / "launch_scripts" / "start_nodeset.sh")
+        procs = {}
+        for v in ("v1", "v2"):
+            with open(self.tmp / f"launch_{v}.log", "w") as out:  # (the launcher keeps its own copy of the fd)
+                argv = [script, "--mode", "lockstep", "--sensors", "plant", "--ekf", "in", "--vehicle", v,
+                        "--domain", str(self.domain), "--record", str(self.tmp / v / "rec"),
+                        "--run-dir", str(self.tmp / v / "run"), "--build", str(Path(ARGS.bin_dir).parent)]
+                procs[v] = subprocess.Popen([*self.lan.prefix("a"), *argv], stdout=out, stderr=subprocess.STDOUT)
+        writers = {}
+        for v, p in procs.items():
+            rc = p.wait(timeout=300)
+            self.assertEqual(rc, 0, (self.tmp / f"launch_{v}.log").read_text()[-3000:])
+            writers[v] = self.assertMatchesSim(self.tmp / v / "rec", v)
+            self.assertEqual(len(writers[v]), 1, v)
+            self.assertNotIn("a second writer", (self.tmp / v / "run" / "fcs_plant_node.log").read_text(), v)
+        self.assertNotEqual(writers["v1"], writers["v2"])
 
 
 class DiscoveryTraffic(FleetTest):

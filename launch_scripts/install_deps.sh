@@ -11,6 +11,7 @@ packages=(
   python3 python3-matplotlib
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools libssl-dev openssl iproute2
   cyclonedds-dev cyclonedds-tools  # another vendor's DDS (C library + idlc): tests/dds/test_cyclone_interop.py
+  slurm-wlm munge  # a one-node Slurm (slurmctld, slurmd, sbatch, sacct) + its auth: tests/slurm/test_montecarlo_slurm.py
 )
 if (($#)); then
   echo "install_deps.sh: takes no arguments (got: $*)" >&2

@@ -275,13 +275,14 @@ struct Options {
   double wait_timeout_s = 60.0;
   bool fifo = true;
   std::string secure_dir;  // DDS-Security files (launch_scripts/make_security.sh); empty: off
+  std::string vehicle;     // DDS partition of the vehicle's node set (--vehicle of the nodes); empty: default
 };
 
 void usage(std::FILE* out) {
   std::fprintf(out,
                "usage: %s FILE.csv [--domain N] [--profiles-file XML] [--profile NAME]\n"
                "           [--expect NODE,NODE,...] [--min-readers N] [--wait-timeout S] [--sched fifo|other]\n"
-               "           [--secure DIR]\n"
+               "           [--secure DIR] [--vehicle NAME]\n"
                "\n"
                "Publishes FILE.csv (t_s,alpha_deg,beta_deg,p_dps,q_dps,r_dps,phi_deg,theta_deg,psi_deg,\n"
                "airspeed_mps,altitude_m,servo_a_deg,servo_e_deg,servo_r_deg,thrust_N; body axes FRD)\n"
@@ -301,6 +302,8 @@ void usage(std::FILE* out) {
                "  --secure DIR         DDS-Security (a node set started with --secure DIR): loads\n"
                "                       DIR/ca_cert.pem, DIR/governance.smime and the identity\n"
                "                       DIR/fcs_sensor_publisher/{cert.pem,key.pem,permissions.smime}\n"
+               "  --vehicle NAME       the vehicle of a fleet (nodes started with --vehicle NAME): its DDS\n"
+               "                       partition, for this participant's writers and reader (docs/fleets.md)\n"
                "\n"
                "Exit: 0 the file ended or SIGINT/SIGTERM, 1 runtime failure, 2 bad usage, file or profiles.\n",
                kProg, FCS_EXAMPLE_PROFILES_FILE);
@@ -348,6 +351,12 @@ Options parseArgs(int argc, char** argv) {
       o.fifo = s == "fifo";
     } else if (a == "--secure") {
       o.secure_dir = value();
+    } else if (a == "--vehicle") {
+      o.vehicle = value();
+      if (o.vehicle.empty() || o.vehicle.size() > 64 ||
+          o.vehicle.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-.") !=
+              std::string::npos)
+        throw UsageError("bad --vehicle '" + o.vehicle + "': allowed 1 to 64 letters, digits, '_', '-' or '.'");
     } else if (a.rfind("-", 0) == 0) {
       throw UsageError("unknown option '" + a + "'");
     } else if (o.file.empty()) {
@@ -475,8 +484,15 @@ class Dds {
     if (!o.secure_dir.empty()) enableSecurity(qos, securityFiles(o.secure_dir));
     participant_ = factory->create_participant(static_cast<dds::DomainId_t>(o.domain), qos);
     if (!participant_) throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(o.domain));
-    publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
-    subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+    // A vehicle of a fleet: every endpoint in its partition, as the nodes' (docs/fleets.md).
+    dds::PublisherQos pub_qos = dds::PUBLISHER_QOS_DEFAULT;
+    dds::SubscriberQos sub_qos = dds::SUBSCRIBER_QOS_DEFAULT;
+    if (!o.vehicle.empty()) {
+      pub_qos.partition().push_back(o.vehicle.c_str());
+      sub_qos.partition().push_back(o.vehicle.c_str());
+    }
+    publisher_ = participant_->create_publisher(pub_qos);
+    subscriber_ = participant_->create_subscriber(sub_qos);
     if (!publisher_ || !subscriber_) throw std::runtime_error("cannot create a DDS publisher or subscriber");
     // Writers: RELIABLE, KEEP_LAST 1000, TRANSIENT_LOCAL, preallocated (profile fcs_state_writer),
     // the QoS of every fcs node's writers.

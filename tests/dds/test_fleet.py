@@ -21,7 +21,8 @@ Every participant is a Discovery Server client (multihost_profile.py
   WHEN the server is started again, THEN a late vehicle v5 joins and flies
   bit-identical too (the time it took to match is printed).
 - OneHostFleet: two start_nodeset.sh sets, --vehicle v1 and v2, on one host and one domain (the
-  local profile, no server): both bit-identical to fcs_sim, each with its own command writer only.
+  local profile, no server): both bit-identical to fcs_sim, each with its own command writer only;
+  the example sensor publisher with --vehicle v2 never sees v1's nodes, with v1 it does.
 - DiscoveryTraffic: the bytes on the veths in the first 10 s of the four vehicles'
   discovery (every node up but the plants, so no sample flows), with the server
   and with unicast initial peers (SIMPLE discovery, multihost_profile.py --peer);
@@ -316,6 +317,23 @@ class OneHostFleet(FleetTest):
             self.assertEqual(len(writers[v]), 1, v)
             self.assertNotIn("a second writer", (self.tmp / v / "run" / "fcs_plant_node.log").read_text(), v)
         self.assertNotEqual(writers["v1"], writers["v2"])
+
+    def test_a_sensor_publisher_reaches_its_own_vehicle_only(self):
+        """examples/sensor_publisher --vehicle: with v2 it never sees v1's noise node READY (exit 1 after
+        --wait-timeout); with v1 it sees it READY and publishes its file (exit 0)."""
+        publisher = Path(ARGS.bin_dir).parent / "examples" / "sensor_publisher" / "fcs_example_sensor_publisher"
+        csv_file = REPO / "examples" / "sensor_publisher" / "sample_flight.csv"
+        with NodeSet(ARGS.bin_dir, self.tmp / "publisher", self.domain, mode="realtime") as ns:
+            ns.start_node("noise", "--vehicle", "v1", "--duration", "30", prefix=self.lan.prefix("a"))
+            rcs = {}
+            for v, timeout in (("v2", "3"), ("v1", "20")):
+                r = subprocess.run([*self.lan.prefix("a"), str(publisher), str(csv_file), "--vehicle", v, "--domain",
+                                    str(self.domain), "--expect", "fcs_noise_node", "--min-readers", "0",
+                                    "--wait-timeout", timeout],
+                                   capture_output=True, text=True, timeout=60)
+                rcs[v] = (r.returncode, r.stderr[-600:])
+        self.assertEqual(rcs["v2"][0], 1, rcs["v2"][1])
+        self.assertEqual(rcs["v1"][0], 0, rcs["v1"][1])
 
 
 class DiscoveryTraffic(FleetTest):

@@ -462,6 +462,13 @@ int monteCarloCommand(const CommonOptions& common, const MonteCarloOptions& o, s
                 campaign_file.string(), ""};
   id.hash = campaignHash(id, common.config_dir, campaign_file);
 
+  // Before any run flies: a shard whose --out cannot be made fails at once, not after its runs.
+  std::error_code ec;
+  fs::create_directories(o.out_dir, ec);
+  if (ec || !fs::is_directory(o.out_dir))
+    throw MonteCarloUsageError("--out " + o.out_dir.string() + ": cannot make it a directory (" +
+                               (ec ? ec.message() : std::string("it exists and is not a directory")) + ")");
+
   const std::vector<ControllerFeed> feeds = feedsOf(o.ekf);
   const std::uint64_t first = shard.first, count = shard.end - shard.first;
   const unsigned jobs = o.jobs > 0 ? static_cast<unsigned>(o.jobs) : std::max(1u, std::thread::hardware_concurrency());
@@ -488,7 +495,6 @@ int monteCarloCommand(const CommonOptions& common, const MonteCarloOptions& o, s
   }
   const nlohmann::json summary = summaryOf(id, rows, out);
 
-  fs::create_directories(o.out_dir);
   const std::string dir = o.out_dir.string();
   if (!sharded) {
     writeAtomically(o.out_dir / "runs.csv", csv);

@@ -213,6 +213,17 @@ class ShardedCampaign(unittest.TestCase):
             self.assertIn(allowed, r.stderr, value)
             self.assertFalse(out.exists(), value)
 
+    def test_an_out_that_cannot_be_a_directory_fails_before_any_run_flies(self):
+        """GIVEN --out naming a plain file (a batch task given a bad path)
+        WHEN a shard is started
+        THEN fcs_sim exits 2 naming the path, having flown nothing (no table printed)."""
+        blocker = self.tmp / "a_file"
+        blocker.write_text("")
+        r = fcs_sim("montecarlo", *SHARDED, "--shard", "0/4", "--out", str(blocker))
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn(f"--out {blocker}", r.stderr)
+        self.assertNotIn("EKF in:", r.stdout)
+
 
 if __name__ == "__main__":
     parser = argparse.ArgumentParser()

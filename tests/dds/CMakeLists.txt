@@ -59,6 +59,20 @@ foreach(_case FleetFlies OneHostFleet DiscoveryTraffic)
                    --bin-dir ${CMAKE_BINARY_DIR}/nodes --fcs-sim $<TARGET_FILE:fcs_sim> ${_case})
   set_tests_properties(dds_fleet_${_case} PROPERTIES LABELS "dds" TIMEOUT 600 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
 endforeach()
+# fcs_launch (issue 12): bad set files refused naming file:line; the sim set in lockstep bit-identical
+# to fcs_sim; supervision by fcs/health and exit codes (a flight node's death stops the set, a
+# monitor's never; SIGINT; no orphan after a SIGKILL of the launcher; the example sensor publisher
+# as the source; --respawn replaces a hung node).
+add_test(NAME dds_launch_check
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_launch.py
+                 --bin-dir ${CMAKE_BINARY_DIR}/nodes --fcs-sim $<TARGET_FILE:fcs_sim> CheckRefusesBadSets)
+set_tests_properties(dds_launch_check PROPERTIES LABELS "dds" TIMEOUT 120)
+foreach(_case LockstepMatchesSim Supervision)
+  add_test(NAME dds_launch_${_case}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_launch.py
+                   --bin-dir ${CMAKE_BINARY_DIR}/nodes --fcs-sim $<TARGET_FILE:fcs_sim> ${_case})
+  set_tests_properties(dds_launch_${_case} PROPERTIES LABELS "dds" TIMEOUT 600 RUN_SERIAL TRUE)
+endforeach()
 # start_nodeset.sh --respawn: a killed node is restarted; one that keeps dying is given up.
 add_test(NAME dds_respawn
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_respawn.py

@@ -17,6 +17,26 @@ inline constexpr const char* kTopicControllerStatus = "fcs/controller/status";
 inline constexpr const char* kTopicHealth = "fcs/health";
 inline constexpr const char* kTopicNoiseFaults = "fcs/noise/faults";
 
+/// Every fcs topic with its IDL type; single_writer: one writer owns it (a second one is
+/// detected and not used, writer_arbiter.hpp; a node-set file may declare one publisher only).
+struct TopicInfo {
+  const char* name;
+  const char* type;
+  bool single_writer;
+};
+inline constexpr TopicInfo kTopicTable[] = {
+    {kTopicClock, "fcs::msg::SimTick", true},
+    {kTopicTruth, "fcs::msg::PlantTruth", true},
+    {kTopicSensorsClean, "fcs::msg::SensorSample", true},
+    {kTopicSensorsMeasured, "fcs::msg::SensorSample", true},
+    {kTopicEstimate, "fcs::msg::StateEstimate", true},
+    {kTopicReference, "fcs::msg::AttitudeReference", true},
+    {kTopicCommand, "fcs::msg::ActuatorCommand", true},
+    {kTopicControllerStatus, "fcs::msg::ControllerStatus", false},
+    {kTopicHealth, "fcs::msg::NodeHealth", false},
+    {kTopicNoiseFaults, "fcs::msg::FaultCommand", false},
+};
+
 using SensorWriter = QueuedWriter<msg::SensorSample, msg::SensorSamplePubSubType>;
 using SensorReader = Reader<msg::SensorSample, msg::SensorSamplePubSubType>;
 using TruthWriter = QueuedWriter<msg::PlantTruth, msg::PlantTruthPubSubType>;

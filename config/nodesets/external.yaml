@@ -1,0 +1,27 @@
+# External sensors: no source in the set; your own publisher provides fcs/sensors/clean and
+# fcs/clock (start_nodeset.sh --sensors external; docs/real-sensors.md). Start it after this:
+#   fcs_launch run --set external --mode realtime ...
+set: external
+description: noise injector, EKF, controller, reference; the sensor source is yours
+nodes:
+  - name: fcs_reference_node
+    publishes: [fcs/reference]
+    subscribes: [fcs/clock]
+  - name: fcs_noise_node
+    publishes: [fcs/sensors/measured]
+    subscribes: [fcs/sensors/clean, fcs/noise/faults]
+  - name: fcs_ekf_node
+    publishes: [fcs/estimate]
+    subscribes: [fcs/sensors/measured]
+  - name: fcs_controller_node
+    args: [--ekf, "${ekf}"]
+    publishes: [fcs/actuators/command, fcs/controller/status]
+    subscribes: [fcs/sensors/measured, fcs/estimate, fcs/reference]
+  - name: fcs_record
+    role: monitor
+    when: record
+    restart: never   # a new recorder would start its files over: a recorder's death is logged, the flight goes on
+    args: [--out, "${record}"]
+    subscribes: [fcs/sensors/clean, fcs/sensors/measured, fcs/estimate, fcs/reference, fcs/actuators/command,
+                 fcs/controller/status, fcs/health]
+external: [fcs/sensors/clean, fcs/clock, fcs/noise/faults]

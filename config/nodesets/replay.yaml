@@ -1,0 +1,31 @@
+# Replay of a recording as the sensor source (start_nodeset.sh --sensors replay:FILE):
+#   fcs_launch run --set replay --var replay=RUN/rec/sensors_clean.csv --mode lockstep ...
+set: replay
+description: fcs_replay publishes a recording's fcs/sensors/clean; no plant
+nodes:
+  - name: fcs_reference_node
+    publishes: [fcs/reference]
+    subscribes: [fcs/clock]
+  - name: fcs_noise_node
+    publishes: [fcs/sensors/measured]
+    subscribes: [fcs/sensors/clean, fcs/noise/faults]
+  - name: fcs_ekf_node
+    publishes: [fcs/estimate]
+    subscribes: [fcs/sensors/measured]
+  - name: fcs_controller_node
+    args: [--ekf, "${ekf}"]
+    publishes: [fcs/actuators/command, fcs/controller/status]
+    subscribes: [fcs/sensors/measured, fcs/estimate, fcs/reference]
+  - name: fcs_record
+    role: monitor
+    when: record
+    restart: never   # a new recorder would start its files over: a recorder's death is logged, the flight goes on
+    args: [--out, "${record}"]
+    subscribes: [fcs/sensors/clean, fcs/sensors/measured, fcs/estimate, fcs/reference, fcs/actuators/command,
+                 fcs/controller/status, fcs/health]
+  - name: fcs_replay
+    source: true
+    args: ["${replay}", --expect, "${expect}"]
+    publishes: [fcs/clock, fcs/sensors/clean]
+    subscribes: [fcs/actuators/command]
+external: [fcs/noise/faults]

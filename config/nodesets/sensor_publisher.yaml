@@ -1,0 +1,37 @@
+# examples/sensor_publisher as the sensor source: a real sensor publisher's stand-in, which
+# publishes a CSV file at 200 Hz (realtime). Give your own file with --var csv=FILE:
+#   fcs_launch run --set sensor_publisher --mode realtime [--var csv=FILE] ...
+set: sensor_publisher
+description: the example sensor publisher (plain Fast DDS, not an fcs node) feeds the set; no plant
+vars:
+  csv: ${set_dir}/../../examples/sensor_publisher/sample_flight.csv
+nodes:
+  - name: fcs_reference_node
+    publishes: [fcs/reference]
+    subscribes: [fcs/clock]
+  - name: fcs_noise_node
+    publishes: [fcs/sensors/measured]
+    subscribes: [fcs/sensors/clean, fcs/noise/faults]
+  - name: fcs_ekf_node
+    publishes: [fcs/estimate]
+    subscribes: [fcs/sensors/measured]
+  - name: fcs_controller_node
+    args: [--ekf, "${ekf}"]
+    publishes: [fcs/actuators/command, fcs/controller/status]
+    subscribes: [fcs/sensors/measured, fcs/estimate, fcs/reference]
+  - name: fcs_record
+    role: monitor
+    when: record
+    restart: never   # a new recorder would start its files over: a recorder's death is logged, the flight goes on
+    args: [--out, "${record}"]
+    subscribes: [fcs/sensors/clean, fcs/sensors/measured, fcs/estimate, fcs/reference, fcs/actuators/command,
+                 fcs/controller/status, fcs/health]
+  # Not an fcs node: it takes its own options only (fcs_options: false), and it ends when its
+  # file does, which ends the run.
+  - name: fcs_sensor_publisher
+    exe: ../examples/sensor_publisher/fcs_example_sensor_publisher
+    fcs_options: false
+    source: true
+    args: ["${csv}", --domain, "${domain}", --expect, "${expect_csv}"]
+    publishes: [fcs/clock, fcs/sensors/clean]
+external: [fcs/noise/faults]

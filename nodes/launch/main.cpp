@@ -1,0 +1,110 @@
+// fcs_launch: starts, supervises and stops a node set declared in a node-set file
+// (config/nodesets/*.yaml, docs/node-sets.md).
+//
+//   fcs_launch check --set FILE|NAME [--build DIR]
+//   fcs_launch run   --set FILE|NAME [--mode lockstep|realtime] [--ekf in|out] [--duration S]
+//                    [--record DIR] [--domain N] [--vehicle NAME] [--config DIR] [--build DIR]
+//                    [--run-dir DIR] [--var NAME=VALUE ...] [--respawn] [--health-timeout S]
+//
+// NAME is a shipped set (sim, replay, external, sensor_publisher); FILE any node-set file.
+// Exit codes: 0 success, 1 a node failed, 2 bad usage or set file (nothing started),
+// 128 + signal when interrupted.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <ctime>
+#include <unistd.h>
+
+#include "fcs/config/default_dir.hpp"
+#include "node_set.hpp"
+#include "run.hpp"
+
+using namespace fcs::launch;
+namespace fs = std::filesystem;
+
+namespace {
+
+/// The build's nodes/ directory: --build DIR/nodes, else the directory of this executable.
+fs::path binDir(const fs::path& build) {
+  if (!build.empty()) return build / "nodes";
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? fs::path("build/nodes") : self.parent_path();
+}
+
+fs::path defaultRunDir() {
+  char stamp[32];
+  const std::time_t now = std::time(nullptr);
+  std::strftime(stamp, sizeof stamp, "%Y%m%dT%H%M%SZ", std::gmtime(&now));
+  return fs::path("runs") / ("launch-" + std::string(stamp) + "-" + std::to_string(getpid()));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"fcs_launch: start, supervise and stop a node set declared in a node-set file"};
+  app.require_subcommand(1);
+  std::string set_name;
+  fs::path build, config_dir;
+  RunOptions o;
+
+  CLI::App* check = app.add_subcommand("check", "check a node-set file; exit 2 naming file:line when it is bad");
+  check->add_option("--set", set_name, "node-set file, or a shipped set: sim, replay, external, sensor_publisher")->required();
+  check->add_option("--build", build, "build directory holding nodes/fcs_* (default: this executable's)");
+
+  CLI::App* run = app.add_subcommand("run", "start the set, watch it by fcs/health, stop it");
+  run->add_option("--set", set_name, "node-set file, or a shipped set: sim, replay, external, sensor_publisher")->required();
+  run->add_option("--mode", o.mode, "lockstep or realtime")->check(CLI::IsMember({"lockstep", "realtime"}));
+  run->add_option("--ekf", o.ekf, "the controller's feed: in (the EKF) or out (raw measurements)")
+      ->check(CLI::IsMember({"in", "out"}));
+  run->add_option("--duration", o.duration_s, "realtime: every node runs this many seconds (0: until SIGINT/SIGTERM)")
+      ->check(CLI::Range(0.0, 86400.0));
+  run->add_option("--record", o.record_dir, "also start the set's recorder (when: record) writing here");
+  run->add_option("--domain", o.domain, "DDS domain id")->check(CLI::Range(0, 232));
+  run->add_option("--vehicle", o.vehicle, "every node's --vehicle (its DDS partition, docs/fleets.md)");
+  run->add_option("--config", config_dir, "config directory of every node (default: theirs)")->check(CLI::ExistingDirectory);
+  run->add_option("--build", build, "build directory holding nodes/fcs_* (default: this executable's)");
+  run->add_option("--run-dir", o.run_dir, "logs, PIDs and the result (default runs/launch-<UTC time>-<pid>)");
+  std::vector<std::string> vars;
+  run->add_option("--var", vars, "NAME=VALUE: the set's ${NAME} (e.g. --var replay=runs/rec/sensors_clean.csv)");
+  run->add_flag("--respawn", o.respawn, "realtime: restart a node that died or stopped reporting on fcs/health");
+  run->add_option("--health-timeout", o.health_timeout_s, "--respawn: a node silent on fcs/health this long is hung [s]")
+      ->check(CLI::Range(0.3, 600.0));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  try {
+    const fs::path file = findNodeSet(set_name, config_dir.empty() ? fcs::config::defaultConfigDir() : config_dir);
+    const NodeSet set = loadNodeSet(file);
+    o.bin_dir = binDir(build);
+    resolveExecutables(set, o.bin_dir);
+    if (check->parsed()) {
+      std::printf("%s: set %s, %zu nodes: ok\n", file.c_str(), set.name.c_str(), set.nodes.size());
+      return 0;
+    }
+    if (o.respawn && o.mode != "realtime") {
+      std::fprintf(stderr, "fcs_launch: --respawn applies to realtime runs only: a lockstep run cannot rejoin a "
+                           "restarted node mid-run (use --mode realtime, or drop --respawn)\n");
+      return 2;
+    }
+    for (const std::string& v : vars) {
+      const auto eq = v.find('=');
+      if (eq == std::string::npos || eq == 0) {
+        std::fprintf(stderr, "fcs_launch: bad --var '%s': allowed NAME=VALUE\n", v.c_str());
+        return 2;
+      }
+      o.vars[v.substr(0, eq)] = v.substr(eq + 1);
+    }
+    o.config_dir = config_dir;
+    if (o.run_dir.empty()) o.run_dir = defaultRunDir();
+    if (!o.record_dir.empty()) o.record_dir = fs::absolute(o.record_dir);
+    return runNodeSet(set, o);
+  } catch (const SetError& e) {
+    std::fprintf(stderr, "fcs_launch: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "fcs_launch: error: %s\n", e.what());
+    return 1;
+  }
+}

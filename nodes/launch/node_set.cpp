@@ -1,0 +1,217 @@
+#include "node_set.hpp"
+
+#include <algorithm>
+#include <map>
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include "fcs/runtime/topics.hpp"
+
+namespace fcs::launch {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::vector<std::string> kSetKeys{"set", "description", "vars", "nodes", "external"};
+const std::vector<std::string> kNodeKeys{"name", "exe",       "args",      "role",       "source",
+                                         "when", "restart",   "publishes", "subscribes", "fcs_options"};
+
+std::string joined(const std::vector<std::string>& v) {
+  std::string s;
+  for (const std::string& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+int lineOf(const YAML::Node& n) { return n.Mark().line + 1; }
+
+const runtime::TopicInfo* topicInfo(const std::string& name) {
+  for (const runtime::TopicInfo& t : runtime::kTopicTable)
+    if (name == t.name) return &t;
+  return nullptr;
+}
+
+std::string topicNames() {
+  std::vector<std::string> names;
+  for (const runtime::TopicInfo& t : runtime::kTopicTable) names.emplace_back(t.name);
+  return joined(names);
+}
+
+class Parser {
+ public:
+  explicit Parser(fs::path file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& what) const { throw SetError(file_, lineOf(at), what); }
+
+  void keys(const YAML::Node& map, const std::vector<std::string>& allowed, const std::string& where) const {
+    for (const auto& kv : map) {
+      const std::string key = kv.first.as<std::string>();
+      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
+        fail(kv.first, "unknown key '" + key + "' in " + where + " (allowed: " + joined(allowed) + ")");
+    }
+  }
+
+  std::string text(const YAML::Node& n, const std::string& what) const {
+    if (!n.IsScalar()) fail(n, what + ": expected a string");
+    return n.as<std::string>();
+  }
+
+  bool flag(const YAML::Node& n, const std::string& what) const {
+    const std::string v = n.IsScalar() ? n.as<std::string>() : "";
+    if (v != "true" && v != "false") fail(n, what + ": allowed true or false");
+    return v == "true";
+  }
+
+  std::vector<std::string> list(const YAML::Node& n, const std::string& what) const {
+    if (!n) return {};
+    if (!n.IsSequence()) fail(n, what + ": expected a list, e.g. [a, b]");
+    std::vector<std::string> out;
+    for (const YAML::Node& x : n) out.push_back(text(x, what));
+    return out;
+  }
+
+  std::vector<std::string> topics(const YAML::Node& n, const std::string& what) const {
+    std::vector<std::string> out = list(n, what);
+    for (std::size_t i = 0; i < out.size(); ++i)
+      if (!topicInfo(out[i])) fail(n[i], what + ": unknown topic '" + out[i] + "' (allowed: " + topicNames() + ")");
+    return out;
+  }
+
+  NodeDecl node(const YAML::Node& n) const {
+    if (!n.IsMap()) fail(n, "a node: expected a map with at least name");
+    if (!n["name"]) fail(n, "a node without a name (the node's participant name, e.g. fcs_ekf_node)");
+    NodeDecl d;
+    d.line = lineOf(n);
+    d.name = text(n["name"], "name");
+    const std::string where = "node " + d.name;
+    keys(n, kNodeKeys, where);
+    if (d.name.empty() || d.name.size() > 32 ||
+        d.name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") != std::string::npos)
+      fail(n["name"], where + ": bad name: allowed 1 to 32 lower-case letters, digits or '_' (fcs/health's node field)");
+    d.exe = n["exe"] ? text(n["exe"], where + " exe") : d.name;
+    d.args = list(n["args"], where + " args");
+    if (n["role"]) {
+      const std::string role = text(n["role"], where + " role");
+      if (role != "flight" && role != "monitor") fail(n["role"], where + ": bad role '" + role + "': allowed flight or monitor");
+      d.role = role == "monitor" ? Role::kMonitor : Role::kFlight;
+    }
+    if (n["source"]) d.source = flag(n["source"], where + " source");
+    if (n["when"]) {
+      const std::string when = text(n["when"], where + " when");
+      if (when != "record") fail(n["when"], where + ": bad when '" + when + "': allowed record (started only with --record)");
+      d.needs_record = true;
+    }
+    if (n["restart"]) {
+      const std::string r = text(n["restart"], where + " restart");
+      if (r != "on-failure" && r != "never") fail(n["restart"], where + ": bad restart '" + r + "': allowed on-failure or never");
+      d.restart = r == "on-failure";
+    }
+    if (n["fcs_options"]) d.fcs_options = flag(n["fcs_options"], where + " fcs_options");
+    d.publishes = topics(n["publishes"], where + " publishes");
+    d.subscribes = topics(n["subscribes"], where + " subscribes");
+    if (d.source && d.role == Role::kMonitor) fail(n["source"], where + ": a monitor cannot be the sensor source");
+    return d;
+  }
+
+  NodeSet parse() const {
+    YAML::Node root;
+    try {
+      root = YAML::LoadFile(file_.string());
+    } catch (const YAML::BadFile&) {
+      throw SetError(file_, 0, "cannot read the node-set file");
+    } catch (const YAML::Exception& e) {
+      throw SetError(file_, e.mark.line + 1, "not YAML: " + e.msg);
+    }
+    if (!root.IsMap()) throw SetError(file_, 1, "a node-set file is a map with the keys " + joined(kSetKeys));
+    keys(root, kSetKeys, "the node set");
+    NodeSet s;
+    s.file = file_;
+    if (!root["set"]) throw SetError(file_, 1, "no 'set' key: the set's name");
+    s.name = text(root["set"], "set");
+    if (root["description"]) s.description = text(root["description"], "description");
+    s.external = topics(root["external"], "external");
+    if (const YAML::Node vars = root["vars"]) {
+      if (!vars.IsMap()) fail(vars, "vars: expected a map of NAME: default value");
+      for (const auto& kv : vars) {
+        const std::string name = kv.first.as<std::string>();
+        if (name.empty() || name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") != std::string::npos)
+          fail(kv.first, "vars: bad name '" + name + "': allowed lower-case letters, digits and '_'");
+        s.vars[name] = text(kv.second, "vars " + name);
+      }
+    }
+    const YAML::Node nodes = root["nodes"];
+    if (!nodes || !nodes.IsSequence() || nodes.size() == 0)
+      throw SetError(file_, nodes ? lineOf(nodes) : 1, "'nodes': expected a list of at least one node");
+    std::map<std::string, int> seen;
+    for (const YAML::Node& n : nodes) {
+      NodeDecl d = node(n);
+      if (const auto it = seen.find(d.name); it != seen.end())
+        fail(n["name"], "node " + d.name + " is declared twice (first at line " + std::to_string(it->second) + ")");
+      seen[d.name] = d.line;
+      s.nodes.push_back(std::move(d));
+    }
+    checkTopics(s, nodes);
+    return s;
+  }
+
+  /// One source at most; every subscribed topic has a publisher or is external; one
+  /// publisher of each single-writer topic.
+  void checkTopics(const NodeSet& s, const YAML::Node& nodes) const {
+    std::map<std::string, std::vector<std::string>> publishers;
+    const NodeDecl* source = nullptr;
+    for (std::size_t i = 0; i < s.nodes.size(); ++i) {
+      const NodeDecl& d = s.nodes[i];
+      if (d.source) {
+        if (source) fail(nodes[i], "node " + d.name + ": a second sensor source (the first is " + source->name + ")");
+        source = &d;
+      }
+      for (const std::string& t : d.publishes) {
+        std::vector<std::string>& p = publishers[t];
+        if (!p.empty() && topicInfo(t)->single_writer)
+          fail(nodes[i]["publishes"], "node " + d.name + " publishes " + t + ", which " + p.front() +
+                                          " publishes already: one writer owns it (writer_arbiter.hpp; a standby "
+                                          "is started by fcs_launch --standby, not declared)");
+        p.push_back(d.name);
+      }
+    }
+    for (const std::string& t : s.external)
+      if (!publishers[t].empty() && topicInfo(t)->single_writer)
+        throw SetError(file_, 0, t + " is declared external but " + publishers[t].front() + " publishes it");
+    // (a monitor listens to whatever is there: only a flight node's inputs must be published)
+    for (std::size_t i = 0; i < s.nodes.size(); ++i)
+      for (const std::string& t : s.nodes[i].role == Role::kFlight ? s.nodes[i].subscribes : std::vector<std::string>{})
+        if (publishers[t].empty() && std::find(s.external.begin(), s.external.end(), t) == s.external.end())
+          fail(nodes[i]["subscribes"], "node " + s.nodes[i].name + " subscribes " + t +
+                                           ", which no node of the set publishes (declare it under external: "
+                                           "if your own publisher provides it)");
+  }
+
+ private:
+  fs::path file_;
+};
+
+}  // namespace
+
+NodeSet loadNodeSet(const fs::path& file) { return Parser(file).parse(); }
+
+std::vector<fs::path> resolveExecutables(const NodeSet& set, const fs::path& bin_dir) {
+  std::vector<fs::path> out;
+  for (const NodeDecl& d : set.nodes) {
+    const fs::path exe = fs::path(d.exe).is_absolute() ? fs::path(d.exe) : bin_dir / d.exe;
+    std::error_code ec;
+    if (!fs::is_regular_file(exe, ec) || access(exe.c_str(), X_OK) != 0)
+      throw SetError(set.file, d.line, "node " + d.name + ": executable " + exe.string() +
+                                           " not found (or not executable); build the project, or give --build DIR");
+    out.push_back(exe);
+  }
+  return out;
+}
+
+fs::path findNodeSet(const std::string& name_or_path, const fs::path& config_dir) {
+  const fs::path shipped = config_dir / "nodesets" / (name_or_path + ".yaml");
+  if (name_or_path.find('/') == std::string::npos && name_or_path.find(".yaml") == std::string::npos &&
+      fs::exists(shipped))
+    return shipped;
+  return name_or_path;
+}
+
+}  // namespace fcs::launch

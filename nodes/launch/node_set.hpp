@@ -1,0 +1,61 @@
+#pragma once
+// A node-set file (config/nodesets/*.yaml): the nodes of a set, each with its executable,
+// arguments, role and the topics it publishes and subscribes. fcs_launch reads it; the
+// format is in docs/node-sets.md.
+#include <filesystem>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace fcs::launch {
+
+/// What a node's death means: a flight node's stops the set (or it is restarted under
+/// --respawn); a monitor's never stops a flight.
+enum class Role { kFlight, kMonitor };
+
+struct NodeDecl {
+  std::string name;                     ///< unique in the set; the node's participant name
+  std::string exe;                      ///< in the build's nodes/ (default: name), or a path from there
+  std::vector<std::string> args;        ///< may hold ${ekf} ${record} ${mode} ${expect} ${expect_csv}
+  Role role = Role::kFlight;
+  bool source = false;                  ///< the sensor source: started last, waits for every other node
+  bool needs_record = false;            ///< started only with --record (when: record)
+  bool restart = true;                  ///< restart: on-failure (default) or never, under --respawn
+  /// fcs_options: true (default): it takes the options of every fcs node (--mode --domain
+  /// --config --duration --vehicle), added by the launcher, and reports on fcs/health;
+  /// false: a program of one's own, given its args only.
+  bool fcs_options = true;
+  std::vector<std::string> publishes, subscribes;
+  int line = 0;                         ///< of its entry in the file (1-based)
+};
+
+struct NodeSet {
+  std::filesystem::path file;
+  std::string name, description;
+  std::vector<NodeDecl> nodes;
+  std::vector<std::string> external;    ///< topics published from outside the set
+  /// ${NAME} of the args with their defaults (vars:), overridden by fcs_launch --var NAME=VALUE
+  std::map<std::string, std::string> vars;
+};
+
+/// A node-set file that cannot be used: file:line and what is wrong and allowed.
+class SetError : public std::runtime_error {
+ public:
+  SetError(const std::filesystem::path& file, int line, const std::string& what)
+      : std::runtime_error(file.string() + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + what) {}
+};
+
+/// Parses and checks a node-set file: keys, values, names, topics (every subscribed topic
+/// published in the set or declared external; one writer of each single-writer topic).
+/// Throws SetError naming the file and line.
+NodeSet loadNodeSet(const std::filesystem::path& file);
+
+/// Each executable of the set, resolved in bin_dir; throws SetError for one that is missing.
+std::vector<std::filesystem::path> resolveExecutables(const NodeSet& set, const std::filesystem::path& bin_dir);
+
+/// The shipped set of a name (sim, replay, external, sensor_publisher) in config/nodesets,
+/// or the path itself when it names a file.
+std::filesystem::path findNodeSet(const std::string& name_or_path, const std::filesystem::path& config_dir);
+
+}  // namespace fcs::launch

@@ -1,0 +1,455 @@
+#include "run.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <poll.h>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+
+#include "children.hpp"
+#include "fcs/config/default_dir.hpp"
+#include "fcs/runtime/clock.hpp"
+#include "health_watch.hpp"
+
+namespace fcs::launch {
+namespace {
+
+namespace fs = std::filesystem;
+using runtime::monotonicNs;
+
+// Signals reach the loop through a self-pipe: the handler only stores and writes (async-signal-safe).
+std::atomic<int> g_signal{0};
+int g_pipe[2] = {-1, -1};
+void onSignal(int sig) {
+  g_signal.store(sig);
+  const char c = 1;
+  (void)!write(g_pipe[1], &c, 1);
+}
+
+constexpr std::int64_t kMs = 1'000'000;
+constexpr std::int64_t kFinishNs = 15'000 * kMs;      // after the first node ended: the others' time to end
+constexpr std::int64_t kRespawnFirstNs = 500 * kMs;   // back-off 0.5 s, doubling ...
+constexpr std::int64_t kRespawnCapNs = 8'000 * kMs;   // ... to at most 8 s;
+constexpr std::int64_t kRespawnResetNs = 10'000 * kMs;  // started over once a node stayed up 10 s
+constexpr int kRespawnMax = 5;                         // restarts in a row before the set gives up
+
+struct Proc {
+  const NodeDecl* decl = nullptr;
+  std::vector<std::string> argv;
+  pid_t pid = 0;
+  bool live = false;
+  bool self_ends = false;        ///< ends on its own when the run ends (else the launcher stops it)
+  bool ended = false;            ///< exited 0 at the end of the run, or stopped
+  int status = 0;                ///< its last wait status
+  std::int64_t started_ns = 0;
+  std::int64_t restart_at_ns = 0;  ///< a restart is due then (0: none)
+  std::int64_t backoff_ns = kRespawnFirstNs;
+  int streak = 0, restarts = 0;
+  std::string hung;              ///< why the launcher killed it (no health), for its restart line
+};
+
+class Launcher {
+ public:
+  Launcher(const NodeSet& set, const RunOptions& o) : set_(set), o_(o) {}
+
+  int run() {
+    prepare();  // (a bad argument of the set is an error before anything is written or started)
+    fs::create_directories(o_.run_dir);
+    log_.open(o_.run_dir / "launcher.log", std::ios::app);
+    std::ofstream(o_.run_dir / "launcher.pid") << getpid() << " " << startTicks(getpid()) << "\n";
+    std::ofstream commands(o_.run_dir / "commands.txt");
+    for (const Proc& p : procs_) {
+      for (const std::string& a : p.argv) commands << a << " ";
+      commands << "\n";
+    }
+    installSignals();
+    runtime::DdsOptions d;
+    d.profiles_file = (o_.config_dir.empty() ? config::defaultConfigDir() : o_.config_dir) / "dds" / "profiles.xml";
+    // UDP only (no shared memory): a launcher killed with SIGKILL leaves no segment behind
+    d.participant_profile = "fcs_local_udp";
+    d.domain = o_.domain;
+    d.name = "fcs_launch";
+    d.vehicle = o_.vehicle;
+    runtime::loadProfiles(d.profiles_file);
+    health_ = std::make_unique<HealthWatch>(d);
+    say("run directory: " + o_.run_dir.string());
+    say("set " + set_.name + " (" + set_.file.string() + "): " + std::to_string(procs_.size()) + " nodes, mode " +
+        o_.mode + ", domain " + std::to_string(o_.domain) + (o_.vehicle.empty() ? "" : ", vehicle " + o_.vehicle) +
+        (ends() && o_.mode == "realtime" ? ", " + number(*o_.duration_s) + " s" : ""));
+    t0_ = monotonicNs();
+    for (Proc& p : procs_)
+      if (!p.decl->source) start(p);
+    for (Proc& p : procs_)
+      if (p.decl->source) start(p);
+    return watch();
+  }
+
+ private:
+  bool ends() const { return o_.mode == "lockstep" || (o_.duration_s && *o_.duration_s > 0.0); }
+
+  static std::string number(double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%g", v);
+    return b;
+  }
+
+  void say(const std::string& line) {
+    std::fprintf(stderr, "fcs_launch: %s\n", line.c_str());
+    log_ << line << "\n" << std::flush;
+  }
+
+  static void installSignals() {
+    if (pipe(g_pipe) != 0) throw std::runtime_error("cannot make the signal pipe");
+    struct sigaction sa {};
+    sa.sa_handler = onSignal;
+    sigemptyset(&sa.sa_mask);
+    for (int s : {SIGINT, SIGTERM, SIGHUP}) sigaction(s, &sa, nullptr);
+    signal(SIGPIPE, SIG_IGN);  // a closed stdout makes a message fail, not the launcher die with its nodes up
+  }
+
+  /// The command line of each node: its executable, the options every fcs node takes, and the
+  /// set's arguments with ${...} filled in.
+  void prepare() {
+    const std::vector<fs::path> exes = resolveExecutables(set_, o_.bin_dir);
+    std::vector<std::string> expect;
+    for (const NodeDecl& d : set_.nodes)
+      if (!d.source && (!d.needs_record || !o_.record_dir.empty())) expect.push_back(d.name);
+    std::string expect_csv;
+    for (const std::string& e : expect) expect_csv += (expect_csv.empty() ? "" : ",") + e;
+    for (std::size_t i = 0; i < set_.nodes.size(); ++i) {
+      const NodeDecl& d = set_.nodes[i];
+      if (d.needs_record && o_.record_dir.empty()) continue;
+      Proc p;
+      p.decl = &d;
+      p.argv = {exes[i].string()};
+      if (d.fcs_options) {
+        for (const char* a : {"--mode", o_.mode.c_str(), "--domain"}) p.argv.emplace_back(a);
+        p.argv.push_back(std::to_string(o_.domain));
+        if (!o_.config_dir.empty()) p.argv.insert(p.argv.end(), {"--config", o_.config_dir.string()});
+        if (o_.duration_s && *o_.duration_s > 0.0 && o_.mode == "realtime")
+          p.argv.insert(p.argv.end(), {"--duration", number(*o_.duration_s)});
+        if (!o_.vehicle.empty()) p.argv.insert(p.argv.end(), {"--vehicle", o_.vehicle});
+        // a restarted node rejoins over UDP at once; over shared memory it waits for the dead port's check
+        if (o_.respawn) p.argv.insert(p.argv.end(), {"--profile", "fcs_local_udp"});
+      }
+      for (const std::string& a : d.args) {
+        if (a == "${expect}") {
+          p.argv.insert(p.argv.end(), expect.begin(), expect.end());
+          continue;
+        }
+        p.argv.push_back(substitute(a, expect_csv, d));
+      }
+      p.self_ends = ends() && (d.role == Role::kFlight || o_.mode == "realtime");
+      procs_.push_back(std::move(p));
+    }
+  }
+
+  /// ${NAME} filled in: the launcher's own (ekf mode record domain vehicle expect_csv set_dir),
+  /// then --var NAME=VALUE, then the set's vars: defaults. One left over is an error.
+  std::string substitute(std::string a, const std::string& expect_csv, const NodeDecl& d) const {
+    std::map<std::string, std::string> vars = set_.vars;
+    for (const auto& [k, v] : o_.vars) vars[k] = v;
+    vars["ekf"] = o_.ekf;
+    vars["mode"] = o_.mode;
+    vars["record"] = o_.record_dir.string();
+    vars["domain"] = std::to_string(o_.domain);
+    vars["vehicle"] = o_.vehicle;
+    vars["expect_csv"] = expect_csv;
+    vars["set_dir"] = fs::absolute(set_.file).parent_path().string();
+    // (a value may name another: a vars: default of ${set_dir}/...; 64 expansions at most)
+    int expansions = 0;
+    for (std::size_t at = 0; (at = a.find("${", at)) != std::string::npos;) {
+      if (++expansions > 64)
+        throw SetError(set_.file, d.line, "node " + d.name + ": argument '" + a + "': the vars name each other in a loop");
+      const std::size_t end = a.find('}', at);
+      const std::string name = a.substr(at + 2, end == std::string::npos ? std::string::npos : end - at - 2);
+      const auto it = vars.find(name);
+      if (end == std::string::npos || it == vars.end())
+        throw SetError(set_.file, d.line, "node " + d.name + ": argument '" + a + "' names ${" + name +
+                                              "}, which has no value: give fcs_launch --var " + name +
+                                              "=VALUE, or a default under vars:");
+      a.replace(at, end - at + 1, it->second);
+    }
+    return a;
+  }
+
+  void start(Proc& p) {
+    const fs::path log = o_.run_dir / (p.decl->name + ".log");
+    if (p.restarts > 0 && fs::exists(log)) fs::rename(log, o_.run_dir / (p.decl->name + ".log." + std::to_string(p.restarts)));
+    health_->forget(p.decl->name);
+    p.pid = spawn(p.argv, log);
+    p.live = true;
+    p.started_ns = monotonicNs();
+    p.restart_at_ns = 0;
+    std::ofstream(o_.run_dir / (p.decl->name + ".pid")) << p.pid << "\n";
+    writePids();
+    std::printf("started %-28s pid %d\n", p.decl->name.c_str(), p.pid);
+    std::fflush(stdout);
+  }
+
+  void writePids() const {
+    std::ofstream out(o_.run_dir / "nodes.pids");
+    for (const Proc& p : procs_)
+      if (p.live) out << p.pid << " " << p.decl->name << " " << startTicks(p.pid) << "\n";
+  }
+
+  /// The supervision loop, until the run ends, a node fails or a signal comes.
+  int watch() {
+    std::int64_t finish_deadline = 0, status_due = t0_ + 2'000 * kMs;
+    const std::int64_t run_deadline =
+        o_.mode == "realtime" && ends() ? t0_ + static_cast<std::int64_t>((*o_.duration_s + 60.0) * 1e9) : 0;
+    const bool tty = isatty(STDERR_FILENO);
+    for (;;) {
+      pollfd pfd{g_pipe[0], POLLIN, 0};
+      poll(&pfd, 1, 50);
+      if (const int sig = g_signal.load(); sig != 0) return stopOnSignal(sig);
+      const std::int64_t now = monotonicNs();
+      if (const int rc = reap(now); rc >= 0) return rc;
+      if (o_.respawn) {
+        checkHung(now);
+        for (Proc& p : procs_)
+          if (p.restart_at_ns != 0 && now >= p.restart_at_ns) {
+            ++p.restarts;
+            start(p);
+          }
+      }
+      noteReady(now);
+      bool pending_self = false, first_ended = false;
+      for (const Proc& p : procs_) {
+        pending_self = pending_self || (p.self_ends && (p.live || p.restart_at_ns != 0));
+        first_ended = first_ended || p.ended;
+      }
+      if ((ends() && !pending_self) || source_done_) return finishRun();
+      if (first_ended && finish_deadline == 0) finish_deadline = now + kFinishNs;
+      if (finish_deadline != 0 && now > finish_deadline)
+        return fail("the run ended but " + pendingNames() + " did not end within 15 s", nullptr);
+      if (run_deadline != 0 && now > run_deadline) return fail("still running 60 s past --duration: " + pendingNames(), nullptr);
+      if (tty && now >= status_due) {
+        printStatus();
+        status_due = now + 2'000 * kMs;
+      }
+    }
+  }
+
+  /// Reaps every child that ended; returns an exit code when the set must stop, else -1.
+  int reap(std::int64_t now) {
+    int st = 0;
+    for (pid_t pid; (pid = waitpid(-1, &st, WNOHANG)) > 0;) {
+      Proc* p = find(pid);
+      if (!p) continue;
+      p->live = false;
+      p->status = st;
+      writePids();
+      const std::string how = describeStatus(st);
+      const bool clean = WIFEXITED(st) && WEXITSTATUS(st) == 0;
+      if (clean && p->decl->source && !p->self_ends) {
+        // a source whose input ended (a file, a replay) ends an open-ended run
+        p->ended = true;
+        source_done_ = true;
+        say(p->decl->name + " (the source) ended: the run is over");
+        continue;
+      }
+      if (clean && p->self_ends) {
+        p->ended = true;
+        std::printf("ended   %-28s exit 0\n", p->decl->name.c_str());
+        std::fflush(stdout);
+        continue;
+      }
+      const std::string what = p->decl->name + " " + (p->hung.empty() ? how : p->hung + ", " + how);
+      if (o_.respawn && !clean && p->decl->restart && scheduleRestart(*p, now, what)) continue;
+      if (p->decl->role == Role::kMonitor) {
+        say("monitor " + what + ": the flight goes on (a monitor never stops it), see " + logOf(*p));
+        p->ended = true;
+        continue;
+      }
+      if (clean) return fail(p->decl->name + " stopped on its own (exit 0) before the run ended", p);
+      return fail(what + ", see " + logOf(*p), p);
+    }
+    return -1;
+  }
+
+  bool scheduleRestart(Proc& p, std::int64_t now, const std::string& what) {
+    if (now - p.started_ns > kRespawnResetNs) {
+      p.streak = 0;
+      p.backoff_ns = kRespawnFirstNs;
+    }
+    if (p.streak >= kRespawnMax) {
+      say(what + ": restarted " + std::to_string(kRespawnMax) + " times in a row already; giving up");
+      return false;
+    }
+    if (o_.duration_s && *o_.duration_s > 0.0 &&
+        now + p.backoff_ns + 1'000 * kMs > t0_ + static_cast<std::int64_t>(*o_.duration_s * 1e9)) {
+      say(what + ": not restarted, too close to the end of the run");
+      return false;
+    }
+    ++p.streak;
+    p.restart_at_ns = now + p.backoff_ns;
+    const std::string line = what + " (pid " + std::to_string(p.pid) + "): restart " + std::to_string(p.streak) +
+                             " of " + std::to_string(kRespawnMax) + " in " + number(static_cast<double>(p.backoff_ns) * 1e-9) + " s";
+    say(line);
+    std::ofstream(o_.run_dir / "respawn.log", std::ios::app) << line << "\n";
+    p.backoff_ns = std::min(2 * p.backoff_ns, kRespawnCapNs);
+    p.hung.clear();
+    return true;
+  }
+
+  /// --respawn: a live node that reported once and then fell silent on fcs/health is hung
+  /// (SIGSTOP, a spin in a library): it is killed, and restarted like a dead one.
+  void checkHung(std::int64_t now) {
+    for (Proc& p : procs_) {
+      if (!p.live || !p.hung.empty() || !p.decl->fcs_options) continue;
+      const NodeReport r = health_->report(p.decl->name);
+      const std::int64_t since = r.received_ns != 0 ? r.received_ns : p.started_ns;
+      const double silent_s = static_cast<double>(now - since) * 1e-9;
+      if (r.received_ns != 0 && silent_s > o_.health_timeout_s) {
+        p.hung = "hung (no fcs/health for " + number(silent_s) + " s)";
+        kill(p.pid, SIGKILL);
+      }
+    }
+  }
+
+  void noteReady(std::int64_t now) {
+    if (all_ready_) return;
+    for (const Proc& p : procs_)
+      if (p.decl->fcs_options && !health_->report(p.decl->name).ever_ready) return;
+    all_ready_ = true;
+    say("every node READY (fcs/health) " + number(static_cast<double>(now - t0_) * 1e-9) + " s after the start");
+  }
+
+  void printStatus() const {
+    for (const Proc& p : procs_) {
+      const NodeReport r = health_->report(p.decl->name);
+      std::fprintf(stderr, "  %-28s %-9s %8llu steps %7.1f Hz  overruns %llu  rejected %llu%s\n", p.decl->name.c_str(),
+                   !p.live ? (p.restart_at_ns ? "RESTART" : "ENDED") : r.received_ns ? stateName(r.state) : "-",
+                   static_cast<unsigned long long>(r.steps), r.period_mean_s > 0 ? 1.0 / r.period_mean_s : 0.0,
+                   static_cast<unsigned long long>(r.overruns), static_cast<unsigned long long>(r.rejected),
+                   p.restarts ? (" restarts " + std::to_string(p.restarts)).c_str() : "");
+    }
+  }
+
+  std::string logOf(const Proc& p) const { return (o_.run_dir / (p.decl->name + ".log")).string(); }
+
+  std::string pendingNames() const {
+    std::string s;
+    for (const Proc& p : procs_)
+      if (p.live) s += (s.empty() ? "" : " ") + p.decl->name;
+    return s;
+  }
+
+  Proc* find(pid_t pid) {
+    for (Proc& p : procs_)
+      if (p.pid == pid && p.live) return &p;
+    return nullptr;
+  }
+
+  /// SIGTERM to every live node, SIGKILL to those still up after the grace; reaps them all.
+  /// Returns the names of the ones that had to be killed.
+  std::vector<std::string> stopAll() {
+    for (Proc& p : procs_) {
+      p.restart_at_ns = 0;
+      if (p.live) kill(p.pid, SIGTERM);
+    }
+    const std::int64_t deadline = monotonicNs() + static_cast<std::int64_t>(o_.stop_grace_s * 1e9);
+    std::vector<std::string> killed;
+    for (Proc& p : procs_) {
+      if (!p.live) continue;
+      int st = 0;
+      while (waitpid(p.pid, &st, WNOHANG) == 0) {
+        if (monotonicNs() > deadline) {
+          kill(p.pid, SIGKILL);
+          waitpid(p.pid, &st, 0);
+          killed.push_back(p.decl->name);
+          break;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+      p.live = false;
+      p.status = st;
+    }
+    writePids();
+    return killed;
+  }
+
+  int fail(const std::string& msg, const Proc* p) {
+    say(msg);
+    if (p) std::fprintf(stderr, "--- last lines of %s:\n%s---\n", logOf(*p).c_str(), tail(logOf(*p), 8).c_str());
+    stopAll();
+    summary();
+    return result(1, msg);
+  }
+
+  int stopOnSignal(int sig) {
+    const char* name = sigabbrev_np(sig);
+    say(std::string("SIG") + (name ? name : "?") + ": stopping the node set");
+    const std::vector<std::string> killed = stopAll();
+    summary();
+    bool clean = killed.empty();
+    for (const Proc& p : procs_) clean = clean && (p.ended || (WIFEXITED(p.status) && WEXITSTATUS(p.status) == 0));
+    if (o_.mode == "realtime" && !ends() && clean)
+      return result(0, std::string("stopped on SIG") + (name ? name : "?") + ": every node exited 0; logs in " +
+                           o_.run_dir.string());
+    return result(128 + sig, std::string("interrupted by SIG") + (name ? name : "?") + "; logs in " + o_.run_dir.string());
+  }
+
+  int finishRun() {
+    const std::string left = pendingNames();
+    if (!left.empty()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the last samples in flight
+      say("the run ended; stopping " + left);
+    }
+    const std::vector<std::string> killed = stopAll();
+    summary();
+    if (!killed.empty()) return result(1, "the run ended but " + killed.front() + " did not stop within the grace: killed");
+    for (const Proc& p : procs_)
+      if (!p.ended && !(WIFEXITED(p.status) && WEXITSTATUS(p.status) == 0) && p.decl->role == Role::kFlight)
+        return result(1, "the run ended but " + p.decl->name + " " + describeStatus(p.status) + " when stopped");
+    std::string restarted;
+    for (const Proc& p : procs_)
+      if (p.restarts) restarted += (restarted.empty() ? "" : ", ") + p.decl->name + " " + std::to_string(p.restarts) + "x";
+    return result(0, "node set finished: every node exited 0" + (restarted.empty() ? "" : " (restarted: " + restarted + ")") +
+                         "; logs in " + o_.run_dir.string());
+  }
+
+  /// One line per node: how it ended, from its last fcs/health report and its exit status.
+  void summary() const {
+    std::fprintf(stderr, "fcs_launch: %-28s %-9s %9s %9s %9s %9s  %s\n", "node", "state", "steps", "rate Hz", "overruns",
+                 "rejected", "ended");
+    for (const Proc& p : procs_) {
+      const NodeReport r = health_->report(p.decl->name);
+      std::fprintf(stderr, "fcs_launch: %-28s %-9s %9llu %9.1f %9llu %9llu  %s%s\n", p.decl->name.c_str(),
+                   r.received_ns ? stateName(r.state) : "-", static_cast<unsigned long long>(r.steps),
+                   r.period_mean_s > 0 ? 1.0 / r.period_mean_s : 0.0, static_cast<unsigned long long>(r.overruns),
+                   static_cast<unsigned long long>(r.rejected), describeStatus(p.status).c_str(),
+                   p.restarts ? (", restarted " + std::to_string(p.restarts) + "x").c_str() : "");
+    }
+  }
+
+  int result(int rc, const std::string& msg) {
+    say(msg);
+    std::ofstream(o_.run_dir / "result") << rc << " " << msg << "\n";
+    return rc;
+  }
+
+  const NodeSet& set_;
+  const RunOptions& o_;
+  std::vector<Proc> procs_;
+  std::unique_ptr<HealthWatch> health_;
+  std::ofstream log_;
+  std::int64_t t0_ = 0;
+  bool all_ready_ = false;
+  bool source_done_ = false;
+};
+
+}  // namespace
+
+int runNodeSet(const NodeSet& set, const RunOptions& options) { return Launcher(set, options).run(); }
+
+}  // namespace fcs::launch

@@ -1,0 +1,33 @@
+#pragma once
+// fcs_launch run: starts a node set, supervises it by its health and its exit codes,
+// stops it, and says how every node ended.
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+
+#include "node_set.hpp"
+
+namespace fcs::launch {
+
+struct RunOptions {
+  std::string mode = "lockstep";         ///< lockstep or realtime
+  std::string ekf = "in";                ///< the controller's feed
+  std::optional<double> duration_s;      ///< realtime: every node runs this long (none or 0: until stopped)
+  std::filesystem::path record_dir;      ///< nodes with `when: record` run with ${record} = this
+  int domain = 0;
+  std::string vehicle;                   ///< --vehicle of every node
+  std::filesystem::path config_dir;      ///< --config of every node (empty: the nodes' default)
+  std::filesystem::path bin_dir;         ///< where the executables are
+  std::filesystem::path run_dir;         ///< logs, PIDs, result
+  bool respawn = false;                  ///< realtime: restart a dead or silent node
+  double health_timeout_s = 2.0;         ///< --respawn: a live node silent on fcs/health this long is hung
+  double stop_grace_s = 5.0;             ///< SIGTERM, then SIGKILL after this long
+  std::map<std::string, std::string> vars;  ///< --var NAME=VALUE: the set's ${NAME}
+};
+
+/// Runs the set; the exit code: 0 the run ended and every node exited 0 (or an open-ended
+/// realtime run stopped cleanly on a signal), 1 a node failed, 128 + signal when interrupted.
+int runNodeSet(const NodeSet& set, const RunOptions& options);
+
+}  // namespace fcs::launch

@@ -1,0 +1,296 @@
+#!/usr/bin/env python3
+"""fcs_launch: node sets declared in a file, started, supervised by fcs/health, stopped (issue 12).
+
+- CheckRefusesBadSets: GIVEN a bad node-set file (unknown key, missing executable, duplicate
+  node, a subscribed topic nobody publishes, two command writers, a bad value, an argument
+  with no value), WHEN fcs_launch check or run reads it, THEN it exits 2 naming file:line and
+  what is allowed, and nothing is started (no run directory). The shipped sets pass.
+- LockstepMatchesSim: GIVEN the shipped sim set, WHEN fcs_launch runs it in lockstep with the
+  recorder, THEN the recording is bit-identical to fcs_sim, every node was seen READY on
+  fcs/health, and the summary names every node with its 12000 steps.
+- Supervision (realtime, each run in its own network namespace):
+  - a flight node killed with SIGKILL stops the set: exit 1 naming it and how it died;
+  - the recorder (a monitor) killed with SIGKILL does not: the flight goes on to the end
+    of --duration, exit 0, the plant's steps all there;
+  - SIGINT on an open-ended run stops every node: exit 0;
+  - fcs_launch itself killed with SIGKILL: its nodes end within 5 s by themselves and leave
+    no /dev/shm segment;
+  - the example sensor publisher as the source (set sensor_publisher): it flies its file with
+    no plant process, and its end ends the run (exit 0);
+  - --respawn: the EKF stopped with SIGSTOP (alive, silent) is found by its missing health,
+    killed and restarted; the run ends 0 and the controller flew on.
+"""
+import argparse
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+import uuid
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+REPO = HERE.parent.parent
+sys.path.insert(0, str(HERE))
+from nodeset import remove_leaked_shm, shm_files, shm_holders  # noqa: E402
+from test_lockstep_matches_sim import CMD_COLUMNS, STEPS, TRUTH_PAIRS, exact, read_csv  # noqa: E402
+
+ARGS = None
+SIM_SET = REPO / "config" / "nodesets" / "sim.yaml"
+
+
+def launch_exe():
+    return str(Path(ARGS.bin_dir) / "fcs_launch")
+
+
+class Namespace:
+    """A private network namespace, loopback only (as root; else the host, with the local-only profile)."""
+
+    def __init__(self):
+        self.name = "fcs_launch_" + uuid.uuid4().hex[:8] if os.geteuid() == 0 and shutil.which("ip") else None
+
+    def __enter__(self):
+        if self.name:
+            subprocess.run(["ip", "netns", "add", self.name], check=True)
+            subprocess.run(["ip", "netns", "exec", self.name, "sh", "-c", "ip link set lo up; ip link set lo multicast "
+                            "on; ip route replace 224.0.0.0/4 dev lo"], check=True)
+        return self
+
+    def __exit__(self, *exc):
+        if self.name:
+            subprocess.run(["ip", "netns", "delete", self.name], check=False)
+
+    def prefix(self):
+        return ["ip", "netns", "exec", self.name] if self.name else []
+
+
+def pids_of(run_dir):
+    """{name: pid} of nodes.pids."""
+    out = {}
+    path = Path(run_dir) / "nodes.pids"
+    for line in path.read_text().splitlines() if path.exists() else []:
+        pid, name = line.split()[:2]
+        out[name] = int(pid)
+    return out
+
+
+def wait_for(what, predicate, timeout_s):
+    end = time.monotonic() + timeout_s
+    while time.monotonic() < end:
+        if predicate():
+            return
+        time.sleep(0.05)
+    raise AssertionError(f"not within {timeout_s} s: {what}")
+
+
+def alive(pid):
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(") ", 1)[1].split()[0]
+        return state != "Z"
+    except OSError:
+        return False
+
+
+class LaunchTest(unittest.TestCase):
+    def setUp(self):
+        self.tmp = Path(tempfile.mkdtemp(prefix="fcs_launch_"))
+        self.ns = Namespace().__enter__()
+        self.domain = str(60 + os.getpid() % 40)
+
+    def tearDown(self):
+        self.ns.__exit__()
+        if not os.environ.get("FCS_KEEP_TEST_DIRS"):
+            shutil.rmtree(self.tmp, ignore_errors=True)
+
+    def launch(self, *args, run="run"):
+        """Starts fcs_launch run (in the namespace); returns the Popen, output in tmp/launch.log."""
+        out = open(self.tmp / f"{run}.out", "w")
+        self.addCleanup(out.close)
+        argv = [*self.ns.prefix(), launch_exe(), "run", "--domain", self.domain, "--run-dir", str(self.tmp / run),
+                *args]
+        return subprocess.Popen(argv, stdout=out, stderr=subprocess.STDOUT)
+
+    def output(self, run="run"):
+        return (self.tmp / f"{run}.out").read_text()
+
+    def summary_steps(self, node, run="run"):
+        m = re.search(rf"fcs_launch: {node}\s+\S+\s+(\d+)", self.output(run))
+        self.assertIsNotNone(m, f"no summary line of {node}:\n{self.output(run)}")
+        return int(m.group(1))
+
+
+class CheckRefusesBadSets(unittest.TestCase):
+    BASE = SIM_SET.read_text()
+
+    def assertRefused(self, text, line, *words):
+        """text as a set file: fcs_launch check exits 2 naming the file (and line, when given) and words."""
+        tmp = Path(tempfile.mkdtemp(prefix="fcs_launch_check_"))
+        try:
+            f = tmp / "bad.yaml"
+            f.write_text(text)
+            r = subprocess.run([launch_exe(), "check", "--set", str(f)], capture_output=True, text=True, timeout=30)
+            self.assertEqual(r.returncode, 2, r.stderr)
+            self.assertIn(f"{f}:{line}:" if line else str(f), r.stderr)
+            for w in words:
+                self.assertIn(w, r.stderr)
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+
+    @staticmethod
+    def line_of(text, line, nth=0):
+        return [i for i, ln in enumerate(text.splitlines()) if ln == line][nth] + 1
+
+    def test_the_shipped_sets_pass(self):
+        for name in ("sim", "replay", "external", "sensor_publisher"):
+            r = subprocess.run([launch_exe(), "check", "--set", name], capture_output=True, text=True, timeout=30)
+            self.assertEqual(r.returncode, 0, f"{name}: {r.stderr}")
+
+    def test_an_unknown_key_is_named_with_the_allowed_ones(self):
+        text = self.BASE.replace("  - name: fcs_ekf_node\n", "  - name: fcs_ekf_node\n    colour: red\n")
+        self.assertRefused(text, self.line_of(text, "    colour: red"), "unknown key 'colour'", "allowed: name, exe, args")
+
+    def test_a_missing_executable_is_named(self):
+        text = self.BASE.replace("  - name: fcs_ekf_node\n", "  - name: fcs_ekf_node\n    exe: fcs_no_such_node\n")
+        self.assertRefused(text, self.line_of(text, "  - name: fcs_ekf_node"), "fcs_no_such_node", "not found")
+
+    def test_a_duplicate_node_is_named_with_its_first_line(self):
+        text = self.BASE.replace("  - name: fcs_noise_node\n", "  - name: fcs_ekf_node\n", 1)
+        first, second = (self.line_of(text, "  - name: fcs_ekf_node", n) for n in (0, 1))
+        self.assertRefused(text, second, "fcs_ekf_node is declared twice", f"first at line {first}")
+
+    def test_a_topic_nobody_publishes_is_named(self):
+        text = self.BASE.replace("    publishes: [fcs/estimate]\n", "")
+        line = self.line_of(text, "    subscribes: [fcs/sensors/measured, fcs/estimate, fcs/reference]")
+        self.assertRefused(text, line, "fcs_controller_node subscribes fcs/estimate, which no node of the set publishes")
+
+    def test_two_command_writers_are_refused(self):
+        text = self.BASE.replace("    publishes: [fcs/reference]\n", "    publishes: [fcs/reference, fcs/actuators/command]\n")
+        line = self.line_of(text, "    publishes: [fcs/actuators/command, fcs/controller/status]")
+        self.assertRefused(text, line, "fcs_controller_node publishes fcs/actuators/command, which fcs_reference_node "
+                                       "publishes already", "one writer owns it")
+
+    def test_a_bad_value_is_named_with_what_is_allowed(self):
+        text = self.BASE.replace("    role: monitor\n", "    role: observer\n")
+        self.assertRefused(text, self.line_of(text, "    role: observer"), "bad role 'observer'",
+                           "allowed flight or monitor")
+        text = self.BASE.replace("    publishes: [fcs/reference]\n", "    publishes: [fcs/referense]\n")
+        self.assertRefused(text, self.line_of(text, "    publishes: [fcs/referense]"), "unknown topic 'fcs/referense'",
+                           "allowed: fcs/clock")
+
+    def test_an_argument_without_a_value_is_refused_before_anything_starts(self):
+        tmp = Path(tempfile.mkdtemp(prefix="fcs_launch_check_"))
+        try:
+            r = subprocess.run([launch_exe(), "run", "--set", "replay", "--run-dir", str(tmp / "run")],
+                               capture_output=True, text=True, timeout=30)
+            self.assertEqual(r.returncode, 2, r.stderr)
+            self.assertIn("${replay}", r.stderr)
+            self.assertIn("--var replay=VALUE", r.stderr)
+            self.assertFalse((tmp / "run").exists(), "nothing started")
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
+class LockstepMatchesSim(LaunchTest):
+    def test_the_sim_set_in_lockstep_is_bit_identical_to_fcs_sim(self):
+        p = self.launch("--set", "sim", "--mode", "lockstep", "--ekf", "in", "--record", str(self.tmp / "rec"))
+        self.assertEqual(p.wait(timeout=300), 0, self.output())
+        subprocess.run([ARGS.fcs_sim, "run", "--ekf", "in", "--out", str(self.tmp / "sim")], check=True,
+                       stdout=subprocess.DEVNULL, timeout=300)
+        sim = read_csv(self.tmp / "sim" / "trace_ekf_in.csv")
+        truth = read_csv(self.tmp / "rec" / "plant_truth.csv")
+        cmd = read_csv(self.tmp / "rec" / "actuators_command.csv")
+        self.assertEqual((len(sim), len(truth), len(cmd)), (STEPS, STEPS, STEPS))
+        for k, (s, t, c) in enumerate(zip(sim, truth, cmd)):
+            for a, b in TRUTH_PAIRS:
+                self.assertTrue(exact(s[a], t[b]), f"truth {a} differs at step {k}")
+            for col in CMD_COLUMNS:
+                self.assertTrue(exact(s[col], c[col]), f"{col} differs at step {k}")
+        out = self.output()
+        self.assertIn("every node READY (fcs/health)", out)
+        for node in ("fcs_plant_node", "fcs_noise_node", "fcs_ekf_node", "fcs_controller_node", "fcs_reference_node"):
+            self.assertEqual(self.summary_steps(node), STEPS, node)
+        self.assertTrue((self.tmp / "run" / "result").read_text().startswith("0 "))
+
+
+class Supervision(LaunchTest):
+    REALTIME = ("--set", "sim", "--mode", "realtime")
+
+    def test_a_killed_flight_node_stops_the_set_naming_it(self):
+        p = self.launch(*self.REALTIME, "--duration", "30")
+        wait_for("every node READY", lambda: "every node READY" in self.output(), 30)
+        os.kill(pids_of(self.tmp / "run")["fcs_ekf_node"], signal.SIGKILL)
+        self.assertEqual(p.wait(timeout=30), 1, self.output())
+        self.assertIn("fcs_ekf_node killed by SIGKILL", self.output())
+        self.assertEqual(pids_of(self.tmp / "run"), {}, "every node stopped")
+
+    def test_a_killed_recorder_never_stops_the_flight(self):
+        p = self.launch(*self.REALTIME, "--duration", "8", "--record", str(self.tmp / "rec"))
+        wait_for("every node READY", lambda: "every node READY" in self.output(), 30)
+        time.sleep(2.0)
+        os.kill(pids_of(self.tmp / "run")["fcs_record"], signal.SIGKILL)
+        self.assertEqual(p.wait(timeout=60), 0, self.output())
+        self.assertIn("monitor fcs_record killed by SIGKILL: the flight goes on", self.output())
+        # 8 s at 200 Hz, from step 0 (which waits for every node's READY)
+        self.assertGreater(self.summary_steps("fcs_plant_node"), 0.95 * 8 * 200)
+        self.assertGreater(self.summary_steps("fcs_controller_node"), 0.95 * 8 * 200)
+
+    def test_sigint_stops_an_open_ended_run_cleanly(self):
+        p = self.launch(*self.REALTIME)
+        wait_for("every node READY", lambda: "every node READY" in self.output(), 30)
+        time.sleep(1.0)
+        p.send_signal(signal.SIGINT)
+        self.assertEqual(p.wait(timeout=30), 0, self.output())
+        self.assertIn("stopped on SIGINT: every node exited 0", self.output())
+
+    def test_a_killed_launcher_leaves_no_node_and_no_segment(self):
+        shm_before = shm_files()
+        p = self.launch(*self.REALTIME)
+        wait_for("every node READY", lambda: "every node READY" in self.output(), 30)
+        nodes = pids_of(self.tmp / "run")
+        self.assertEqual(len(nodes), 5)
+        p.kill()
+        p.wait()
+        wait_for(f"every node of {nodes} gone", lambda: not any(alive(pid) for pid in nodes.values()), 5)
+        # (the launcher's own participant is UDP only: it has no segment to leave)
+        left = sorted(shm_files() - shm_before - set(shm_holders()))
+        remove_leaked_shm(shm_before)
+        self.assertEqual(left, [], "no /dev/shm segment left")
+
+    def test_the_example_sensor_publisher_flies_its_file_with_no_plant(self):
+        p = self.launch("--set", "sensor_publisher", "--mode", "realtime", "--record", str(self.tmp / "rec"))
+        self.assertEqual(p.wait(timeout=90), 0, self.output())
+        self.assertIn("fcs_sensor_publisher (the source) ended: the run is over", self.output())
+        self.assertNotIn("fcs_plant_node", (self.tmp / "run" / "commands.txt").read_text())
+        cmd = read_csv(self.tmp / "rec" / "actuators_command.csv")
+        self.assertGreater(len(cmd), 1000, "the controller flew the file (1200 rows at 200 Hz)")
+
+    def test_respawn_replaces_a_hung_node_found_by_its_missing_health(self):
+        p = self.launch(*self.REALTIME, "--duration", "14", "--respawn", "--health-timeout", "1",
+                        "--record", str(self.tmp / "rec"))
+        wait_for("every node READY", lambda: "every node READY" in self.output(), 30)
+        time.sleep(2.0)
+        ekf = pids_of(self.tmp / "run")["fcs_ekf_node"]
+        os.kill(ekf, signal.SIGSTOP)
+        t0 = time.monotonic()
+        wait_for("the EKF restarted", lambda: pids_of(self.tmp / "run").get("fcs_ekf_node", ekf) != ekf, 10)
+        replaced = time.monotonic() - t0
+        self.assertEqual(p.wait(timeout=60), 0, self.output())
+        out = self.output()
+        self.assertIn("fcs_ekf_node hung (no fcs/health for", out)
+        self.assertIn("restarted: fcs_ekf_node 1x", out)
+        modes = [c["mode"] for c in read_csv(self.tmp / "rec" / "actuators_command.csv")]
+        self.assertIn("0", modes[-100:], "the controller is nominal again at the end")
+        self.assertTrue(any(m != "0" for m in modes), "it flew degraded while the EKF was away")
+        print(f"\nhung EKF replaced {replaced:.2f} s after SIGSTOP (--health-timeout 1 s + back-off 0.5 s)", flush=True)
+
+
+if __name__ == "__main__":
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--bin-dir", required=True)
+    ap.add_argument("--fcs-sim", required=True)
+    ARGS, rest = ap.parse_known_args()
+    unittest.main(argv=[sys.argv[0], *rest], verbosity=2)

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <deque>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -115,21 +116,47 @@ class Launcher {
     signal(SIGPIPE, SIG_IGN);  // a closed stdout makes a message fail, not the launcher die with its nodes up
   }
 
+  /// The set's nodes and the standbys asked for: each standby a copy of its primary's
+  /// declaration, named NAME_standby, started right after it.
+  std::vector<const NodeDecl*> declarations() {
+    for (const std::string& name : o_.standby) {
+      const auto it = std::find_if(set_.nodes.begin(), set_.nodes.end(), [&](const NodeDecl& d) { return d.name == name; });
+      if (it == set_.nodes.end() || it->source || it->role != Role::kFlight || !it->fcs_options)
+        throw SetError(set_.file, it == set_.nodes.end() ? 0 : it->line,
+                       "--standby " + name + ": allowed a flight node of the set that is not the source (e.g. "
+                       "fcs_controller_node, fcs_ekf_node)");
+      NodeDecl s = *it;
+      s.name = name + "_standby";
+      s.args.push_back("--standby");
+      standbys_.push_back(std::move(s));
+    }
+    std::vector<const NodeDecl*> out;
+    for (const NodeDecl& d : set_.nodes) {
+      out.push_back(&d);
+      for (const NodeDecl& s : standbys_)
+        if (s.name == d.name + "_standby") out.push_back(&s);
+    }
+    return out;
+  }
+
   /// The command line of each node: its executable, the options every fcs node takes, and the
   /// set's arguments with ${...} filled in.
   void prepare() {
-    const std::vector<fs::path> exes = resolveExecutables(set_, o_.bin_dir);
+    const std::vector<fs::path> set_exes = resolveExecutables(set_, o_.bin_dir);
+    std::map<std::string, fs::path> exe_of;
+    for (std::size_t i = 0; i < set_.nodes.size(); ++i) exe_of[set_.nodes[i].exe] = set_exes[i];
+    const std::vector<const NodeDecl*> decls = declarations();
     std::vector<std::string> expect;
-    for (const NodeDecl& d : set_.nodes)
-      if (!d.source && (!d.needs_record || !o_.record_dir.empty())) expect.push_back(d.name);
+    for (const NodeDecl* d : decls)
+      if (!d->source && (!d->needs_record || !o_.record_dir.empty())) expect.push_back(d->name);
     std::string expect_csv;
     for (const std::string& e : expect) expect_csv += (expect_csv.empty() ? "" : ",") + e;
-    for (std::size_t i = 0; i < set_.nodes.size(); ++i) {
-      const NodeDecl& d = set_.nodes[i];
+    for (const NodeDecl* decl : decls) {
+      const NodeDecl& d = *decl;
       if (d.needs_record && o_.record_dir.empty()) continue;
       Proc p;
       p.decl = &d;
-      p.argv = {exes[i].string()};
+      p.argv = {exe_of.at(d.exe).string()};
       if (d.fcs_options) {
         for (const char* a : {"--mode", o_.mode.c_str(), "--domain"}) p.argv.emplace_back(a);
         p.argv.push_back(std::to_string(o_.domain));
@@ -440,6 +467,7 @@ class Launcher {
 
   const NodeSet& set_;
   const RunOptions& o_;
+  std::deque<NodeDecl> standbys_;  // (a deque: the Procs point at its elements)
   std::vector<Proc> procs_;
   std::unique_ptr<HealthWatch> health_;
   std::ofstream log_;

@@ -5,6 +5,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "node_set.hpp"
 
@@ -24,6 +25,9 @@ struct RunOptions {
   double health_timeout_s = 2.0;         ///< --respawn: a live node silent on fcs/health this long is hung
   double stop_grace_s = 5.0;             ///< SIGTERM, then SIGKILL after this long
   std::map<std::string, std::string> vars;  ///< --var NAME=VALUE: the set's ${NAME}
+  /// --standby NAME,...: also a hot standby of each of these nodes, NAME_standby (the same
+  /// command with --standby: writer strength 1, used only while the primary is silent).
+  std::vector<std::string> standby;
 };
 
 /// Runs the set; the exit code: 0 the run ended and every node exited 0 (or an open-ended

@@ -7,7 +7,8 @@
   what is allowed, and nothing is started (no run directory). The shipped sets pass.
 - LockstepMatchesSim: GIVEN the shipped sim set, WHEN fcs_launch runs it in lockstep with the
   recorder, THEN the recording is bit-identical to fcs_sim, every node was seen READY on
-  fcs/health, and the summary names every node with its 12000 steps.
+  fcs/health, and the summary names every node with its 12000 steps; the same with hot
+  standbys of the controller and the EKF (--standby), which step along and change nothing.
 - Supervision (realtime, each run in its own network namespace):
   - a flight node killed with SIGKILL stops the set: exit 1 naming it and how it died;
   - the recorder (a monitor) killed with SIGKILL does not: the flight goes on to the end
@@ -195,25 +196,48 @@ class CheckRefusesBadSets(unittest.TestCase):
 
 
 class LockstepMatchesSim(LaunchTest):
-    def test_the_sim_set_in_lockstep_is_bit_identical_to_fcs_sim(self):
-        p = self.launch("--set", "sim", "--mode", "lockstep", "--ekf", "in", "--record", str(self.tmp / "rec"))
-        self.assertEqual(p.wait(timeout=300), 0, self.output())
+    def assertMatchesSim(self):
         subprocess.run([ARGS.fcs_sim, "run", "--ekf", "in", "--out", str(self.tmp / "sim")], check=True,
                        stdout=subprocess.DEVNULL, timeout=300)
         sim = read_csv(self.tmp / "sim" / "trace_ekf_in.csv")
         truth = read_csv(self.tmp / "rec" / "plant_truth.csv")
-        cmd = read_csv(self.tmp / "rec" / "actuators_command.csv")
+        recorded = read_csv(self.tmp / "rec" / "actuators_command.csv")
+        cmd = [c for c in recorded if c["strength"] == "2"]  # the primary's (a standby's are strength 1)
         self.assertEqual((len(sim), len(truth), len(cmd)), (STEPS, STEPS, STEPS))
         for k, (s, t, c) in enumerate(zip(sim, truth, cmd)):
             for a, b in TRUTH_PAIRS:
                 self.assertTrue(exact(s[a], t[b]), f"truth {a} differs at step {k}")
             for col in CMD_COLUMNS:
                 self.assertTrue(exact(s[col], c[col]), f"{col} differs at step {k}")
+        return recorded
+
+    def test_the_sim_set_in_lockstep_is_bit_identical_to_fcs_sim(self):
+        p = self.launch("--set", "sim", "--mode", "lockstep", "--ekf", "in", "--record", str(self.tmp / "rec"))
+        self.assertEqual(p.wait(timeout=300), 0, self.output())
+        self.assertMatchesSim()
         out = self.output()
         self.assertIn("every node READY (fcs/health)", out)
         for node in ("fcs_plant_node", "fcs_noise_node", "fcs_ekf_node", "fcs_controller_node", "fcs_reference_node"):
             self.assertEqual(self.summary_steps(node), STEPS, node)
         self.assertTrue((self.tmp / "run" / "result").read_text().startswith("0 "))
+
+    def test_standbys_of_the_controller_and_the_ekf_fly_along_and_change_nothing(self):
+        p = self.launch("--set", "sim", "--mode", "lockstep", "--ekf", "in", "--record", str(self.tmp / "rec"),
+                        "--standby", "fcs_controller_node,fcs_ekf_node")
+        self.assertEqual(p.wait(timeout=300), 0, self.output())
+        recorded = self.assertMatchesSim()  # (the truth: what the plant flew)
+        for name in ("fcs_controller_node_standby", "fcs_ekf_node_standby"):
+            # (nothing waits for a standby in lockstep: one that falls behind goes on from the newest step)
+            self.assertGreater(self.summary_steps(name), 0, name)
+            self.assertRegex(self.output(), rf"fcs_launch: {name} .* exit 0")
+            self.assertIn("stopping after", (self.tmp / "run" / f"{name}.log").read_text(), name)
+        self.assertEqual({c["strength"] for c in recorded}, {"1", "2"}, "the standby controller published too")
+        self.assertIn("--standby", (self.tmp / "run" / "commands.txt").read_text())
+        bad = subprocess.run([launch_exe(), "run", "--set", "sim", "--standby", "fcs_plant_node", "--run-dir",
+                              str(self.tmp / "bad")], capture_output=True, text=True, timeout=30)
+        self.assertEqual(bad.returncode, 2, bad.stderr)
+        self.assertIn("--standby fcs_plant_node: allowed a flight node of the set that is not the source", bad.stderr)
+        self.assertFalse((self.tmp / "bad").exists())
 
 
 class Supervision(LaunchTest):

@@ -5,6 +5,7 @@
 //   fcs_launch run   --set FILE|NAME [--mode lockstep|realtime] [--ekf in|out] [--duration S]
 //                    [--record DIR] [--domain N] [--vehicle NAME] [--config DIR] [--build DIR]
 //                    [--run-dir DIR] [--var NAME=VALUE ...] [--respawn] [--health-timeout S]
+//   fcs_launch compose --set FILE|NAME [--out FILE] [--var NAME=VALUE ...]   (docker/compose.yaml is sim's)
 //
 // NAME is a shipped set (sim, replay, external, sensor_publisher); FILE any node-set file.
 // Exit codes: 0 success, 1 a node failed, 2 bad usage or set file (nothing started),
@@ -14,6 +15,7 @@
 #include <ctime>
 #include <unistd.h>
 
+#include "compose.hpp"
 #include "fcs/config/default_dir.hpp"
 #include "node_set.hpp"
 #include "run.hpp"
@@ -69,6 +71,12 @@ int main(int argc, char** argv) {
   run->add_flag("--respawn", o.respawn, "realtime: restart a node that died or stopped reporting on fcs/health");
   run->add_option("--health-timeout", o.health_timeout_s, "--respawn: a node silent on fcs/health this long is hung [s]")
       ->check(CLI::Range(0.3, 600.0));
+  CLI::App* compose = app.add_subcommand("compose", "write the set's docker compose file (docker/compose.yaml is sim's)");
+  compose->add_option("--set", set_name, "node-set file, or a shipped set: sim, replay, external, sensor_publisher")->required();
+  fs::path compose_out;
+  compose->add_option("--out", compose_out, "write it to this file (default: stdout)");
+  std::vector<std::string> compose_vars;
+  compose->add_option("--var", compose_vars, "NAME=VALUE: the set's ${NAME}, a value in the image");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -77,6 +85,7 @@ int main(int argc, char** argv) {
   try {
     const fs::path file = findNodeSet(set_name, config_dir.empty() ? fcs::config::defaultConfigDir() : config_dir);
     const NodeSet set = loadNodeSet(file);
+    if (compose->parsed()) return writeComposeFile(set, set_name, compose_vars, compose_out);
     o.bin_dir = binDir(build);
     resolveExecutables(set, o.bin_dir);
     if (check->parsed()) {

@@ -1,4 +1,5 @@
 # Static checks of the Docker deployment (docker/): no Docker engine needed, quick.
+#  - test_compose_generated.py: docker/compose.yaml equals `fcs_launch compose --set sim`;
 #  - fcs_docker_compose_check parses docker/compose.yaml with yaml-cpp and checks
 #    the services, the shared namespaces, the plant's --expect and the profiles;
 #  - test_docker_static.py checks docker/Dockerfile and its ignore file (Python
@@ -16,3 +17,13 @@ add_test(NAME docker_static
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_docker_static.py
                  --repo ${PROJECT_SOURCE_DIR} --compose-check $<TARGET_FILE:fcs_docker_compose_check>)
 set_tests_properties(docker_compose_static docker_static PROPERTIES LABELS "unit" TIMEOUT 60)
+
+# docker/compose.yaml is generated (fcs_launch compose --set sim): it must equal the
+# generator's output byte for byte; on a difference the test prints the diff and the
+# command that regenerates it.
+if(TARGET fcs_launch)
+  add_test(NAME docker_compose_generated
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_compose_generated.py
+                   --repo ${PROJECT_SOURCE_DIR} --launch $<TARGET_FILE:fcs_launch>)
+  set_tests_properties(docker_compose_generated PROPERTIES LABELS "unit" TIMEOUT 60)
+endif()

@@ -18,7 +18,14 @@
 //    exactly the four others (plus ${FCS_EXPECT_EXTRA:-});
 //  - fcs_record writes into a declared volume;
 //  - the multihost services use the host network and
-//    --profiles-file /fcs/config/dds/profiles_multihost.xml --profile fcs_multihost.
+//    --profiles-file /fcs/config/dds/profiles_multihost.xml --profile fcs_multihost;
+//  - Compose v1 (docker-compose 1.29, Debian 12) accepts it too: the top level holds only
+//    services, volumes and x-* extensions (no name:, which v1 refuses; no version:, which
+//    v2 calls obsolete);
+//  - no restart policy (a restarted lockstep node cannot rejoin; a restarted
+//    fcs_reference_node would leave the others in its old namespaces).
+// The file is generated (fcs_launch compose --set sim); ctest docker_compose_generated keeps
+// it equal to the generator's output, this checks that output against the design.
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -170,6 +177,10 @@ void checkService(Checker& c, const YAML::Node& top, const YAML::Node& svc, cons
   c.expect(scalar(svc["image"]) == image, n + ": image is '" + image + "' like the other services, got '" +
                                               scalar(svc["image"]) + "'");
 
+  // no restart policy: Compose's default, no
+  c.expect(!svc["restart"] || scalar(svc["restart"]) == "no",
+           n + ": no restart policy (or \"no\"), got '" + scalar(svc["restart"]) + "'");
+
   // no exposure, nothing that would undo the namespace design
   for (const char* key : {"ports", "expose", "hostname", "pid", "privileged", "networks"})
     c.expect(!svc[key], n + ": has no '" + key + "'");
@@ -309,6 +320,17 @@ int main(int argc, char** argv) {
   if (!c.expect(top.IsMap() && top["services"] && top["services"].IsMap(),
                 compose.string() + ": has a 'services' map")) {
     return 1;
+  }
+
+  // the top level as both Compose v1 and v2 take it
+  for (const auto& kv : top) {
+    const std::string key = kv.first.as<std::string>();
+    c.expect(key == "services" || key == "volumes" || key.rfind("x-", 0) == 0,
+             compose.string() + ": top-level key '" + key + "' is services, volumes or x-*" +
+                 (key == "name" ? " (no top-level 'name': Compose v1, Debian 12's docker-compose, refuses it; "
+                                  "give -p fcs)"
+                  : key == "version" ? " (no top-level 'version': Compose v2 calls it obsolete)"
+                                     : ""));
   }
 
   std::vector<Service> wanted;

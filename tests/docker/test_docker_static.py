@@ -350,7 +350,7 @@ class Compose(unittest.TestCase):
 
     def test_every_compose_check_can_fail(self):
         c = (self.repo / "docker/compose.yaml").read_text()
-        local_expect = "fcs_controller_node fcs_reference_node ${FCS_EXPECT_EXTRA:-}\n\n"
+        local_expect = "fcs_ekf_node fcs_controller_node ${FCS_EXPECT_EXTRA:-}\n\n"
         noise_block = ('    depends_on: [fcs_reference_node]\n'
                        '    command: ["/fcs/build/nodes/fcs_noise_node"')
         cases = {
@@ -358,7 +358,7 @@ class Compose(unittest.TestCase):
             "multihost service removed": (mutate(c, "\n  fcs_noise_node_multihost:\n", "\n  fcs_noise_mh:\n"),
                                           "service fcs_noise_node_multihost is defined"),
             "not a YAML file": (mutate(c, "\nservices:\n", "\nservices:\n  [broken\n"), "does not parse"),
-            "plant --expect short of one": (mutate(c, local_expect, "fcs_reference_node ${FCS_EXPECT_EXTRA:-}\n\n"),
+            "plant --expect short of one": (mutate(c, local_expect, "fcs_ekf_node ${FCS_EXPECT_EXTRA:-}\n\n"),
                                             "fcs_plant_node: --expect names exactly"),
             "plant --expect not last": (mutate(c, local_expect, local_expect.rstrip() + " --log-level info\n\n"),
                                         "--expect comes last"),
@@ -404,6 +404,12 @@ class Compose(unittest.TestCase):
             "multihost with the local profile": (mutate(c, '"--profile", "fcs_multihost"', '"--profile", "fcs_local"'),
                                                  "--profile fcs_multihost"),
             "multihost on a bridge": (mutate(c, "network_mode: host", "network_mode: bridge"), "network_mode host"),
+            "top-level name (Compose v2 only)": (mutate(c, "\nservices:\n", "\nname: fcs\n\nservices:\n"),
+                                                 "no top-level 'name'"),
+            "top-level version": (mutate(c, "\nservices:\n", "\nversion: \"3.8\"\n\nservices:\n"),
+                                  "no top-level 'version'"),
+            "restart policy": (mutate(c, "\n  fcs_ekf_node:\n", "\n  fcs_ekf_node:\n    restart: on-failure\n"),
+                               "fcs_ekf_node: no restart policy"),
         }
         for name, (text, expected) in cases.items():
             with self.subTest(mutation=name):

@@ -35,15 +35,4 @@ void HealthWatch::forget(const std::string& node) {
   reports_.erase(node);
 }
 
-const char* stateName(msg::NodeState s) {
-  switch (s) {
-    case msg::NODE_STARTING: return "STARTING";
-    case msg::NODE_READY: return "READY";
-    case msg::NODE_RUNNING: return "RUNNING";
-    case msg::NODE_DEGRADED: return "DEGRADED";
-    case msg::NODE_STOPPING: return "STOPPING";
-  }
-  return "?";
-}
-
 }  // namespace fcs::launch

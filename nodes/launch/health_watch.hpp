@@ -35,7 +35,4 @@ class HealthWatch {
   std::unique_ptr<runtime::HealthReader> reader_;
 };
 
-/// "READY", "RUNNING", ... for a state.
-const char* stateName(msg::NodeState s);
-
 }  // namespace fcs::launch

@@ -355,7 +355,7 @@ class Launcher {
     for (const Proc& p : procs_) {
       const NodeReport r = health_->report(p.decl->name);
       std::fprintf(stderr, "  %-28s %-9s %8llu steps %7.1f Hz  overruns %llu  rejected %llu%s\n", p.decl->name.c_str(),
-                   !p.live ? (p.restart_at_ns ? "RESTART" : "ENDED") : r.received_ns ? stateName(r.state) : "-",
+                   !p.live ? (p.restart_at_ns ? "RESTART" : "ENDED") : r.received_ns ? runtime::nodeStateName(r.state) : "-",
                    static_cast<unsigned long long>(r.steps), r.period_mean_s > 0 ? 1.0 / r.period_mean_s : 0.0,
                    static_cast<unsigned long long>(r.overruns), static_cast<unsigned long long>(r.rejected),
                    p.restarts ? (" restarts " + std::to_string(p.restarts)).c_str() : "");
@@ -452,7 +452,7 @@ class Launcher {
     for (const Proc& p : procs_) {
       const NodeReport r = health_->report(p.decl->name);
       std::fprintf(stderr, "fcs_launch: %-28s %-9s %9llu %9.1f %9llu %9llu  %s%s\n", p.decl->name.c_str(),
-                   r.received_ns ? stateName(r.state) : "-", static_cast<unsigned long long>(r.steps),
+                   r.received_ns ? runtime::nodeStateName(r.state) : "-", static_cast<unsigned long long>(r.steps),
                    r.period_mean_s > 0 ? 1.0 / r.period_mean_s : 0.0, static_cast<unsigned long long>(r.overruns),
                    static_cast<unsigned long long>(r.rejected), describeStatus(p.status).c_str(),
                    p.restarts ? (", restarted " + std::to_string(p.restarts) + "x").c_str() : "");

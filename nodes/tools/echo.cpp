@@ -70,16 +70,7 @@ const char* label(msg::ControllerMode m) {
   }
   return "?";
 }
-const char* label(msg::NodeState s) {
-  switch (s) {
-    case msg::NODE_STARTING: return "STARTING";
-    case msg::NODE_READY: return "READY";
-    case msg::NODE_RUNNING: return "RUNNING";
-    case msg::NODE_DEGRADED: return "DEGRADED";
-    case msg::NODE_STOPPING: return "STOPPING";
-  }
-  return "?";
-}
+const char* label(msg::NodeState s) { return nodeStateName(s); }
 template <class E>
 Enum enumField(E e) {
   return {static_cast<int>(e), label(e)};

@@ -187,4 +187,15 @@ msg::SensorFaultMsg toMsg(const SensorFault& f, bool relative) {
   return m;
 }
 
+const char* nodeStateName(msg::NodeState s) {
+  switch (s) {
+    case msg::NODE_STARTING: return "STARTING";
+    case msg::NODE_READY: return "READY";
+    case msg::NODE_RUNNING: return "RUNNING";
+    case msg::NODE_DEGRADED: return "DEGRADED";
+    case msg::NODE_STOPPING: return "STOPPING";
+  }
+  return "?";
+}
+
 }  // namespace fcs::runtime

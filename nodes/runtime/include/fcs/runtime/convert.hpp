@@ -46,6 +46,9 @@ msg::ControllerStatus toStatusMsg(const DtibsOutput& o, double t_s, std::int64_t
 SensorFault fromMsg(const msg::SensorFaultMsg& m);
 msg::SensorFaultMsg toMsg(const SensorFault& f, bool relative);
 
+/// "READY", "RUNNING", ... (idl/health.idl), as fcs_echo and fcs_launch print a node's state.
+const char* nodeStateName(msg::NodeState s);
+
 /// Simulated time as a sample stamp (ns), for lockstep headers.
 inline std::int64_t simStampNs(double t_s) { return static_cast<std::int64_t>(t_s * 1e9 + 0.5); }
 

@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Makes the DDS-Security files of the fcs node set with openssl (docs/security.md):
 # a CA, one identity per node, a signed governance file and signed per-node
-# permissions (least privilege), plus the intruder set the tests use.
+# permissions (least privilege), plus the intruder set the tests use. The grants
+# come from the node-set files (what each node declares it publishes and
+# subscribes): `fcs_launch security` writes them, this script signs them.
 #
-#   launch_scripts/make_security.sh DIR
+#   launch_scripts/make_security.sh [--build DIR] [--set FILE|NAME ...] DIR
 #
 # See usage() below. It refuses to touch an existing non-empty DIR (keys are
 # never overwritten); it builds everything in a temporary directory next to DIR
@@ -14,7 +16,13 @@ prog=make_security.sh
 
 usage() {
   cat <<'EOF'
-usage: launch_scripts/make_security.sh DIR
+usage: launch_scripts/make_security.sh [--build DIR] [--set FILE|NAME ...] DIR
+
+  --build DIR   the build holding nodes/fcs_launch, which writes the grants
+                (default build, relative to the repository)
+  --set SET     the node sets whose nodes get identities and grants (repeat it);
+                default every file of config/nodesets/ (tools.yaml declares the
+                tools: fcs_echo, fcs_topics, fcs_fault, fcs_intruder)
 
 Creates DIR (which must not exist, or be empty) holding:
 
@@ -23,11 +31,13 @@ Creates DIR (which must not exist, or be empty) holding:
                               keep it off the machines that fly)
   governance.xml, .smime      domain rules, the .smime signed by the CA (what the nodes load)
   NODE/cert.pem, NODE/key.pem         NODE's identity, signed by the CA
-  NODE/permissions.xml, .smime        what NODE may publish and subscribe to, signed by the CA
-     for NODE in fcs_plant_node fcs_noise_node fcs_ekf_node fcs_controller_node
-                 fcs_reference_node fcs_record fcs_echo fcs_topics fcs_replay
-                 fcs_sensor_publisher, fcs_fault, and fcs_intruder (a valid identity that may
-                 only subscribe to fcs/health: for the tests)
+  NODE/permissions.xml, .smime        what NODE may publish and subscribe to, signed by the CA:
+     for each node of the sets, what it declares (publishes, subscribes) plus fcs/health
+     (every fcs node reports there; the sensor source reads it), and NODE_standby for the
+     controller and the EKF (hot standbys). By default: fcs_plant_node fcs_noise_node
+     fcs_ekf_node fcs_controller_node fcs_reference_node fcs_record fcs_replay
+     fcs_sensor_publisher, the standbys, fcs_echo fcs_topics fcs_fault, and fcs_intruder
+     (a valid identity that may only subscribe to fcs/health: for the tests)
   other_ca/                   a second, unrelated CA with its own governance and an
                               identity other_ca/fcs_intruder allowed everything
                               (a certificate the node set must refuse: for the tests)
@@ -35,7 +45,8 @@ Creates DIR (which must not exist, or be empty) holding:
 A node started with --secure DIR loads DIR/ca_cert.pem, DIR/governance.smime
 and DIR/<its name>/{cert.pem,key.pem,permissions.smime}.
 
-Exit codes: 0 done, 1 openssl failed, 2 bad arguments or DIR exists and is not empty.
+Exit codes: 0 done, 1 openssl failed, 2 bad arguments, a bad set file, no fcs_launch
+in the build, or DIR exists and is not empty.
 EOF
 }
 
@@ -45,15 +56,38 @@ usage_error() {
   exit 2
 }
 
-case ${1:-} in
-  -h | --help)
-    usage
-    exit 0
-    ;;
-  "") usage_error "missing DIR, the directory to create" ;;
-  -*) usage_error "unknown option '$1'" ;;
-esac
-(($# == 1)) || usage_error "takes one argument, DIR (got $#)"
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+repo=$(dirname "$here")
+build=build
+sets=() args=()
+while (($#)); do
+  case $1 in
+    -h | --help)
+      usage
+      exit 0
+      ;;
+    --build | --set)
+      (($# >= 2)) || usage_error "$1 needs a value"
+      if [[ $1 == --build ]]; then build=$2; else sets+=("$2"); fi
+      shift 2
+      ;;
+    --build=*) build=${1#*=} && shift ;;
+    --set=*) sets+=("${1#*=}") && shift ;;
+    -*) usage_error "unknown option '$1' (allowed: --build --set --help)" ;;
+    *) args+=("$1") && shift ;;
+  esac
+done
+((${#args[@]} > 0)) || usage_error "missing DIR, the directory to create"
+((${#args[@]} == 1)) || usage_error "takes one argument, DIR (got ${#args[@]})"
+set -- "${args[0]}"
+[[ $build == /* ]] || build=$repo/$build
+launcher=$build/nodes/fcs_launch
+if [[ ! -x $launcher ]]; then
+  printf '%s: %s not found: it writes the grants from the node-set files\n' "$prog" "$launcher" >&2
+  printf 'build it (launch_scripts/build.sh, or cmake --build build --target fcs_launch), or give --build DIR\n' >&2
+  exit 2
+fi
+if ((${#sets[@]} == 0)); then sets=("$repo"/config/nodesets/*.yaml); fi
 command -v openssl >/dev/null || {
   printf '%s: openssl not found (launch_scripts/install_deps.sh installs it)\n' "$prog" >&2
   exit 1
@@ -74,47 +108,9 @@ T_EST=fcs/estimate T_REF=fcs/reference T_CMD=fcs/actuators/command T_STATUS=fcs/
 T_HEALTH=fcs/health T_FAULTS=fcs/noise/faults
 ALL_TOPICS="$T_CLOCK $T_TRUTH $T_CLEAN $T_MEAS $T_EST $T_REF $T_CMD $T_STATUS $T_HEALTH $T_FAULTS"
 
-# What each node writes and reads (nodes/*/main.cpp, nodes/tools/*.cpp,
-# examples/sensor_publisher). Every node publishes fcs/health (HealthReporter);
-# the time sources (plant, replay, sensor publisher) read it for their start gate.
-# Only the controller (and its hot standby, an identity of its own: --standby) writes
-# fcs/actuators/command, only the EKF and its standby fcs/estimate; only the plant and the
-# sensor sources write fcs/sensors/clean; only the operator tool fcs_fault writes
-# fcs/noise/faults (the injector's fault modes). Monitors and the recorder read only.
-declare -A pub=(
-  [fcs_plant_node]="$T_TRUTH $T_CLEAN $T_CLOCK $T_HEALTH"
-  [fcs_noise_node]="$T_MEAS $T_HEALTH"
-  [fcs_ekf_node]="$T_EST $T_HEALTH"
-  [fcs_controller_node]="$T_CMD $T_STATUS $T_HEALTH"
-  [fcs_controller_node_standby]="$T_CMD $T_STATUS $T_HEALTH"
-  [fcs_ekf_node_standby]="$T_EST $T_HEALTH"
-  [fcs_reference_node]="$T_REF $T_HEALTH"
-  [fcs_record]="$T_HEALTH"
-  [fcs_echo]="$T_HEALTH"
-  [fcs_topics]="$T_HEALTH"
-  [fcs_replay]="$T_CLEAN $T_CLOCK $T_HEALTH"
-  [fcs_sensor_publisher]="$T_CLEAN $T_CLOCK $T_HEALTH"
-  [fcs_fault]="$T_FAULTS"
-  [fcs_intruder]=""
-)
-declare -A sub=(
-  [fcs_plant_node]="$T_CMD $T_HEALTH"
-  [fcs_noise_node]="$T_CLEAN $T_FAULTS"
-  [fcs_ekf_node]="$T_MEAS"
-  [fcs_controller_node]="$T_MEAS $T_EST $T_REF"
-  [fcs_controller_node_standby]="$T_MEAS $T_EST $T_REF"
-  [fcs_ekf_node_standby]="$T_MEAS"
-  [fcs_reference_node]="$T_CLOCK"
-  [fcs_record]="$T_TRUTH $T_CMD $T_EST $T_CLEAN $T_MEAS $T_REF $T_STATUS $T_HEALTH"
-  [fcs_echo]="$ALL_TOPICS"
-  [fcs_topics]="$ALL_TOPICS"
-  [fcs_replay]="$T_CMD $T_HEALTH"
-  [fcs_sensor_publisher]="$T_HEALTH"
-  [fcs_fault]=""
-  [fcs_intruder]="$T_HEALTH"
-)
-NODES=(fcs_plant_node fcs_noise_node fcs_ekf_node fcs_controller_node fcs_reference_node
-  fcs_controller_node_standby fcs_ekf_node_standby fcs_record fcs_echo fcs_topics fcs_replay fcs_sensor_publisher fcs_fault fcs_intruder)
+# The grants are not here: fcs_launch security writes them from the node-set files
+# (nodes/launch/security.hpp). ALL_TOPICS is for the governance's topic rules and the
+# other CA's intruder, who may do anything.
 
 DAYS=3650
 # Grants are valid from a day ago (clock skew between hosts) to the certificates' end.
@@ -216,7 +212,8 @@ topics_xml() {  # topics_xml KIND "T1 T2 ...": <publish>/<subscribe> block (noth
   printf '          </topics>\n        </%s>\n' "$1"
 }
 
-# permissions CADIR NAME PUB SUB: CADIR/NAME/permissions.{xml,smime}; default DENY
+# permissions CADIR NAME PUB SUB: CADIR/NAME/permissions.{xml,smime}; default DENY (the format
+# fcs_launch security writes: only the other CA's intruder is made here)
 permissions() {
   local d=$1/$2 subject
   subject=$(openssl x509 -in "$d/cert.pem" -noout -subject -nameopt RFC2253)
@@ -249,10 +246,30 @@ EOF
 # ------------------------------------------------------------- the real set
 make_ca "$work" "fcs CA"
 governance "$work"
-for n in "${NODES[@]}"; do
+# The grants, from the sets: $work/grants/NAME/permissions.xml, subject CN=NAME,O=fcs
+set_args=()
+for s in "${sets[@]}"; do set_args+=(--set "$s"); done
+rc=0
+"$launcher" security "$work/grants" --config "$repo/config" "${set_args[@]}" \
+  --not-before "$not_before" --not-after "$not_after" >/dev/null || rc=$?
+if ((rc != 0)); then
+  printf '%s: fcs_launch security failed (exit %d): no grants\n' "$prog" "$rc" >&2
+  exit $((rc == 2 ? 2 : 1))
+fi
+for g in "$work"/grants/*/permissions.xml; do
+  n=$(basename "$(dirname "$g")")
+  [[ ! -e $work/$n ]] || usage_error "a node named '$n' would overwrite $n/ of the security directory: rename it"
   make_identity "$work" "$n"
-  permissions "$work" "$n" "${pub[$n]}" "${sub[$n]}"
+  subject=$(openssl x509 -in "$work/$n/cert.pem" -noout -subject -nameopt RFC2253)
+  subject=${subject#subject=}
+  if ! grep -qF "<subject_name>$subject</subject_name>" "$g"; then
+    printf '%s: the grant of %s does not name its certificate'"'"'s subject %s\n' "$prog" "$n" "$subject" >&2
+    exit 1
+  fi
+  mv -- "$g" "$work/$n/permissions.xml"
+  sign "$work" "$work/$n/permissions.xml"
 done
+rm -rf -- "$work/grants"
 
 # ------------------------------------------------------------- another CA (tests)
 # A complete foreign deployment: its own CA, governance and an fcs_intruder that

@@ -6,6 +6,7 @@
 //                    [--record DIR] [--domain N] [--vehicle NAME] [--config DIR] [--build DIR]
 //                    [--run-dir DIR] [--var NAME=VALUE ...] [--respawn] [--health-timeout S]
 //   fcs_launch compose --set FILE|NAME [--out FILE] [--var NAME=VALUE ...]   (docker/compose.yaml is sim's)
+//   fcs_launch security DIR --set FILE|NAME [--set ...] [--not-before T] [--not-after T] [--overwrite]
 //
 // NAME is a shipped set (sim, replay, external, sensor_publisher); FILE any node-set file.
 // Exit codes: 0 success, 1 a node failed, 2 bad usage or set file (nothing started),
@@ -19,6 +20,7 @@
 #include "fcs/config/default_dir.hpp"
 #include "node_set.hpp"
 #include "run.hpp"
+#include "security.hpp"
 
 using namespace fcs::launch;
 namespace fs = std::filesystem;
@@ -71,6 +73,19 @@ int main(int argc, char** argv) {
   run->add_flag("--respawn", o.respawn, "realtime: restart a node that died or stopped reporting on fcs/health");
   run->add_option("--health-timeout", o.health_timeout_s, "--respawn: a node silent on fcs/health this long is hung [s]")
       ->check(CLI::Range(0.3, 600.0));
+  SecurityOptions so;
+  CLI::App* security = app.add_subcommand(
+      "security", "write DIR/NODE/permissions.xml, the DDS-Security grant of each node of the sets (and of its "
+                  "standby), from the topics it declares (docs/security.md; make_security.sh signs them)");
+  security->add_option("DIR", so.dir, "where the NODE/ directories go")->required();
+  security->add_option("--set", so.sets, "node-set file or shipped set (repeat: an identity gets the union)")
+      ->required()
+      ->allow_extra_args(false);  // one value per --set: `--set sim DIR` leaves DIR to DIR
+  security->add_option("--config", so.config_dir, "where shipped sets are (default: the build's config)")
+      ->check(CLI::ExistingDirectory);
+  security->add_option("--not-before", so.not_before, "grants valid from (UTC YYYY-MM-DDTHH:MM:SS; default a day ago)");
+  security->add_option("--not-after", so.not_after, "grants valid until (default 3650 days from now)");
+  security->add_flag("--overwrite", so.overwrite, "replace existing permissions.xml files");
   CLI::App* compose = app.add_subcommand("compose", "write the set's docker compose file (docker/compose.yaml is sim's)");
   compose->add_option("--set", set_name, "node-set file, or a shipped set: sim, replay, external, sensor_publisher")->required();
   fs::path compose_out;
@@ -83,11 +98,17 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   try {
+    if (security->parsed()) {
+      if (so.config_dir.empty()) so.config_dir = fcs::config::defaultConfigDir();
+      return securityCommand(so);
+    }
     const fs::path file = findNodeSet(set_name, config_dir.empty() ? fcs::config::defaultConfigDir() : config_dir);
     const NodeSet set = loadNodeSet(file);
     if (compose->parsed()) return writeComposeFile(set, set_name, compose_vars, compose_out);
     o.bin_dir = binDir(build);
-    resolveExecutables(set, o.bin_dir);
+    if (set.identities_only && !check->parsed())
+      throw SetError(file, 0, "identities only (identities_only: true), for fcs_launch security: nothing to run");
+    if (!set.identities_only) resolveExecutables(set, o.bin_dir);
     if (check->parsed()) {
       std::printf("%s: set %s, %zu nodes: ok\n", file.c_str(), set.name.c_str(), set.nodes.size());
       return 0;

@@ -12,7 +12,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::vector<std::string> kSetKeys{"set", "description", "vars", "nodes", "external"};
+const std::vector<std::string> kSetKeys{"set", "description", "vars", "nodes", "external", "identities_only"};
 const std::vector<std::string> kNodeKeys{"name", "exe",       "args",      "role",       "source",
                                          "when", "restart",   "publishes", "subscribes", "fcs_options"};
 
@@ -128,6 +128,7 @@ class Parser {
     if (!root["set"]) throw SetError(file_, 1, "no 'set' key: the set's name");
     s.name = text(root["set"], "set");
     if (root["description"]) s.description = text(root["description"], "description");
+    if (root["identities_only"]) s.identities_only = flag(root["identities_only"], "identities_only");
     s.external = topics(root["external"], "external");
     if (const YAML::Node vars = root["vars"]) {
       if (!vars.IsMap()) fail(vars, "vars: expected a map of NAME: default value");

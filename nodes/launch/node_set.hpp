@@ -37,6 +37,10 @@ struct NodeSet {
   std::vector<std::string> external;    ///< topics published from outside the set
   /// ${NAME} of the args with their defaults (vars:), overridden by fcs_launch --var NAME=VALUE
   std::map<std::string, std::string> vars;
+  /// identities_only: true: not a runnable set, the DDS-Security identities of programs the
+  /// launcher never starts (config/nodesets/tools.yaml): fcs_launch security reads it, check
+  /// parses it, run refuses it.
+  bool identities_only = false;
 };
 
 /// A node-set file that cannot be used: file:line and what is wrong and allowed.

@@ -45,6 +45,16 @@ add_test(NAME dds_security
                  --publisher ${CMAKE_BINARY_DIR}/examples/sensor_publisher/fcs_example_sensor_publisher
                  --publisher-csv ${PROJECT_SOURCE_DIR}/examples/sensor_publisher/sample_flight.csv)
 set_tests_properties(dds_security PROPERTIES LABELS "dds" TIMEOUT 300 RUN_SERIAL TRUE)
+# The grants come from the node-set files (fcs_launch security): the sim set's equal what it declares
+# (no DDS); a node writing a topic its set does not declare is refused its writer (a namespace).
+add_test(NAME dds_security_grants
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_security_grants.py
+                 --bin-dir ${CMAKE_BINARY_DIR}/nodes --repo ${PROJECT_SOURCE_DIR} Grants)
+set_tests_properties(dds_security_grants PROPERTIES LABELS "dds" TIMEOUT 120)
+add_test(NAME dds_security_undeclared_write
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_security_grants.py
+                 --bin-dir ${CMAKE_BINARY_DIR}/nodes --repo ${PROJECT_SOURCE_DIR} UndeclaredWrite)
+set_tests_properties(dds_security_undeclared_write PROPERTIES LABELS "dds" TIMEOUT 300 RUN_SERIAL TRUE)
 # The node set over two network namespaces joined by a veth pair (UDP only, unicast discovery): bit-identical to fcs_sim.
 add_test(NAME dds_multihost
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_multihost.py

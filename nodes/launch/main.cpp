@@ -4,7 +4,7 @@
 //   fcs_launch check --set FILE|NAME [--build DIR]
 //   fcs_launch run   --set FILE|NAME [--mode lockstep|realtime] [--ekf in|out] [--duration S]
 //                    [--record DIR] [--domain N] [--vehicle NAME] [--config DIR] [--build DIR]
-//                    [--run-dir DIR] [--var NAME=VALUE ...] [--respawn] [--health-timeout S]
+//                    [--run-dir DIR] [--var NAME=VALUE ...] [--standby NODE,...] [--respawn] [--health-timeout S]
 //   fcs_launch compose --set FILE|NAME [--out FILE] [--var NAME=VALUE ...]   (docker/compose.yaml is sim's)
 //   fcs_launch security DIR --set FILE|NAME [--set ...] [--not-before T] [--not-after T] [--overwrite]
 //
@@ -70,6 +70,8 @@ int main(int argc, char** argv) {
   run->add_option("--run-dir", o.run_dir, "logs, PIDs and the result (default runs/launch-<UTC time>-<pid>)");
   std::vector<std::string> vars;
   run->add_option("--var", vars, "NAME=VALUE: the set's ${NAME} (e.g. --var replay=runs/rec/sensors_clean.csv)");
+  run->add_option("--standby", o.standby, "NODE,...: also a hot standby of each (NODE_standby, docs/fault-tolerance.md)")
+      ->delimiter(',');
   run->add_flag("--respawn", o.respawn, "realtime: restart a node that died or stopped reporting on fcs/health");
   run->add_option("--health-timeout", o.health_timeout_s, "--respawn: a node silent on fcs/health this long is hung [s]")
       ->check(CLI::Range(0.3, 600.0));

@@ -77,7 +77,7 @@ add_test(NAME dds_launch_check
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_launch.py
                  --bin-dir ${CMAKE_BINARY_DIR}/nodes --fcs-sim $<TARGET_FILE:fcs_sim> CheckRefusesBadSets)
 set_tests_properties(dds_launch_check PROPERTIES LABELS "dds" TIMEOUT 120)
-foreach(_case LockstepMatchesSim Supervision)
+foreach(_case LockstepMatchesSim Supervision SixthNode)
   add_test(NAME dds_launch_${_case}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_launch.py
                    --bin-dir ${CMAKE_BINARY_DIR}/nodes --fcs-sim $<TARGET_FILE:fcs_sim> ${_case})

@@ -20,6 +20,8 @@
     no plant process, and its end ends the run (exit 0);
   - --respawn: the EKF stopped with SIGSTOP (alive, silent) is found by its missing health,
     killed and restarted; the run ends 0 and the controller flew on.
+- SixthNode: a set file with fcs_monitor_node added (one entry) flies; the monitor reports the
+  EKF lost and back when it is stopped and continued.
 """
 import argparse
 import os
@@ -310,6 +312,34 @@ class Supervision(LaunchTest):
         self.assertIn("0", modes[-100:], "the controller is nominal again at the end")
         self.assertTrue(any(m != "0" for m in modes), "it flew degraded while the EKF was away")
         print(f"\nhung EKF replaced {replaced:.2f} s after SIGSTOP (--health-timeout 1 s + back-off 0.5 s)", flush=True)
+
+
+class SixthNode(LaunchTest):
+    """A node added the way docs/adding-a-node.md says: its main.cpp, one word in the CMake foreach, one entry
+    in a node-set file. GIVEN sim.yaml plus an fcs_monitor_node entry, WHEN the EKF is stopped (SIGSTOP) for
+    1.5 s mid-flight and continued, THEN the launcher started the monitor like any node (READY, its summary
+    line, exit 0), and the monitor logged the EKF lost and back, and the controller's mode changes."""
+
+    def test_a_set_with_the_monitor_node_flies_and_the_monitor_sees_the_ekf_lost_and_back(self):
+        text = SIM_SET.read_text().replace("  # The sensor source: started last", "  - name: fcs_monitor_node\n"
+                                           "    role: monitor\n    subscribes: [fcs/health, fcs/actuators/command]\n"
+                                           "  # The sensor source: started last")
+        set_file = self.tmp / "sim_monitored.yaml"
+        set_file.write_text(text)
+        p = self.launch("--set", str(set_file), "--mode", "realtime", "--duration", "8")
+        wait_for("every node READY", lambda: "every node READY" in self.output(), 30)
+        time.sleep(2.0)
+        ekf = pids_of(self.tmp / "run")["fcs_ekf_node"]
+        os.kill(ekf, signal.SIGSTOP)
+        time.sleep(1.5)
+        os.kill(ekf, signal.SIGCONT)
+        self.assertEqual(p.wait(timeout=60), 0, self.output())
+        self.assertRegex(self.output(), r"fcs_launch: fcs_monitor_node .* exit 0")
+        log = (self.tmp / "run" / "fcs_monitor_node.log").read_text()
+        self.assertIn("lost: fcs_ekf_node (no fcs/health for", log)
+        self.assertIn("back: fcs_ekf_node", log)
+        self.assertIn("controller mode NOMINAL -> DEGRADED_RAW", log)
+        self.assertIn("controller mode DEGRADED_RAW -> NOMINAL", log)
 
 
 if __name__ == "__main__":

@@ -13,9 +13,11 @@ nodes:
     publishes: [fcs/sensors/measured]
     subscribes: [fcs/sensors/clean, fcs/noise/faults]
   - name: fcs_ekf_node
+    standby: true    # may run a hot standby beside it (fcs_launch run --standby)
     publishes: [fcs/estimate]
     subscribes: [fcs/sensors/measured]
   - name: fcs_controller_node
+    standby: true    # may run a hot standby beside it (fcs_launch run --standby)
     args: [--ekf, "${ekf}"]
     publishes: [fcs/actuators/command, fcs/controller/status]
     subscribes: [fcs/sensors/measured, fcs/estimate, fcs/reference]

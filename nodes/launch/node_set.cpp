@@ -13,8 +13,8 @@ namespace {
 namespace fs = std::filesystem;
 
 const std::vector<std::string> kSetKeys{"set", "description", "vars", "nodes", "external", "identities_only"};
-const std::vector<std::string> kNodeKeys{"name", "exe",       "args",      "role",       "source",
-                                         "when", "restart",   "publishes", "subscribes", "fcs_options"};
+const std::vector<std::string> kNodeKeys{"name",    "exe",       "args",       "role",        "source",  "when",
+                                         "restart", "publishes", "subscribes", "fcs_options", "standby"};
 
 std::string joined(const std::vector<std::string>& v) {
   std::string s;
@@ -106,9 +106,12 @@ class Parser {
       d.restart = r == "on-failure";
     }
     if (n["fcs_options"]) d.fcs_options = flag(n["fcs_options"], where + " fcs_options");
+    if (n["standby"]) d.standby = flag(n["standby"], where + " standby");
     d.publishes = topics(n["publishes"], where + " publishes");
     d.subscribes = topics(n["subscribes"], where + " subscribes");
     if (d.source && d.role == Role::kMonitor) fail(n["source"], where + ": a monitor cannot be the sensor source");
+    if (d.standby && (d.source || d.role == Role::kMonitor || !d.fcs_options))
+      fail(n["standby"], where + ": standby: true is for a flight node of fcs's that is not the source");
     return d;
   }
 

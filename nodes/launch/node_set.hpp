@@ -26,6 +26,9 @@ struct NodeDecl {
   /// --config --duration --vehicle), added by the launcher, and reports on fcs/health;
   /// false: a program of one's own, given its args only.
   bool fcs_options = true;
+  /// standby: true: the node may run a hot standby beside it (fcs_launch run --standby NAME,
+  /// started as NAME_standby with --standby; its DDS-Security identity is made with the node's).
+  bool standby = false;
   std::vector<std::string> publishes, subscribes;
   int line = 0;                         ///< of its entry in the file (1-based)
 };

@@ -121,10 +121,14 @@ class Launcher {
   std::vector<const NodeDecl*> declarations() {
     for (const std::string& name : o_.standby) {
       const auto it = std::find_if(set_.nodes.begin(), set_.nodes.end(), [&](const NodeDecl& d) { return d.name == name; });
-      if (it == set_.nodes.end() || it->source || it->role != Role::kFlight || !it->fcs_options)
+      if (it == set_.nodes.end() || !it->standby) {
+        std::string allowed;
+        for (const NodeDecl& d : set_.nodes)
+          if (d.standby) allowed += (allowed.empty() ? "" : ", ") + d.name;
         throw SetError(set_.file, it == set_.nodes.end() ? 0 : it->line,
-                       "--standby " + name + ": allowed a flight node of the set that is not the source (e.g. "
-                       "fcs_controller_node, fcs_ekf_node)");
+                       "--standby " + name + ": allowed a node the set declares standby: true (" +
+                           (allowed.empty() ? std::string("none") : allowed) + ")");
+      }
       NodeDecl s = *it;
       s.name = name + "_standby";
       s.args.push_back("--standby");

@@ -47,15 +47,12 @@ std::string joined(const std::vector<std::string>& v) {
 
 }  // namespace
 
-const std::vector<std::string> kStandbyNodes{"fcs_controller_node", "fcs_ekf_node"};
-
 std::vector<Grant> grantsOf(const std::vector<NodeSet>& sets) {
   std::map<std::string, std::pair<std::set<std::string>, std::set<std::string>>> acc;
   for (const NodeSet& s : sets)
     for (const NodeDecl& d : s.nodes) {
       std::vector<std::string> names{d.name};
-      if (std::find(kStandbyNodes.begin(), kStandbyNodes.end(), d.name) != kStandbyNodes.end())
-        names.push_back(d.name + "_standby");
+      if (d.standby) names.push_back(d.name + "_standby");
       for (const std::string& n : names) {
         auto& [pub, sub] = acc[n];
         pub.insert(d.publishes.begin(), d.publishes.end());

@@ -20,15 +20,11 @@ struct Grant {
 ///    the HealthReporter of every fcs node);
 ///  - subscribes: what it declares, plus fcs/health for the sensor source (source: true: its
 ///    start gate waits for every node READY on fcs/health);
-///  - a node that runs as a hot standby (kStandbyNodes: the controller and the EKF, whose
-///    outputs are arbitrated by strength) gets NAME_standby with the same grant (the name
-///    runNode gives a node started with --standby).
+///  - a node the set declares `standby: true` (a hot standby may run beside it; the
+///    controller and the EKF in the shipped sets) gets NAME_standby with the same grant (the
+///    name runNode gives a node started with --standby).
 /// A name in more than one set gets the union of its declarations. Sorted by identity.
 std::vector<Grant> grantsOf(const std::vector<NodeSet>& sets);
-
-/// The nodes that may run as a hot standby (docs/fault-tolerance.md): their identity
-/// NAME_standby gets NAME's grant.
-extern const std::vector<std::string> kStandbyNodes;
 
 /// The subject of NAME's certificate as make_security.sh makes it (-subj /O=fcs/CN=NAME),
 /// in the RFC 2253 form the permissions document names it: CN=NAME,O=fcs.

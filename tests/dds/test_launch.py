@@ -180,6 +180,9 @@ class CheckRefusesBadSets(unittest.TestCase):
         text = self.BASE.replace("    role: monitor\n", "    role: observer\n")
         self.assertRefused(text, self.line_of(text, "    role: observer"), "bad role 'observer'",
                            "allowed flight or monitor")
+        text = self.BASE.replace("    source: true\n", "    source: true\n    standby: true\n")
+        self.assertRefused(text, self.line_of(text, "    standby: true"), "standby: true is for a flight node of fcs's "
+                           "that is not the source")
         text = self.BASE.replace("    publishes: [fcs/reference]\n", "    publishes: [fcs/referense]\n")
         self.assertRefused(text, self.line_of(text, "    publishes: [fcs/referense]"), "unknown topic 'fcs/referense'",
                            "allowed: fcs/clock")
@@ -238,7 +241,8 @@ class LockstepMatchesSim(LaunchTest):
         bad = subprocess.run([launch_exe(), "run", "--set", "sim", "--standby", "fcs_plant_node", "--run-dir",
                               str(self.tmp / "bad")], capture_output=True, text=True, timeout=30)
         self.assertEqual(bad.returncode, 2, bad.stderr)
-        self.assertIn("--standby fcs_plant_node: allowed a flight node of the set that is not the source", bad.stderr)
+        self.assertIn("--standby fcs_plant_node: allowed a node the set declares standby: true (fcs_ekf_node, "
+                      "fcs_controller_node)", bad.stderr)
         self.assertFalse((self.tmp / "bad").exists())
 
 

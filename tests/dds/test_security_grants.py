@@ -34,7 +34,6 @@ from netns import run_isolated  # noqa: E402
 
 ARGS = None
 HEALTH = "fcs/health"
-STANDBYS = ("fcs_controller_node", "fcs_ekf_node")
 
 
 def launcher():
@@ -70,7 +69,7 @@ def declared(set_file):
         pub = set(n.get("publishes", [])) | ({HEALTH} if n.get("fcs_options", True) else set())
         sub = set(n.get("subscribes", [])) | ({HEALTH} if n.get("source", False) else set())
         want[n["name"]] = (pub, sub)
-        if n["name"] in STANDBYS:
+        if n.get("standby", False):
             want[n["name"] + "_standby"] = (pub, sub)
     return want
 

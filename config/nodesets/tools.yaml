@@ -23,3 +23,7 @@ nodes:
     role: monitor
     fcs_options: false      # plain Fast DDS, not an fcs node: reports nothing on fcs/health
     subscribes: [fcs/health]
+  - name: fcs_launch        # the launcher (fcs_launch run --secure DIR): knows its nodes from fcs/health
+    role: monitor
+    fcs_options: false      # it publishes nothing
+    subscribes: [fcs/health]

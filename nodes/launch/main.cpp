@@ -4,7 +4,8 @@
 //   fcs_launch check --set FILE|NAME [--build DIR]
 //   fcs_launch run   --set FILE|NAME [--mode lockstep|realtime] [--ekf in|out] [--duration S]
 //                    [--record DIR] [--domain N] [--vehicle NAME] [--config DIR] [--build DIR]
-//                    [--run-dir DIR] [--var NAME=VALUE ...] [--standby NODE,...] [--respawn] [--health-timeout S]
+//                    [--run-dir DIR] [--var NAME=VALUE ...] [--standby NODE,...] [--secure DIR] [--respawn]
+//                    [--health-timeout S]
 //   fcs_launch compose --set FILE|NAME [--out FILE] [--var NAME=VALUE ...]   (docker/compose.yaml is sim's)
 //   fcs_launch security DIR --set FILE|NAME [--set ...] [--not-before T] [--not-after T] [--overwrite]
 //
@@ -18,6 +19,8 @@
 
 #include "compose.hpp"
 #include "fcs/config/default_dir.hpp"
+#include "fcs/config/load.hpp"
+#include "fcs/runtime/security.hpp"
 #include "node_set.hpp"
 #include "run.hpp"
 #include "security.hpp"
@@ -70,6 +73,8 @@ int main(int argc, char** argv) {
   run->add_option("--run-dir", o.run_dir, "logs, PIDs and the result (default runs/launch-<UTC time>-<pid>)");
   std::vector<std::string> vars;
   run->add_option("--var", vars, "NAME=VALUE: the set's ${NAME} (e.g. --var replay=runs/rec/sensors_clean.csv)");
+  run->add_option("--secure", o.secure_dir, "DDS-Security: the files of launch_scripts/make_security.sh DIR for every "
+                                           "node and for the launcher (docs/security.md)");
   run->add_option("--standby", o.standby, "NODE,...: also a hot standby of each (NODE_standby, docs/fault-tolerance.md)")
       ->delimiter(',');
   run->add_flag("--respawn", o.respawn, "realtime: restart a node that died or stopped reporting on fcs/health");
@@ -129,9 +134,16 @@ int main(int argc, char** argv) {
       o.vars[v.substr(0, eq)] = v.substr(eq + 1);
     }
     o.config_dir = config_dir;
+    if (!o.secure_dir.empty()) {
+      o.secure_dir = fs::absolute(o.secure_dir);
+      fcs::runtime::securityFiles(o.secure_dir, "fcs_launch");  // a missing file: exit 2 naming it, nothing started
+    }
     if (o.run_dir.empty()) o.run_dir = defaultRunDir();
     if (!o.record_dir.empty()) o.record_dir = fs::absolute(o.record_dir);
     return runNodeSet(set, o);
+  } catch (const fcs::config::ConfigError& e) {  // (a missing --secure file)
+    std::fprintf(stderr, "fcs_launch: %s\n", e.what());
+    return 2;
   } catch (const SetError& e) {
     std::fprintf(stderr, "fcs_launch: %s\n", e.what());
     return 2;

@@ -79,11 +79,13 @@ class Launcher {
     d.domain = o_.domain;
     d.name = "fcs_launch";
     d.vehicle = o_.vehicle;
+    d.secure_dir = o_.secure_dir;
     runtime::loadProfiles(d.profiles_file);
     health_ = std::make_unique<HealthWatch>(d);
     say("run directory: " + o_.run_dir.string());
     say("set " + set_.name + " (" + set_.file.string() + "): " + std::to_string(procs_.size()) + " nodes, mode " +
         o_.mode + ", domain " + std::to_string(o_.domain) + (o_.vehicle.empty() ? "" : ", vehicle " + o_.vehicle) +
+        (o_.secure_dir.empty() ? "" : ", DDS-Security " + o_.secure_dir.string()) +
         (ends() && o_.mode == "realtime" ? ", " + number(*o_.duration_s) + " s" : ""));
     t0_ = monotonicNs();
     for (Proc& p : procs_)
@@ -168,6 +170,7 @@ class Launcher {
         if (o_.duration_s && *o_.duration_s > 0.0 && o_.mode == "realtime")
           p.argv.insert(p.argv.end(), {"--duration", number(*o_.duration_s)});
         if (!o_.vehicle.empty()) p.argv.insert(p.argv.end(), {"--vehicle", o_.vehicle});
+        if (!o_.secure_dir.empty()) p.argv.insert(p.argv.end(), {"--secure", o_.secure_dir.string()});
         // a restarted node rejoins over UDP at once; over shared memory it waits for the dead port's check
         if (o_.respawn) p.argv.insert(p.argv.end(), {"--profile", "fcs_local_udp"});
       }

@@ -28,6 +28,9 @@ struct RunOptions {
   /// --standby NAME,...: also a hot standby of each of these nodes, NAME_standby (the same
   /// command with --standby: writer strength 1, used only while the primary is silent).
   std::vector<std::string> standby;
+  /// DDS-Security: every fcs node gets --secure DIR, and the launcher's own participant uses
+  /// the identity fcs_launch of DIR (make_security.sh makes it from config/nodesets/tools.yaml).
+  std::filesystem::path secure_dir;
 };
 
 /// Runs the set; the exit code: 0 the run ended and every node exited 0 (or an open-ended

@@ -8,7 +8,8 @@
 - LockstepMatchesSim: GIVEN the shipped sim set, WHEN fcs_launch runs it in lockstep with the
   recorder, THEN the recording is bit-identical to fcs_sim, every node was seen READY on
   fcs/health, and the summary names every node with its 12000 steps; the same with hot
-  standbys of the controller and the EKF (--standby), which step along and change nothing.
+  standbys of the controller and the EKF (--standby), which step along and change nothing,
+  and with DDS-Security (--secure: every node and the launcher with its own identity).
 - Supervision (realtime, each run in its own network namespace):
   - a flight node killed with SIGKILL stops the set: exit 1 naming it and how it died;
   - the recorder (a monitor) killed with SIGKILL does not: the flight goes on to the end
@@ -244,6 +245,18 @@ class LockstepMatchesSim(LaunchTest):
         self.assertIn("--standby fcs_plant_node: allowed a node the set declares standby: true (fcs_ekf_node, "
                       "fcs_controller_node)", bad.stderr)
         self.assertFalse((self.tmp / "bad").exists())
+
+    def test_a_secure_lockstep_run_is_bit_identical_and_the_launcher_reads_health_securely(self):
+        sec = self.tmp / "sec"
+        subprocess.run([str(REPO / "launch_scripts" / "make_security.sh"), "--build", str(Path(ARGS.bin_dir).parent),
+                        str(sec)], check=True, capture_output=True, timeout=120)
+        p = self.launch("--set", "sim", "--mode", "lockstep", "--ekf", "in", "--record", str(self.tmp / "rec"),
+                        "--secure", str(sec))
+        self.assertEqual(p.wait(timeout=300), 0, self.output())
+        self.assertMatchesSim()
+        self.assertIn("every node READY (fcs/health)", self.output())  # (the launcher's identity: fcs_launch)
+        self.assertIn(f"--secure {sec}", (self.tmp / "run" / "commands.txt").read_text())
+        self.assertEqual(self.summary_steps("fcs_plant_node"), STEPS)
 
 
 class Supervision(LaunchTest):

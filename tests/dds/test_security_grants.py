@@ -112,7 +112,7 @@ class Grants(unittest.TestCase):
         self.assertEqual(sorted(got), sorted([
             "fcs_plant_node", "fcs_noise_node", "fcs_ekf_node", "fcs_controller_node", "fcs_reference_node",
             "fcs_controller_node_standby", "fcs_ekf_node_standby", "fcs_record", "fcs_echo", "fcs_topics",
-            "fcs_replay", "fcs_sensor_publisher", "fcs_fault", "fcs_intruder"]))
+            "fcs_replay", "fcs_sensor_publisher", "fcs_fault", "fcs_intruder", "fcs_launch"]))
         union = {}
         for f in files:  # a name in several sets gets the union of its declarations
             for name, (pub, sub) in declared(f).items():
@@ -121,6 +121,7 @@ class Grants(unittest.TestCase):
                 u[1].update(sub)
         self.assertEqual(got, union)
         self.assertEqual(got["fcs_intruder"], (set(), {HEALTH}))
+        self.assertEqual(got["fcs_launch"], (set(), {HEALTH}), "the launcher only reads its nodes' health")
         self.assertEqual(got["fcs_fault"], ({"fcs/noise/faults"}, set()))
         writers = {t: sorted(n for n, (pub, _) in got.items() if t in pub) for t in ("fcs/actuators/command",
                                                                                    "fcs/sensors/clean")}

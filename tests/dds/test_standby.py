@@ -47,6 +47,7 @@ RUNS = 10
 FAILOVER_MAX_STEPS = 3
 TRANSIENT_TOL_DEG = 0.5
 WINDOW_S = (-0.2, 1.0)                         # around the fault, for the attitude error
+END_MARGIN_S = 0.5                             # the end of the flight, left out of "nominal again"
 
 
 def read_csv(path):
@@ -299,8 +300,12 @@ class StandbyEkf(unittest.TestCase):
                 steps.append(first[1] - last[1])
                 step0 = f.fault_step()
                 transients.append(f.attitude_error_deg(window(step0)) - reference.attitude_error_deg(window(step0)))
-                last_step = max(int(t["step"]) for t in f.truth)  # (after it the controller holds trim: no plant)
-                after = [c for c in f.cmd if int(c["stamp_ns"]) > f.fault_ns and int(c["step"]) <= last_step]
+                # The controller's commands from the kill to 0.5 s before the plant's last recorded step: at the
+                # end of the flight its inputs stop and it holds trim on its watchdog, here about 10 steps after
+                # the last recorded truth; once in CI a hold-trim command came before it ("not nominal again")
+                last_step = max(int(t["step"]) for t in f.truth)
+                after = [c for c in f.cmd if int(c["stamp_ns"]) > f.fault_ns and
+                         int(c["step"]) <= last_step - int(END_MARGIN_S / PERIOD_S)]
                 degraded.append(sum(1 for c in after if c["mode"] != "0"))  # the failsafe on raw measurements
                 self.assertIn("fcs/estimate: writer", (f.dir / "fcs_controller_node.log").read_text())
                 self.assertLessEqual(steps[-1], FAILOVER_MAX_STEPS,

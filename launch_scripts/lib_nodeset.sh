@@ -1,26 +1,13 @@
 # shellcheck shell=bash
-# Helpers shared by start_nodeset.sh and stop_nodeset.sh (sourced, not run).
+# Helpers of stop_nodeset.sh (sourced, not run).
 #
-# A node set's run directory holds nodes.pids, one started process a line:
-#   PID NAME START_TICKS
-# NAME is the binary's name (fcs_ekf_node, ...); START_TICKS is field 22 of
-# /proc/PID/stat (start time since boot, in clock ticks). PID, name and start
-# time together tell a node from an unrelated process that reused its PID.
-
-# The binaries a node set is made of; nothing else is ever signalled.
-nodeset_binaries() {
-  printf '%s\n' fcs_reference_node fcs_noise_node fcs_ekf_node fcs_controller_node \
-    fcs_plant_node fcs_record fcs_replay
-}
-
-# nodeset_is_binary NAME: NAME is one of ours.
-nodeset_is_binary() {
-  local b
-  for b in $(nodeset_binaries); do
-    [[ $1 == "$b" ]] && return 0
-  done
-  return 1
-}
+# A node set's run directory (fcs_launch run, start_nodeset.sh) holds nodes.pids, the newest
+# process of every node it started a line:
+#   PID NAME START_TICKS EXE
+# NAME is the node's name in its set (a standby's is its primary's + _standby), EXE the base
+# name of its executable; START_TICKS is field 22 of /proc/PID/stat (start time since boot,
+# in clock ticks). PID, start time and executable together tell a node from an unrelated
+# process that reused its PID; nothing else is ever signalled.
 
 # proc_stat_field PID N: field N (>= 3) of /proc/PID/stat, read after the
 # command name (which may hold spaces and parentheses).
@@ -70,12 +57,4 @@ nodeset_newest_run() {
   done
   [[ -n $newest ]] || return 1
   printf '%s\n' "$newest"
-}
-
-# proc_runs_script PID NAME: PID is a shell running the script NAME (NAME is
-# the base name of argv[0] or argv[1], as for "bash /path/NAME ...").
-proc_runs_script() {
-  local -a argv=()
-  mapfile -d '' -t -n 2 argv <"/proc/$1/cmdline" 2>/dev/null || return 1
-  [[ ${argv[0]:-} == */"$2" || ${argv[0]:-} == "$2" || ${argv[1]:-} == */"$2" || ${argv[1]:-} == "$2" ]]
 }

@@ -34,11 +34,10 @@ Creates DIR (which must not exist, or be empty) holding:
   NODE/permissions.xml, .smime        what NODE may publish and subscribe to, signed by the CA:
      for each node of the sets, what it declares (publishes, subscribes) plus fcs/health
      (every fcs node reports there; the sensor source reads it), and NODE_standby for the
-     controller and the EKF (hot standbys). By default: fcs_plant_node fcs_noise_node
-     fcs_ekf_node fcs_controller_node fcs_reference_node fcs_record fcs_replay
-     fcs_sensor_publisher, the standbys, fcs_echo fcs_topics fcs_fault, fcs_launch (the
-     launcher reads fcs/health), and fcs_intruder (a valid identity that may only
-     subscribe to fcs/health: for the tests)
+     controller and the EKF (hot standbys). By default: every node of the shipped sets
+     (config/nodesets/*.yaml), their standbys, and the tools of config/nodesets/tools.yaml:
+     fcs_echo fcs_topics fcs_fault, fcs_launch (the launcher reads fcs/health), and
+     fcs_intruder (a valid identity that may only subscribe to fcs/health: for the tests)
   other_ca/                   a second, unrelated CA with its own governance and an
                               identity other_ca/fcs_intruder allowed everything
                               (a certificate the node set must refuse: for the tests)

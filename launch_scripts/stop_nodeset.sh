@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
-# Stops the node set of a start_nodeset.sh run.
+# Stops the node set of a start_nodeset.sh (or fcs_launch run) run.
 #
 #   launch_scripts/stop_nodeset.sh [RUN_DIR]    (default: the newest runs/nodeset-*)
 #
 # Signals only processes of RUN_DIR/nodes.pids that still run and are still
 # the node they were (argv[0] and start time checked, so a reused PID is left
-# alone). While the run's start_nodeset.sh runs, it gets the SIGTERM and stops
-# its nodes itself (one SIGTERM each, SIGKILL after 5 s); otherwise the nodes
-# get SIGTERM from here, and SIGKILL when still running 3 s later.
+# alone). While the run's fcs_launch runs, it gets the SIGTERM and stops its
+# nodes itself (one SIGTERM each, SIGKILL after its grace); otherwise the nodes
+# left (they got SIGTERM when it died) get 5 s, then SIGTERM from here, then SIGKILL.
 # Exit 0 when nothing of the run is left running, 1 if something could not be
 # stopped, 2 for bad usage or no such run.
 set -euo pipefail
@@ -41,36 +41,36 @@ else
   run_dir=$(nodeset_newest_run "$repo") || usage_error "no run directory $repo/runs/nodeset-*; pass RUN_DIR"
 fi
 [[ -d $run_dir ]] || usage_error "no such run directory: $run_dir"
-[[ -f $run_dir/nodes.pids ]] || usage_error "$run_dir has no nodes.pids: not a start_nodeset.sh run directory"
+[[ -f $run_dir/nodes.pids ]] || usage_error "$run_dir has no nodes.pids: not the run directory of start_nodeset.sh or fcs_launch run"
 printf 'run directory: %s\n' "$run_dir"
 
-launcher="" lticks=""
+launcher="" lticks="" orphaned=0
 if [[ -f $run_dir/launcher.pid ]]; then
   read -r lpid lticks _ <"$run_dir/launcher.pid" || true
-  if [[ ${lpid:-} =~ ^[0-9]+$ ]] && proc_alive "$lpid" "${lticks:-}" && proc_runs_script "$lpid" start_nodeset.sh; then
+  if [[ ${lpid:-} =~ ^[0-9]+$ ]] && proc_alive "$lpid" "${lticks:-}" && [[ $(proc_exe_name "$lpid" || true) == fcs_launch ]]; then
     launcher=$lpid
+  else
+    orphaned=1  # its nodes got SIGTERM when it died (PR_SET_PDEATHSIG) and are stopping
   fi
 fi
 
-declare -A name_of=() ticks_of=()
+declare -A name_of=() ticks_of=() exe_of=()
 targets=()
-while read -r pid name ticks _; do
+while read -r pid name ticks exe _; do
   [[ ${pid:-} =~ ^[0-9]+$ ]] || continue
-  if ! nodeset_is_binary "${name:-}"; then
-    printf 'pid %s: "%s" is not a node set binary, left alone\n' "$pid" "${name:-}"
-    continue
-  fi
+  exe=${exe:-${name:-}}
   if ! proc_alive "$pid" "${ticks:-}"; then
     printf 'not running        %-20s pid %s\n' "$name" "$pid"
     continue
   fi
-  exe=$(proc_exe_name "$pid" || true)
-  if [[ $exe != "$name" ]]; then
-    printf 'pid %s now runs "%s", not %s: left alone\n' "$pid" "$exe" "$name"
+  now=$(proc_exe_name "$pid" || true)
+  if [[ $now != "$exe" ]]; then
+    printf 'pid %s now runs "%s", not %s (%s): left alone\n' "$pid" "$now" "$exe" "${name:-?}"
     continue
   fi
   name_of[$pid]=$name
   ticks_of[$pid]=${ticks:-}
+  exe_of[$pid]=$exe
   targets+=("$pid")
 done <"$run_dir/nodes.pids"
 
@@ -97,12 +97,15 @@ wait_gone() {  # wait_gone TENTHS: until no target runs, at most TENTHS/10 s
 }
 
 if [[ -n $launcher ]]; then
-  # One stop request per node: start_nodeset.sh sends it (a node that gets a
-  # second SIGTERM while stopping can hang or abort), then SIGKILLs after 5 s.
+  # One stop request per node: fcs_launch sends it (a node that gets a second
+  # SIGTERM while stopping can hang or abort), then SIGKILLs after its grace.
   kill -TERM "$launcher" 2>/dev/null || true
-  printf 'SIGTERM            %-20s pid %s (it stops its nodes)\n' start_nodeset.sh "$launcher"
+  printf 'SIGTERM            %-20s pid %s (it stops its nodes)\n' fcs_launch "$launcher"
   wait_gone $(((grace_s + 3) * 10)) || true
-else
+elif ((orphaned)) && [[ -n $(running) ]] && ! wait_gone $((grace_s * 10)); then
+  printf 'the launcher is gone: its nodes got SIGTERM then; waited %s s for them\n' "$grace_s"
+fi
+if [[ -z $launcher && -n $(running) ]]; then
   for pid in "${targets[@]}"; do
     kill -TERM "$pid" 2>/dev/null || true
     printf 'SIGTERM            %-20s pid %s\n' "${name_of[$pid]}" "$pid"
@@ -111,7 +114,7 @@ else
 fi
 for pid in $(running); do
   # still the same process (start time), and still our binary
-  if [[ $(proc_exe_name "$pid" || true) == "${name_of[$pid]}" ]]; then
+  if [[ $(proc_exe_name "$pid" || true) == "${exe_of[$pid]}" ]]; then
     kill -KILL "$pid" 2>/dev/null || true
     printf 'SIGKILL            %-20s pid %s (still running after SIGTERM)\n' "${name_of[$pid]}" "$pid"
   fi
@@ -133,10 +136,10 @@ if [[ -n $launcher ]]; then
     sleep 0.1
   done
   if proc_alive "$launcher" "$lticks"; then
-    printf 'start_nodeset.sh (pid %s) is still running\n' "$launcher"
+    printf 'fcs_launch (pid %s) is still running\n' "$launcher"
     rc=1
   else
-    printf 'stopped            %-20s pid %s\n' start_nodeset.sh "$launcher"
+    printf 'stopped            %-20s pid %s\n' fcs_launch "$launcher"
   fi
 fi
 exit "$rc"

@@ -23,7 +23,7 @@ nodes:
   - name: fcs_record
     role: monitor
     when: record
-    restart: never   # a new recorder would start its files over: a recorder's death is logged, the flight goes on
+    restart: on-failure  # a monitor: its death never stops the flight; restarted (--respawn) it writes RECORD/restart-N/
     args: [--out, "${record}"]
     subscribes: [fcs/plant/truth, fcs/sensors/clean, fcs/sensors/measured, fcs/estimate, fcs/reference,
                  fcs/actuators/command, fcs/controller/status, fcs/health]

@@ -12,12 +12,18 @@
 
 namespace fcs::launch {
 
-pid_t spawn(const std::vector<std::string>& argv, const std::filesystem::path& log) {
+pid_t spawn(const std::vector<std::string>& argv, const std::filesystem::path& log, int restart) {
   // Everything the child needs is made before fork: between fork and exec a child of a
   // multi-threaded process (the launcher's DDS threads) may only make async-signal-safe calls.
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
+  const std::string restart_var = "FCS_RESTART=" + std::to_string(restart);
+  std::vector<char*> env;
+  for (char** e = environ; *e; ++e)
+    if (std::strncmp(*e, "FCS_RESTART=", 12) != 0) env.push_back(*e);
+  if (restart > 0) env.push_back(const_cast<char*>(restart_var.c_str()));
+  env.push_back(nullptr);
   const std::string log_path = log.string();
   const pid_t parent = getpid();
   const pid_t pid = fork();
@@ -34,7 +40,7 @@ pid_t spawn(const std::vector<std::string>& argv, const std::filesystem::path& l
     sigemptyset(&none);
     sigprocmask(SIG_SETMASK, &none, nullptr);
     signal(SIGPIPE, SIG_DFL);
-    execv(args[0], args.data());
+    execve(args[0], args.data(), env.data());
     static const char msg[] = "fcs_launch: exec failed\n";
     (void)!write(STDERR_FILENO, msg, sizeof msg - 1);
     _exit(127);
@@ -43,12 +49,13 @@ pid_t spawn(const std::vector<std::string>& argv, const std::filesystem::path& l
 }
 
 std::string describeStatus(int st) {
-  if (WIFEXITED(st)) return "exit " + std::to_string(WEXITSTATUS(st));
+  if (WIFEXITED(st)) return "exited " + std::to_string(WEXITSTATUS(st));
   if (WIFSIGNALED(st)) {
     const char* name = sigabbrev_np(WTERMSIG(st));
-    return std::string("killed by ") + (name ? std::string("SIG") + name : "signal " + std::to_string(WTERMSIG(st)));
+    return std::string("was killed by ") + (name ? std::string("SIG") + name : "signal " + std::to_string(WTERMSIG(st))) +
+           " (exit " + std::to_string(128 + WTERMSIG(st)) + ")";
   }
-  return "status " + std::to_string(st);
+  return "ended with wait status " + std::to_string(st);
 }
 
 int shellCode(int st) { return WIFEXITED(st) ? WEXITSTATUS(st) : WIFSIGNALED(st) ? 128 + WTERMSIG(st) : 1; }

@@ -5,7 +5,7 @@
 //   fcs_launch run   --set FILE|NAME [--mode lockstep|realtime] [--ekf in|out] [--duration S]
 //                    [--record DIR] [--domain N] [--vehicle NAME] [--config DIR] [--build DIR]
 //                    [--run-dir DIR] [--var NAME=VALUE ...] [--standby NODE,...] [--secure DIR] [--respawn]
-//                    [--health-timeout S]
+//                    [--health-timeout S] [--respawn-max-attempts N] [--stop-grace S]
 //   fcs_launch compose --set FILE|NAME [--out FILE] [--var NAME=VALUE ...]   (docker/compose.yaml is sim's)
 //   fcs_launch security DIR --set FILE|NAME [--set ...] [--not-before T] [--not-after T] [--overwrite]
 //
@@ -80,6 +80,12 @@ int main(int argc, char** argv) {
   run->add_flag("--respawn", o.respawn, "realtime: restart a node that died or stopped reporting on fcs/health");
   run->add_option("--health-timeout", o.health_timeout_s, "--respawn: a node silent on fcs/health this long is hung [s]")
       ->check(CLI::Range(0.3, 600.0));
+  run->add_option("--respawn-max-attempts", o.respawn_max_attempts,
+                  "--respawn: restarts of a node in a row (it stayed up less than 10 s each) before a further death "
+                  "stops the set")
+      ->check(CLI::Range(1, 100));
+  run->add_option("--stop-grace", o.stop_grace_s, "stopping: SIGTERM, then SIGKILL after this many seconds")
+      ->check(CLI::Range(0.0, 600.0));
   SecurityOptions so;
   CLI::App* security = app.add_subcommand(
       "security", "write DIR/NODE/permissions.xml, the DDS-Security grant of each node of the sets (and of its "

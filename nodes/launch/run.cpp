@@ -28,9 +28,11 @@ using runtime::monotonicNs;
 
 // Signals reach the loop through a self-pipe: the handler only stores and writes (async-signal-safe).
 std::atomic<int> g_signal{0};
+std::atomic<int> g_signals{0};  // how many came: a second one while stopping hurries the stop
 int g_pipe[2] = {-1, -1};
 void onSignal(int sig) {
-  g_signal.store(sig);
+  if (g_signal.load() == 0) g_signal.store(sig);
+  g_signals.fetch_add(1);
   const char c = 1;
   (void)!write(g_pipe[1], &c, 1);
 }
@@ -40,12 +42,15 @@ constexpr std::int64_t kFinishNs = 15'000 * kMs;      // after the first node en
 constexpr std::int64_t kRespawnFirstNs = 500 * kMs;   // back-off 0.5 s, doubling ...
 constexpr std::int64_t kRespawnCapNs = 8'000 * kMs;   // ... to at most 8 s;
 constexpr std::int64_t kRespawnResetNs = 10'000 * kMs;  // started over once a node stayed up 10 s
-constexpr int kRespawnMax = 5;                         // restarts in a row before the set gives up
+constexpr std::int64_t kRespawnLateNs = 1'000 * kMs;  // no restart less than back-off + 1 s before the end
+constexpr std::int64_t kReadyGraceNs = 2'000 * kMs;  // a node not yet reporting may lack its SIGTERM handler
 
 struct Proc {
   const NodeDecl* decl = nullptr;
   std::vector<std::string> argv;
+  std::size_t duration_arg = 0;  ///< index of --duration's value in argv (0: none), shortened for a restart
   pid_t pid = 0;
+  std::string start_ticks;       ///< of pid (/proc/PID/stat field 22), taken when it started
   bool live = false;
   bool self_ends = false;        ///< ends on its own when the run ends (else the launcher stops it)
   bool ended = false;            ///< exited 0 at the end of the run, or stopped
@@ -92,6 +97,12 @@ class Launcher {
       if (!p.decl->source) start(p);
     for (Proc& p : procs_)
       if (p.decl->source) start(p);
+    const std::string until = o_.mode == "lockstep" ? "the last lockstep step"
+                              : ends()              ? number(*o_.duration_s) + " s"
+                                                    : "SIGINT/SIGTERM";
+    std::printf("running until %s; Ctrl-C or launch_scripts/stop_nodeset.sh %s stops it\n", until.c_str(),
+                o_.run_dir.c_str());
+    std::fflush(stdout);
     return watch();
   }
 
@@ -167,8 +178,10 @@ class Launcher {
         for (const char* a : {"--mode", o_.mode.c_str(), "--domain"}) p.argv.emplace_back(a);
         p.argv.push_back(std::to_string(o_.domain));
         if (!o_.config_dir.empty()) p.argv.insert(p.argv.end(), {"--config", o_.config_dir.string()});
-        if (o_.duration_s && *o_.duration_s > 0.0 && o_.mode == "realtime")
+        if (o_.duration_s && *o_.duration_s > 0.0 && o_.mode == "realtime") {
           p.argv.insert(p.argv.end(), {"--duration", number(*o_.duration_s)});
+          p.duration_arg = p.argv.size() - 1;
+        }
         if (!o_.vehicle.empty()) p.argv.insert(p.argv.end(), {"--vehicle", o_.vehicle});
         if (!o_.secure_dir.empty()) p.argv.insert(p.argv.end(), {"--secure", o_.secure_dir.string()});
         // a restarted node rejoins over UDP at once; over shared memory it waits for the dead port's check
@@ -215,24 +228,57 @@ class Launcher {
     return a;
   }
 
+  /// Starts p; a restart (p.restarts > 0) keeps the old log as NAME.log.N and runs for what is
+  /// left of --duration.
   void start(Proc& p) {
     const fs::path log = o_.run_dir / (p.decl->name + ".log");
-    if (p.restarts > 0 && fs::exists(log)) fs::rename(log, o_.run_dir / (p.decl->name + ".log." + std::to_string(p.restarts)));
+    const fs::path old_log = o_.run_dir / (p.decl->name + ".log." + std::to_string(p.restarts));
+    if (p.restarts > 0 && fs::exists(log)) fs::rename(log, old_log);
+    if (p.restarts > 0 && p.duration_arg != 0)
+      p.argv[p.duration_arg] = number(static_cast<double>(runEndNs() - monotonicNs()) * 1e-9);
     health_->forget(p.decl->name);
-    p.pid = spawn(p.argv, log);
+    const pid_t old = p.pid;
+    p.pid = spawn(p.argv, log, p.restarts);
+    p.start_ticks = startTicks(p.pid);
     p.live = true;
     p.started_ns = monotonicNs();
     p.restart_at_ns = 0;
     std::ofstream(o_.run_dir / (p.decl->name + ".pid")) << p.pid << "\n";
     writePids();
     std::printf("started %-28s pid %d\n", p.decl->name.c_str(), p.pid);
+    if (p.restarts > 0) {
+      const std::string line = "respawned " + p.decl->name + ": pid " + std::to_string(p.pid) + " replaces pid " +
+                               std::to_string(old);
+      std::printf("%s (restart %d of %d; old log %s)\n", line.c_str(), p.streak, o_.respawn_max_attempts,
+                  old_log.c_str());
+      respawnLog(line);
+    }
     std::fflush(stdout);
   }
 
+  /// With --duration: when the run ends (monotonic ns).
+  std::int64_t runEndNs() const { return t0_ + static_cast<std::int64_t>(*o_.duration_s * 1e9); }
+
+  /// A line of RUN/respawn.log, after the UTC time of day.
+  void respawnLog(const std::string& line) const {
+    timespec now{};
+    clock_gettime(CLOCK_REALTIME, &now);
+    tm utc{};
+    gmtime_r(&now.tv_sec, &utc);
+    char stamp[32];
+    std::snprintf(stamp, sizeof stamp, "%02d:%02d:%02d.%03ld", utc.tm_hour, utc.tm_min, utc.tm_sec, now.tv_nsec / 1'000'000);
+    std::ofstream(o_.run_dir / "respawn.log", std::ios::app) << stamp << " " << line << "\n";
+  }
+
+  /// RUN/nodes.pids, the newest process of every node started a line: PID NAME START_TICKS EXE
+  /// (stop_nodeset.sh signals a PID only while it still started then and still runs EXE: never
+  /// a reused PID, and never a node that already ended).
   void writePids() const {
     std::ofstream out(o_.run_dir / "nodes.pids");
     for (const Proc& p : procs_)
-      if (p.live) out << p.pid << " " << p.decl->name << " " << startTicks(p.pid) << "\n";
+      if (p.pid != 0)
+        out << p.pid << " " << p.decl->name << " " << p.start_ticks << " " << fs::path(p.argv[0]).filename().string()
+            << "\n";
   }
 
   /// The supervision loop, until the run ends, a node fails or a signal comes.
@@ -298,7 +344,14 @@ class Launcher {
         continue;
       }
       const std::string what = p->decl->name + " " + (p->hung.empty() ? how : p->hung + ", " + how);
-      if (o_.respawn && !clean && p->decl->restart && scheduleRestart(*p, now, what)) continue;
+      if (o_.respawn && !clean && p->decl->restart) {
+        const std::string who = p->decl->name + " (pid " + std::to_string(p->pid) + ") " +
+                                (p->hung.empty() ? how : p->hung + ", " + how);
+        if (scheduleRestart(*p, now, who)) continue;
+        if (p->streak >= o_.respawn_max_attempts)
+          return fail(who + " again: gave up after " + std::to_string(o_.respawn_max_attempts) +
+                          " restart(s) in a row (--respawn-max-attempts), see " + logOf(*p), p);
+      }
       if (p->decl->role == Role::kMonitor) {
         say("monitor " + what + ": the flight goes on (a monitor never stops it), see " + logOf(*p));
         p->ended = true;
@@ -310,26 +363,26 @@ class Launcher {
     return -1;
   }
 
-  bool scheduleRestart(Proc& p, std::int64_t now, const std::string& what) {
-    if (now - p.started_ns > kRespawnResetNs) {
+  /// Schedules p's restart after its back-off and says so; false when it is not to be restarted
+  /// (its attempts are used up, or the run ends too soon): then it fails as without --respawn.
+  bool scheduleRestart(Proc& p, std::int64_t now, const std::string& who) {
+    if (now - p.started_ns > kRespawnResetNs) {  // it stayed up long enough: back-off and attempts start over
       p.streak = 0;
       p.backoff_ns = kRespawnFirstNs;
     }
-    if (p.streak >= kRespawnMax) {
-      say(what + ": restarted " + std::to_string(kRespawnMax) + " times in a row already; giving up");
-      return false;
-    }
-    if (o_.duration_s && *o_.duration_s > 0.0 &&
-        now + p.backoff_ns + 1'000 * kMs > t0_ + static_cast<std::int64_t>(*o_.duration_s * 1e9)) {
-      say(what + ": not restarted, too close to the end of the run");
+    if (p.streak >= o_.respawn_max_attempts) return false;
+    if (o_.duration_s && *o_.duration_s > 0.0 && now + p.backoff_ns + kRespawnLateNs > runEndNs()) {
+      say("respawn: " + who + " less than " + number(static_cast<double>(p.backoff_ns + kRespawnLateNs) * 1e-9) +
+          " s before the end of the run: not restarted");
       return false;
     }
     ++p.streak;
     p.restart_at_ns = now + p.backoff_ns;
-    const std::string line = what + " (pid " + std::to_string(p.pid) + "): restart " + std::to_string(p.streak) +
-                             " of " + std::to_string(kRespawnMax) + " in " + number(static_cast<double>(p.backoff_ns) * 1e-9) + " s";
+    const std::string line = "respawn: " + who + "; restart " + std::to_string(p.streak) + " of " +
+                             std::to_string(o_.respawn_max_attempts) + " in " +
+                             number(static_cast<double>(p.backoff_ns) * 1e-9) + " s";
     say(line);
-    std::ofstream(o_.run_dir / "respawn.log", std::ios::app) << line << "\n";
+    respawnLog(line);
     p.backoff_ns = std::min(2 * p.backoff_ns, kRespawnCapNs);
     p.hung.clear();
     return true;
@@ -384,22 +437,36 @@ class Launcher {
     return nullptr;
   }
 
-  /// SIGTERM to every live node, SIGKILL to those still up after the grace; reaps them all.
+  /// One SIGTERM to every live node, the source first (no sample after the others stopped),
+  /// SIGKILL to those still up after the grace, or at once on a second SIGINT/SIGTERM; reaps
+  /// them all. A node that has not reported on fcs/health yet may not have its SIGTERM handler
+  /// (it would die with its shared-memory segments left): it gets up to 2 s to get there.
   /// Returns the names of the ones that had to be killed.
   std::vector<std::string> stopAll() {
-    for (Proc& p : procs_) {
-      p.restart_at_ns = 0;
-      if (p.live) kill(p.pid, SIGTERM);
+    const int signals_before = g_signals.load();
+    const auto hurry = [&] { return g_signals.load() > signals_before; };
+    for (Proc& p : procs_) p.restart_at_ns = 0;
+    for (const std::int64_t wait_until = monotonicNs() + kReadyGraceNs; monotonicNs() < wait_until && !hurry();) {
+      bool all_reported = true;
+      for (const Proc& p : procs_)
+        all_reported = all_reported && (!p.live || !p.decl->fcs_options || health_->report(p.decl->name).received_ns);
+      if (all_reported) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
+    for (auto p = procs_.rbegin(); p != procs_.rend(); ++p)
+      if (p->live) kill(p->pid, SIGTERM);
     const std::int64_t deadline = monotonicNs() + static_cast<std::int64_t>(o_.stop_grace_s * 1e9);
     std::vector<std::string> killed;
     for (Proc& p : procs_) {
       if (!p.live) continue;
       int st = 0;
       while (waitpid(p.pid, &st, WNOHANG) == 0) {
-        if (monotonicNs() > deadline) {
+        if (monotonicNs() > deadline || hurry()) {
           kill(p.pid, SIGKILL);
           waitpid(p.pid, &st, 0);
+          say(p.decl->name + (hurry() ? " killed (SIGKILL) on a second signal"
+                                      : " did not stop within " + number(o_.stop_grace_s) + " s of SIGTERM: killed (SIGKILL)") +
+              ", see " + logOf(p));
           killed.push_back(p.decl->name);
           break;
         }
@@ -423,6 +490,12 @@ class Launcher {
   int stopOnSignal(int sig) {
     const char* name = sigabbrev_np(sig);
     say(std::string("SIG") + (name ? name : "?") + ": stopping the node set");
+    for (Proc& p : procs_)
+      if (p.restart_at_ns != 0) {
+        say("respawn: " + p.decl->name + " (died as pid " + std::to_string(p.pid) + ") was waiting for restart " +
+            std::to_string(p.streak) + ": not restarted, the set is stopping");
+        p.ended = true;  // (its death was taken care of by --respawn: it does not make the stop unclean)
+      }
     const std::vector<std::string> killed = stopAll();
     summary();
     bool clean = killed.empty();
@@ -466,8 +539,15 @@ class Launcher {
     }
   }
 
+  /// The final word (success on stdout, else stderr), also kept in RUN/result.
   int result(int rc, const std::string& msg) {
-    say(msg);
+    if (rc == 0) {
+      std::printf("%s\n", msg.c_str());
+      std::fflush(stdout);
+      log_ << msg << "\n" << std::flush;
+    } else {
+      say(msg);
+    }
     std::ofstream(o_.run_dir / "result") << rc << " " << msg << "\n";
     return rc;
   }

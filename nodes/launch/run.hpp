@@ -23,6 +23,7 @@ struct RunOptions {
   std::filesystem::path run_dir;         ///< logs, PIDs, result
   bool respawn = false;                  ///< realtime: restart a dead or silent node
   double health_timeout_s = 2.0;         ///< --respawn: a live node silent on fcs/health this long is hung
+  int respawn_max_attempts = 5;          ///< --respawn: restarts in a row before a further death stops the set
   double stop_grace_s = 5.0;             ///< SIGTERM, then SIGKILL after this long
   std::map<std::string, std::string> vars;  ///< --var NAME=VALUE: the set's ${NAME}
   /// --standby NAME,...: also a hot standby of each of these nodes, NAME_standby (the same

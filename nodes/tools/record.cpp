@@ -6,9 +6,14 @@
 // samples (each topic has its own listener, so counting one of them would cut
 // others short). In lockstep it reads TRANSIENT_LOCAL, so it also gets what was
 // published before it matched (up to the writers' depth).
+// Restarted by fcs_launch --respawn (FCS_RESTART=N in its environment), it never overwrites
+// what the recorder before it wrote: it records to DIR/restart-N/, whose gap.txt names the
+// last step of every file of the part before, so a reader knows where the gap is.
 #include <algorithm>
 #include <atomic>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
 #include <filesystem>
 #include <functional>
 #include <mutex>
@@ -53,6 +58,39 @@ class Csv {
   std::atomic<long long> rows_{0};
 };
 
+/// The step (first column) of the last complete row of a CSV file, or -1 (none, or no file).
+long long lastStep(const std::filesystem::path& csv) {
+  std::ifstream in(csv, std::ios::binary | std::ios::ate);
+  if (!in) return -1;
+  const std::streamoff size = in.tellg();
+  const std::streamoff from = std::max<std::streamoff>(0, size - 8192);  // (a row is < 1 kB)
+  in.seekg(from);
+  std::string tail(static_cast<std::size_t>(size - from), '\0');
+  in.read(tail.data(), static_cast<std::streamsize>(tail.size()));
+  const std::size_t end = tail.rfind('\n');  // (a row cut by a kill has no newline: not complete)
+  if (end == std::string::npos || end == 0) return -1;
+  const std::size_t begin = tail.rfind('\n', end - 1);
+  const std::string row = tail.substr(begin == std::string::npos ? 0 : begin + 1, end - begin - 1);
+  try {
+    return std::stoll(row);
+  } catch (const std::exception&) {
+    return -1;  // the header: no rows
+  }
+}
+
+/// Where a restarted recorder writes (DIR/restart-N), and its gap.txt.
+std::filesystem::path restartPart(const std::filesystem::path& out_dir, int restart, const std::vector<const char*>& files) {
+  const std::filesystem::path before = restart == 1 ? out_dir : out_dir / ("restart-" + std::to_string(restart - 1));
+  const std::filesystem::path part = out_dir / ("restart-" + std::to_string(restart));
+  std::filesystem::create_directories(part);
+  std::ofstream gap(part / "gap.txt");
+  gap << "fcs_record restart " << restart << ": the recorder before this one stopped; this part continues "
+      << before.string() << " after a gap.\nthe last complete row of each file there (step; -1: none), "
+      << "and this part's files begin at their first row:\n";
+  for (const char* f : files) gap << "  " << f << " " << lastStep(before / f) << "\n";
+  return part;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -63,6 +101,14 @@ int main(int argc, char** argv) {
     app.add_option("--count", count, "stop once every topic has this many samples (0: until signalled)");
   };
   return runNode("fcs_record", "every fcs topic to one CSV each", argc, argv, options, [&](NodeContext& ctx) {
+    const char* restart = std::getenv("FCS_RESTART");
+    const std::vector<const char*> files = {"plant_truth.csv",   "actuators_command.csv", "estimate.csv",
+                                            "sensors_clean.csv", "sensors_measured.csv",  "reference.csv",
+                                            "health.csv",        "controller_status.csv"};
+    if (restart && std::atoi(restart) > 0) {
+      out_dir = restartPart(out_dir, std::atoi(restart), files);
+      ctx.log->info("restarted (FCS_RESTART={}): recording to {} (gap.txt: where the gap is)", restart, out_dir.string());
+    }
     std::filesystem::create_directories(out_dir);
 
     Csv truth_csv(out_dir / "plant_truth.csv",

@@ -1,4 +1,10 @@
-"""Start and stop the fcs node processes of a test, by PID, always."""
+"""Start and stop the fcs node processes of a test, by PID, always.
+
+A whole set is started the way a user starts it, through fcs_launch (NodeSet.launch: the
+set file, the start order, READY from fcs/health, the supervision); NodeSet.start starts one
+process by itself, for the tests whose subject is a single node or an order of starts that
+no launcher makes (start-order independence, a node without its peers, a set split across
+hosts, an intruder)."""
 import os
 import signal
 import subprocess
@@ -26,6 +32,20 @@ class NodeSet:
     def start_node(self, node, *args, prefix=()):
         # (prefix only when given: subclasses override start(name, *args))
         return self.start(f"fcs_{node}_node", "--mode", self.mode, *args, **({"prefix": prefix} if prefix else {}))
+
+    def launch(self, node_set, *args, name="fcs_launch", prefix=()):
+        """fcs_launch run --set NODE_SET (a shipped set or a file) with this set's domain and mode,
+        its run directory RUN/NAME (every node's log and PID there), output in RUN/NAME.log."""
+        exe = self.bin_dir / "fcs_launch"
+        with open(self.run_dir / f"{name}.log", "w") as log:
+            self.procs[name] = subprocess.Popen(
+                [*prefix, str(exe), "run", "--set", node_set, "--mode", self.mode, "--domain", str(self.domain),
+                 "--run-dir", str(self.run_dir / name), *args], stdout=log, stderr=subprocess.STDOUT)
+        return self.procs[name]
+
+    def launched_log(self, node, name="fcs_launch"):
+        """The log of a node that fcs_launch NAME started."""
+        return (self.run_dir / name / f"{node}.log").read_text()
 
     def wait(self, name, timeout):
         return self.procs[name].wait(timeout=timeout)

@@ -5,20 +5,22 @@
   node, a subscribed topic nobody publishes, two command writers, a bad value, an argument
   with no value), WHEN fcs_launch check or run reads it, THEN it exits 2 naming file:line and
   what is allowed, and nothing is started (no run directory). The shipped sets pass.
-- LockstepMatchesSim: GIVEN the shipped sim set, WHEN fcs_launch runs it in lockstep with the
-  recorder, THEN the recording is bit-identical to fcs_sim, every node was seen READY on
-  fcs/health, and the summary names every node with its 12000 steps; the same with hot
-  standbys of the controller and the EKF (--standby), which step along and change nothing,
-  and with DDS-Security (--secure: every node and the launcher with its own identity).
+- LockstepMatchesSim: GIVEN the shipped sim set with DDS-Security (--secure: every node and the
+  launcher with its own identity), WHEN fcs_launch runs it in lockstep with the recorder, THEN
+  the recording is bit-identical to fcs_sim and the launcher read every node's health. (The
+  plain set, EKF in and out, with faults and with hot standbys, is flown through fcs_launch
+  by test_lockstep_matches_sim.py.) A --standby of a node not declared standby is refused.
 - Supervision (realtime, each run in its own network namespace):
   - a flight node killed with SIGKILL stops the set: exit 1 naming it and how it died;
   - the recorder (a monitor) killed with SIGKILL does not: the flight goes on to the end
-    of --duration, exit 0, the plant's steps all there;
+    of --duration, exit 0, the plant's steps all there; under --respawn it is restarted and
+    records into RECORD/restart-1/, whose gap.txt names where the first part ends, and the
+    plant never held a stale command meanwhile;
   - SIGINT on an open-ended run stops every node: exit 0;
   - fcs_launch itself killed with SIGKILL: its nodes end within 5 s by themselves and leave
     no /dev/shm segment;
-  - the example sensor publisher as the source (set sensor_publisher): it flies its file with
-    no plant process, and its end ends the run (exit 0);
+  - the example sensor publisher as the source (set sensor_publisher): it flies a 10 s file
+    (--var csv=FILE) with no plant process, and its end ends the run (exit 0);
   - --respawn: the EKF stopped with SIGSTOP (alive, silent) is found by its missing health,
     killed and restarted; the run ends 0 and the controller flew on.
 - SixthNode: a set file with fcs_monitor_node added (one entry) flies; the monitor reports the
@@ -177,6 +179,15 @@ class CheckRefusesBadSets(unittest.TestCase):
         self.assertRefused(text, line, "fcs_controller_node publishes fcs/actuators/command, which fcs_reference_node "
                                        "publishes already", "one writer owns it")
 
+    def test_a_standby_of_a_node_not_declared_standby_is_refused(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            bad = subprocess.run([launch_exe(), "run", "--set", "sim", "--standby", "fcs_plant_node", "--run-dir",
+                                  str(Path(tmp) / "bad")], capture_output=True, text=True, timeout=30)
+            self.assertEqual(bad.returncode, 2, bad.stderr)
+            self.assertIn("--standby fcs_plant_node: allowed a node the set declares standby: true (fcs_ekf_node, "
+                          "fcs_controller_node)", bad.stderr)
+            self.assertFalse((Path(tmp) / "bad").exists())
+
     def test_a_bad_value_is_named_with_what_is_allowed(self):
         text = self.BASE.replace("    role: monitor\n", "    role: observer\n")
         self.assertRefused(text, self.line_of(text, "    role: observer"), "bad role 'observer'",
@@ -217,35 +228,6 @@ class LockstepMatchesSim(LaunchTest):
                 self.assertTrue(exact(s[col], c[col]), f"{col} differs at step {k}")
         return recorded
 
-    def test_the_sim_set_in_lockstep_is_bit_identical_to_fcs_sim(self):
-        p = self.launch("--set", "sim", "--mode", "lockstep", "--ekf", "in", "--record", str(self.tmp / "rec"))
-        self.assertEqual(p.wait(timeout=300), 0, self.output())
-        self.assertMatchesSim()
-        out = self.output()
-        self.assertIn("every node READY (fcs/health)", out)
-        for node in ("fcs_plant_node", "fcs_noise_node", "fcs_ekf_node", "fcs_controller_node", "fcs_reference_node"):
-            self.assertEqual(self.summary_steps(node), STEPS, node)
-        self.assertTrue((self.tmp / "run" / "result").read_text().startswith("0 "))
-
-    def test_standbys_of_the_controller_and_the_ekf_fly_along_and_change_nothing(self):
-        p = self.launch("--set", "sim", "--mode", "lockstep", "--ekf", "in", "--record", str(self.tmp / "rec"),
-                        "--standby", "fcs_controller_node,fcs_ekf_node")
-        self.assertEqual(p.wait(timeout=300), 0, self.output())
-        recorded = self.assertMatchesSim()  # (the truth: what the plant flew)
-        for name in ("fcs_controller_node_standby", "fcs_ekf_node_standby"):
-            # (nothing waits for a standby in lockstep: one that falls behind goes on from the newest step)
-            self.assertGreater(self.summary_steps(name), 0, name)
-            self.assertRegex(self.output(), rf"fcs_launch: {name} .* exit 0")
-            self.assertIn("stopping after", (self.tmp / "run" / f"{name}.log").read_text(), name)
-        self.assertEqual({c["strength"] for c in recorded}, {"1", "2"}, "the standby controller published too")
-        self.assertIn("--standby", (self.tmp / "run" / "commands.txt").read_text())
-        bad = subprocess.run([launch_exe(), "run", "--set", "sim", "--standby", "fcs_plant_node", "--run-dir",
-                              str(self.tmp / "bad")], capture_output=True, text=True, timeout=30)
-        self.assertEqual(bad.returncode, 2, bad.stderr)
-        self.assertIn("--standby fcs_plant_node: allowed a node the set declares standby: true (fcs_ekf_node, "
-                      "fcs_controller_node)", bad.stderr)
-        self.assertFalse((self.tmp / "bad").exists())
-
     def test_a_secure_lockstep_run_is_bit_identical_and_the_launcher_reads_health_securely(self):
         sec = self.tmp / "sec"
         subprocess.run([str(REPO / "launch_scripts" / "make_security.sh"), "--build", str(Path(ARGS.bin_dir).parent),
@@ -267,8 +249,8 @@ class Supervision(LaunchTest):
         wait_for("every node READY", lambda: "every node READY" in self.output(), 30)
         os.kill(pids_of(self.tmp / "run")["fcs_ekf_node"], signal.SIGKILL)
         self.assertEqual(p.wait(timeout=30), 1, self.output())
-        self.assertIn("fcs_ekf_node killed by SIGKILL", self.output())
-        self.assertEqual(pids_of(self.tmp / "run"), {}, "every node stopped")
+        self.assertIn("fcs_ekf_node was killed by SIGKILL (exit 137), see", self.output())
+        self.assertEqual([n for n, pid in pids_of(self.tmp / "run").items() if alive(pid)], [], "every node stopped")
 
     def test_a_killed_recorder_never_stops_the_flight(self):
         p = self.launch(*self.REALTIME, "--duration", "8", "--record", str(self.tmp / "rec"))
@@ -276,10 +258,35 @@ class Supervision(LaunchTest):
         time.sleep(2.0)
         os.kill(pids_of(self.tmp / "run")["fcs_record"], signal.SIGKILL)
         self.assertEqual(p.wait(timeout=60), 0, self.output())
-        self.assertIn("monitor fcs_record killed by SIGKILL: the flight goes on", self.output())
+        self.assertIn("monitor fcs_record was killed by SIGKILL (exit 137): the flight goes on", self.output())
         # 8 s at 200 Hz, from step 0 (which waits for every node's READY)
         self.assertGreater(self.summary_steps("fcs_plant_node"), 0.95 * 8 * 200)
         self.assertGreater(self.summary_steps("fcs_controller_node"), 0.95 * 8 * 200)
+
+    def test_a_recorder_killed_under_respawn_is_restarted_into_a_new_part_that_names_the_gap(self):
+        rec = self.tmp / "rec"
+        p = self.launch(*self.REALTIME, "--duration", "10", "--respawn", "--record", str(rec))
+        wait_for("every node READY", lambda: "every node READY" in self.output(), 30)
+        time.sleep(3.0)
+        os.kill(pids_of(self.tmp / "run")["fcs_record"], signal.SIGKILL)
+        self.assertEqual(p.wait(timeout=60), 0, self.output())
+        out = self.output()
+        self.assertRegex(out, r"respawn: fcs_record \(pid \d+\) was killed by SIGKILL \(exit 137\); restart 1 of 5")
+        self.assertIn("restarted: fcs_record 1x", out)
+        # The new recorder wrote a part of its own, and gap.txt says where the first one ends.
+        gap = (rec / "restart-1" / "gap.txt").read_text()
+        last = int(re.search(r"plant_truth\.csv (-?\d+)", gap).group(1))
+        first = int(read_csv(rec / "restart-1" / "plant_truth.csv")[0]["step"])
+        complete = (rec / "plant_truth.csv").read_text().split("\n")[1:-1]  # (a row cut by the kill has no newline)
+        self.assertEqual(last, int(complete[-1].split(",")[0]), gap)
+        self.assertGreater(first, last, "the new part begins after the old one")
+        # The flight went on through the gap: the plant never held a stale command (its
+        # fcs/health stale_inputs, recorded by the new recorder at the end) and stepped on.
+        plant = [h for h in read_csv(rec / "restart-1" / "health.csv") if h["node"] == "fcs_plant_node"]
+        self.assertEqual(plant[-1]["stale_inputs"], "0", "the plant went without a fresh command")
+        self.assertGreater(self.summary_steps("fcs_controller_node"), 0.95 * 10 * 200 - 200)
+        print(f"\nrecorder killed at 3 s: part 1 ends at step {last}, restart-1 begins at {first} "
+              f"({(first - last) * 5} ms gap in the recording); the plant's stale inputs: 0", flush=True)
 
     def test_sigint_stops_an_open_ended_run_cleanly(self):
         p = self.launch(*self.REALTIME)
@@ -303,13 +310,24 @@ class Supervision(LaunchTest):
         remove_leaked_shm(shm_before)
         self.assertEqual(left, [], "no /dev/shm segment left")
 
-    def test_the_example_sensor_publisher_flies_its_file_with_no_plant(self):
-        p = self.launch("--set", "sensor_publisher", "--mode", "realtime", "--record", str(self.tmp / "rec"))
+    def test_the_example_sensor_publisher_flies_10_s_of_its_file_with_no_plant(self):
+        # The example's 6 s file, held at its last row to 10 s (2000 rows at 200 Hz).
+        lines = (REPO / "examples" / "sensor_publisher" / "sample_flight.csv").read_text().splitlines()
+        rows = [line for line in lines if line and not line.startswith("#")][1:]
+        last = rows[-1].split(",")
+        for k in range(len(rows), 2000):
+            rows.append(",".join([f"{k * 0.005:.3f}", *last[1:]]))
+        flight = self.tmp / "flight_10s.csv"
+        flight.write_text("\n".join([*(line for line in lines if line.startswith("#")), lines[len(
+            [x for x in lines if x.startswith("#")])], *rows]) + "\n")
+        p = self.launch("--set", "sensor_publisher", "--mode", "realtime", "--record", str(self.tmp / "rec"),
+                        "--var", f"csv={flight}")
         self.assertEqual(p.wait(timeout=90), 0, self.output())
         self.assertIn("fcs_sensor_publisher (the source) ended: the run is over", self.output())
         self.assertNotIn("fcs_plant_node", (self.tmp / "run" / "commands.txt").read_text())
         cmd = read_csv(self.tmp / "rec" / "actuators_command.csv")
-        self.assertGreater(len(cmd), 1000, "the controller flew the file (1200 rows at 200 Hz)")
+        self.assertGreater(len(cmd), 0.95 * 2000, "the controller flew the 10 s file (2000 rows at 200 Hz)")
+        self.assertIn("0", [c["mode"] for c in cmd[-100:]], "nominal at the end")
 
     def test_respawn_replaces_a_hung_node_found_by_its_missing_health(self):
         p = self.launch(*self.REALTIME, "--duration", "14", "--respawn", "--health-timeout", "1",
@@ -323,7 +341,7 @@ class Supervision(LaunchTest):
         replaced = time.monotonic() - t0
         self.assertEqual(p.wait(timeout=60), 0, self.output())
         out = self.output()
-        self.assertIn("fcs_ekf_node hung (no fcs/health for", out)
+        self.assertRegex(out, r"respawn: fcs_ekf_node \(pid \d+\) hung \(no fcs/health for [0-9.]+ s\), was killed by SIGKILL")
         self.assertIn("restarted: fcs_ekf_node 1x", out)
         modes = [c["mode"] for c in read_csv(self.tmp / "rec" / "actuators_command.csv")]
         self.assertIn("0", modes[-100:], "the controller is nominal again at the end")
@@ -351,7 +369,7 @@ class SixthNode(LaunchTest):
         time.sleep(1.5)
         os.kill(ekf, signal.SIGCONT)
         self.assertEqual(p.wait(timeout=60), 0, self.output())
-        self.assertRegex(self.output(), r"fcs_launch: fcs_monitor_node .* exit 0")
+        self.assertRegex(self.output(), r"fcs_launch: fcs_monitor_node .* exited 0")
         log = (self.tmp / "run" / "fcs_monitor_node.log").read_text()
         self.assertIn("lost: fcs_ekf_node (no fcs/health for", log)
         self.assertIn("back: fcs_ekf_node", log)

@@ -143,13 +143,12 @@ def csv_steps(path):
 
 
 def wait_running(script, run_dir, n_nodes, timeout=30):
-    """Until the script says it runs, its n_nodes processes are up and each logged "up:" (its
-    signal handlers and DDS endpoints exist)."""
+    """Until the launcher says every node is READY (it reads fcs/health) and its n_nodes
+    processes run."""
     def up():
         pids = read_pids(run_dir)
-        return (script.proc.poll() is None and "running until" in script.out.read_text()
-                and sum(same_process(*p) for p in pids) == n_nodes
-                and all("] up: " in (Path(run_dir) / f"{name}.log").read_text() for _, name, _ in pids))
+        return (script.proc.poll() is None and "every node READY" in script.err.read_text()
+                and sum(same_process(*p) for p in pids) == n_nodes)
     return wait_for(up, timeout)
 
 
@@ -353,7 +352,7 @@ def case_bad_arguments(work, domain):
     empty = work / "empty_build"
     (empty / "nodes").mkdir(parents=True)
     cases.append((["--build", str(empty), "--mode", "lockstep", "--sensors", "plant", "--ekf", "in"],
-                  ["missing", "fcs_plant_node", "launch_scripts/build.sh"]))
+                  ["missing", "fcs_launch", "launch_scripts/build.sh"]))
     for i, (args, words) in enumerate(cases):
         run_dir = work / f"run{i}"
         s = Script(work, f"start{i}", *args, "--run-dir", str(run_dir))

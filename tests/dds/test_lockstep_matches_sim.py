@@ -5,10 +5,12 @@ and seed, EKF in and EKF out, and with sensor faults (dropouts, spikes): the
 validation and failsafes run on sample time in both, so a fault run is
 deterministic too; and with a hot standby of the controller and the EKF beside
 them, whose samples the plant and the controller never use while the primaries
-live (writer_arbiter.hpp). Each run stays in its own network namespace."""
+live (writer_arbiter.hpp). The set is started as a user starts it, fcs_launch run
+--set sim (config/nodesets/sim.yaml). Each run stays in its own network namespace."""
 import argparse
 import csv
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -44,28 +46,16 @@ STANDBYS = ("ekf", "controller")
 
 
 def fly_lockstep(run_dir, ekf, domain, config=None, standby=False):
-    """Inside the namespace: recorder, four nodes (and their standbys), then the plant; returns the plant's wall time."""
-    cfg = ["--config", config] if config else []
+    """Inside the namespace: the set sim through fcs_launch (its recorder, the four nodes, their
+    standbys, then the plant); returns the launcher's wall time."""
+    extra = [*(["--config", config] if config else []),
+             *(["--standby", ",".join(f"fcs_{n}_node" for n in STANDBYS)] if standby else [])]
     with NodeSet(ARGS.bin_dir, run_dir, domain) as ns:
-        ns.start("fcs_record", "--out", str(run_dir / "rec"), "--count", str(STEPS), *cfg)
-        for node in NODES:
-            ns.start_node(node, *(["--ekf", ekf] if node == "controller" else []), *cfg)
-        standbys = []
-        if standby:
-            for node in STANDBYS:
-                name = f"fcs_{node}_node"
-                with open(run_dir / f"{name}_standby.log", "w") as log:
-                    ns.procs[f"{name}_standby"] = subprocess.Popen(
-                        [str(Path(ARGS.bin_dir) / name), "--standby", "--domain", str(domain), "--mode", "lockstep",
-                         *(["--ekf", ekf] if node == "controller" else []), *cfg], stdout=log, stderr=subprocess.STDOUT)
-                standbys.append(f"{name}_standby")
         t0 = time.monotonic()
-        ns.start_node("plant", "--expect", *[f"fcs_{n}_node" for n in NODES], "fcs_record", *standbys, *cfg)
-        rc = ns.wait("fcs_plant_node", timeout=120)
+        ns.launch("sim", "--ekf", ekf, "--record", str(run_dir / "rec"), *extra)
+        rc = ns.wait("fcs_launch", timeout=180)
         wall = time.monotonic() - t0
-        assert rc == 0, f"plant exited {rc}:\n{ns.log('fcs_plant_node')}"
-        for name in ["fcs_record"] + [f"fcs_{n}_node" for n in NODES] + standbys:
-            assert ns.wait(name, timeout=20) == 0, f"{name} failed:\n{ns.log(name)}"
+        assert rc == 0, f"fcs_launch exited {rc}:\n{ns.log('fcs_launch')}"
     (run_dir / "wall_s").write_text(f"{wall:.3f}\n")
 
 
@@ -103,6 +93,17 @@ class LockstepMatchesSim(unittest.TestCase):
                            *(["--standby"] if standby else [])],
                           timeout=300)
         self.assertEqual(rc, 0, "node set run failed")
+        # fcs_launch knew every node READY from fcs/health, and its summary has every step.
+        launched = (run_dir / "fcs_launch.log").read_text()
+        self.assertIn("every node READY (fcs/health)", launched)
+        nodes = [f"fcs_{n}_node" for n in (*NODES, "plant")] + ([f"fcs_{n}_node_standby" for n in STANDBYS]
+                                                                 if standby else [])
+        for node in nodes:
+            m = re.search(rf"fcs_launch: {node}\s+\S+\s+(\d+) .* exited 0", launched)
+            self.assertIsNotNone(m, f"no summary line of {node} that exited 0:\n{launched}")
+            if not node.endswith("_standby"):  # (nothing waits for a standby in lockstep)
+                self.assertEqual(int(m.group(1)), STEPS, node)
+        self.assertTrue((run_dir / "fcs_launch" / "result").read_text().startswith("0 "))
         sim = read_csv(self.tmp / ("sim_faults" if faults else "sim") / f"trace_ekf_{ekf}.csv")
         truth = read_csv(run_dir / "rec" / "plant_truth.csv")
         every_cmd = read_csv(run_dir / "rec" / "actuators_command.csv")

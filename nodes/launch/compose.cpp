@@ -444,14 +444,7 @@ int writeComposeFile(const NodeSet& set, const std::string& set_arg, const std::
                      const fs::path& out) {
   ComposeOptions o;
   o.set_arg = set_arg;
-  for (const std::string& v : vars) {
-    const auto eq = v.find('=');
-    if (eq == std::string::npos || eq == 0) {
-      std::fprintf(stderr, "fcs_launch: bad --var '%s': allowed NAME=VALUE\n", v.c_str());
-      return 2;
-    }
-    o.vars[v.substr(0, eq)] = v.substr(eq + 1);
-  }
+  if (!parseVars(vars, o.vars)) return 2;
   const std::string text = composeFile(set, o);
   if (out.empty()) {
     std::fwrite(text.data(), 1, text.size(), stdout);

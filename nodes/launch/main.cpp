@@ -131,14 +131,7 @@ int main(int argc, char** argv) {
                            "restarted node mid-run (use --mode realtime, or drop --respawn)\n");
       return 2;
     }
-    for (const std::string& v : vars) {
-      const auto eq = v.find('=');
-      if (eq == std::string::npos || eq == 0) {
-        std::fprintf(stderr, "fcs_launch: bad --var '%s': allowed NAME=VALUE\n", v.c_str());
-        return 2;
-      }
-      o.vars[v.substr(0, eq)] = v.substr(eq + 1);
-    }
+    if (!parseVars(vars, o.vars)) return 2;
     o.config_dir = config_dir;
     if (!o.secure_dir.empty()) {
       o.secure_dir = fs::absolute(o.secure_dir);

@@ -1,6 +1,7 @@
 #include "node_set.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <map>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
@@ -196,6 +197,18 @@ class Parser {
 }  // namespace
 
 NodeSet loadNodeSet(const fs::path& file) { return Parser(file).parse(); }
+
+bool parseVars(const std::vector<std::string>& args, std::map<std::string, std::string>& out) {
+  for (const std::string& v : args) {
+    const auto eq = v.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      std::fprintf(stderr, "fcs_launch: bad --var '%s': allowed NAME=VALUE\n", v.c_str());
+      return false;
+    }
+    out[v.substr(0, eq)] = v.substr(eq + 1);
+  }
+  return true;
+}
 
 std::vector<fs::path> resolveExecutables(const NodeSet& set, const fs::path& bin_dir) {
   std::vector<fs::path> out;

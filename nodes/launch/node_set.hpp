@@ -58,6 +58,10 @@ class SetError : public std::runtime_error {
 /// Throws SetError naming the file and line.
 NodeSet loadNodeSet(const std::filesystem::path& file);
 
+/// fcs_launch --var NAME=VALUE arguments into out; false (the bad one named on stderr) when one
+/// is not NAME=VALUE.
+bool parseVars(const std::vector<std::string>& args, std::map<std::string, std::string>& out);
+
 /// Each executable of the set, resolved in bin_dir; throws SetError for one that is missing.
 std::vector<std::filesystem::path> resolveExecutables(const NodeSet& set, const std::filesystem::path& bin_dir);
 

@@ -42,7 +42,9 @@ stop_nodeset.sh). The sets are declared in config/nodesets/*.yaml.
   --ekf in|out              the controller is fed by the EKF (in) or by the raw
                             measurements (out; the EKF still runs)
   --duration S              realtime: stop after S seconds (0 or none: run until
-                            SIGINT/SIGTERM); a lockstep run ends by itself
+                            SIGINT/SIGTERM); lockstep: the run's length in sim
+                            seconds (0 or none: the scenario's duration_s); a lockstep
+                            run ends by itself
   --record DIR              also run the set's recorder, fcs_record --out DIR (the source
                             waits for it)
   --domain N                DDS domain id, 0..232 (default 0)
@@ -215,10 +217,6 @@ if [[ -n $duration ]]; then
   if ! [[ $duration =~ ^([0-9]+([.][0-9]*)?|[.][0-9]+)$ ]] ||
     ! awk -v d="$duration" 'BEGIN { exit !(d + 0 <= 86400) }'; then
     usage_error "bad --duration '$duration': allowed ${allowed[--duration]}"
-  fi
-  if [[ $mode == lockstep ]]; then
-    printf '%s: note: --duration applies to realtime runs; a lockstep run ends after the scenario'"'"'s last step (ignored)\n' "$prog" >&2
-    duration=""
   fi
 fi
 respawn_max=${FCS_RESPAWN_MAX_ATTEMPTS:-5}

@@ -356,6 +356,11 @@ class Generator {
       cmd[0].insert(cmd[0].end(), {{"--mode"}, {kMode}});
       cmd.push_back({{"--domain"}, {kDomain}, {"--duration"}, {kDuration}});
       if (multihost) cmd.push_back({{"--profiles-file"}, {kMultihostXml}, {"--profile"}, {kMultihostProfile}});
+      for (const std::string& param : d.params) {
+        std::string escaped;  // (a $ in a value is Compose's: escaped)
+        for (const char c : param) escaped += c == '$' ? std::string("$$") : std::string(1, c);
+        cmd.push_back({{"--param"}, {escaped}});
+      }
     }
     Line args;
     for (const std::string& a : d.args) {

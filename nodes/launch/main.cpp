@@ -63,7 +63,9 @@ int main(int argc, char** argv) {
   run->add_option("--mode", o.mode, "lockstep or realtime")->check(CLI::IsMember({"lockstep", "realtime"}));
   run->add_option("--ekf", o.ekf, "the controller's feed: in (the EKF) or out (raw measurements)")
       ->check(CLI::IsMember({"in", "out"}));
-  run->add_option("--duration", o.duration_s, "realtime: every node runs this many seconds (0: until SIGINT/SIGTERM)")
+  run->add_option("--duration", o.duration_s,
+                  "realtime: every node runs this many seconds (0: until SIGINT/SIGTERM); lockstep: the run's length "
+                  "in sim seconds (default: the scenario's duration_s)")
       ->check(CLI::Range(0.0, 86400.0));
   run->add_option("--record", o.record_dir, "also start the set's recorder (when: record) writing here");
   run->add_option("--domain", o.domain, "DDS domain id")->check(CLI::Range(0, 232));

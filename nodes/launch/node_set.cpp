@@ -14,8 +14,8 @@ namespace {
 namespace fs = std::filesystem;
 
 const std::vector<std::string> kSetKeys{"set", "description", "vars", "nodes", "external", "identities_only"};
-const std::vector<std::string> kNodeKeys{"name",    "exe",       "args",       "role",        "source",  "when",
-                                         "restart", "publishes", "subscribes", "fcs_options", "standby"};
+const std::vector<std::string> kNodeKeys{"name",      "exe",        "args",        "role",    "source", "when", "restart",
+                                         "publishes", "subscribes", "fcs_options", "standby", "params"};
 
 std::string joined(const std::vector<std::string>& v) {
   std::string s;
@@ -113,7 +113,35 @@ class Parser {
     if (d.source && d.role == Role::kMonitor) fail(n["source"], where + ": a monitor cannot be the sensor source");
     if (d.standby && (d.source || d.role == Role::kMonitor || !d.fcs_options))
       fail(n["standby"], where + ": standby: true is for a flight node of fcs's that is not the source");
+    if (const YAML::Node p = n["params"]) {
+      if (!d.fcs_options) fail(p, where + ": params are for an fcs node (its config files); this one has fcs_options: false");
+      if (!p.IsMap()) fail(p, where + " params: expected a map FILE: {KEY: VALUE, ...}, e.g. controller: {c1: 0.97}");
+      d.params_line = lineOf(p);
+      flatten(p, "", where + " params", d.params);
+    }
     return d;
+  }
+
+  /// params: {controller: {filter1: {wn_radps: 6}}} -> "controller.filter1.wn_radps=6": the
+  /// nodes' --param (a sequence as YAML flow text, [1, 2, 3]).
+  void flatten(const YAML::Node& n, const std::string& path, const std::string& what, std::vector<std::string>& out) const {
+    for (const auto& kv : n) {
+      const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "";
+      if (key.empty() || key.find_first_of(".=") != std::string::npos)
+        fail(kv.first, what + ": bad key '" + key + "': allowed a config file's name, then its keys (no '.' or '=')");
+      const std::string at = path.empty() ? key : path + "." + key;
+      if (kv.second.IsMap()) {
+        if (kv.second.size() == 0) fail(kv.second, what + " " + at + ": an empty map (allowed KEY: VALUE, ...)");
+        flatten(kv.second, at, what, out);
+      } else if (path.empty()) {
+        fail(kv.second, what + " " + at + ": expected a map of the file's keys, e.g. " + at + ": {KEY: VALUE}");
+      } else {
+        YAML::Emitter e;
+        e.SetSeqFormat(YAML::Flow);
+        e << kv.second;
+        out.push_back(at + "=" + e.c_str());
+      }
+    }
   }
 
   NodeSet parse() const {

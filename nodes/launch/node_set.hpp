@@ -30,6 +30,10 @@ struct NodeDecl {
   /// started as NAME_standby with --standby; its DDS-Security identity is made with the node's).
   bool standby = false;
   std::vector<std::string> publishes, subscribes;
+  /// params: overrides of the node's config files, as its --param FILE.KEY=VALUE (like ROS 2
+  /// launch parameters), checked exactly as the files are (fcs_launch check and run).
+  std::vector<std::string> params;
+  int params_line = 0;                  ///< of the params key
   int line = 0;                         ///< of its entry in the file (1-based)
 };
 

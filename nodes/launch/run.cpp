@@ -91,13 +91,15 @@ class Launcher {
     say("set " + set_.name + " (" + set_.file.string() + "): " + std::to_string(procs_.size()) + " nodes, mode " +
         o_.mode + ", domain " + std::to_string(o_.domain) + (o_.vehicle.empty() ? "" : ", vehicle " + o_.vehicle) +
         (o_.secure_dir.empty() ? "" : ", DDS-Security " + o_.secure_dir.string()) +
-        (ends() && o_.mode == "realtime" ? ", " + number(*o_.duration_s) + " s" : ""));
+        (o_.duration_s && *o_.duration_s > 0.0 ? ", " + number(*o_.duration_s) + " s" : ""));
     t0_ = monotonicNs();
     for (Proc& p : procs_)
       if (!p.decl->source) start(p);
     for (Proc& p : procs_)
       if (p.decl->source) start(p);
-    const std::string until = o_.mode == "lockstep" ? "the last lockstep step"
+    const std::string until = o_.mode == "lockstep" ? "the last lockstep step" + (o_.duration_s && *o_.duration_s > 0.0
+                                                                                   ? " (" + number(*o_.duration_s) + " s)"
+                                                                                   : std::string())
                               : ends()              ? number(*o_.duration_s) + " s"
                                                     : "SIGINT/SIGTERM";
     std::printf("running until %s; Ctrl-C or launch_scripts/stop_nodeset.sh %s stops it\n", until.c_str(),
@@ -178,7 +180,7 @@ class Launcher {
         for (const char* a : {"--mode", o_.mode.c_str(), "--domain"}) p.argv.emplace_back(a);
         p.argv.push_back(std::to_string(o_.domain));
         if (!o_.config_dir.empty()) p.argv.insert(p.argv.end(), {"--config", o_.config_dir.string()});
-        if (o_.duration_s && *o_.duration_s > 0.0 && o_.mode == "realtime") {
+        if (o_.duration_s && *o_.duration_s > 0.0) {  // (lockstep: the run's length in sim seconds, every node's)
           p.argv.insert(p.argv.end(), {"--duration", number(*o_.duration_s)});
           p.duration_arg = p.argv.size() - 1;
         }
@@ -187,6 +189,7 @@ class Launcher {
         // a restarted node rejoins over UDP at once; over shared memory it waits for the dead port's check
         if (o_.respawn) p.argv.insert(p.argv.end(), {"--profile", "fcs_local_udp"});
       }
+      for (const std::string& param : d.params) p.argv.insert(p.argv.end(), {"--param", param});
       for (const std::string& a : d.args) {
         if (a == "${expect}") {
           p.argv.insert(p.argv.end(), expect.begin(), expect.end());

@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
     // fcs_record is the only reader of fcs/plant/truth: wait for it to have matched this writer.
     const bool recorded = gate.expects("fcs_record");
 
-    const std::int64_t n_steps = scenarioSteps(ctx.config);
+    const std::int64_t n_steps = ctx.runSteps();
     bool started = false;
     ctx.waiting_for = [&] {
       return started ? "the command of step " + std::to_string(plant.truth().step) : gate.waitingFor();

@@ -10,6 +10,8 @@
   the recording is bit-identical to fcs_sim and the launcher read every node's health. (The
   plain set, EKF in and out, with faults and with hot standbys, is flown through fcs_launch
   by test_lockstep_matches_sim.py.) A --standby of a node not declared standby is refused.
+  The length of a lockstep run is the launcher's option: --duration 2 makes 400 steps of
+  every node, not the scenario's 12000.
 - Supervision (realtime, each run in its own network namespace):
   - a flight node killed with SIGKILL stops the set: exit 1 naming it and how it died;
   - the recorder (a monitor) killed with SIGKILL does not: the flight goes on to the end
@@ -188,6 +190,29 @@ class CheckRefusesBadSets(unittest.TestCase):
                           "fcs_controller_node)", bad.stderr)
             self.assertFalse((Path(tmp) / "bad").exists())
 
+    CONTROLLER = "    args: [--ekf, \"${ekf}\"]\n"
+
+    def with_params(self, params):
+        self.assertIn(self.CONTROLLER, self.BASE)
+        return self.BASE.replace(self.CONTROLLER, self.CONTROLLER + "    params:\n" + params, 1)
+
+    def test_an_override_out_of_its_range_is_refused_as_the_file_would_be(self):
+        text = self.with_params("      controller: {c1: 2.0}\n")
+        self.assertRefused(text, self.line_of(text, "    params:"), "fcs_controller_node", "controller.c1=2",
+                           "c1: must be in (0, 1), got 2")
+
+    def test_an_override_of_a_key_the_file_has_not_is_refused_naming_the_keys(self):
+        text = self.with_params("      controller:\n        filter1: {wn_hz: 6}\n")
+        self.assertRefused(text, self.line_of(text, "    params:"), "controller.filter1.wn_hz=6", "wn_radps")
+
+    def test_an_override_of_a_file_the_node_does_not_load_is_refused(self):
+        text = self.with_params("      ekf: {qx_factor: 2}\n")
+        self.assertRefused(text, self.line_of(text, "    params:"), "ekf.qx_factor=2", "controller")
+
+    def test_an_override_that_is_no_map_is_refused(self):
+        text = self.with_params("      controller: 0.97\n")
+        self.assertRefused(text, self.line_of(text, "      controller: 0.97"), "expected a map of the file's keys")
+
     def test_a_bad_value_is_named_with_what_is_allowed(self):
         text = self.BASE.replace("    role: monitor\n", "    role: observer\n")
         self.assertRefused(text, self.line_of(text, "    role: observer"), "bad role 'observer'",
@@ -227,6 +252,14 @@ class LockstepMatchesSim(LaunchTest):
             for col in CMD_COLUMNS:
                 self.assertTrue(exact(s[col], c[col]), f"{col} differs at step {k}")
         return recorded
+
+    def test_the_length_of_a_lockstep_run_is_the_launchers_option(self):
+        # --duration 2: 400 steps of 5 ms instead of the scenario's 60 s, for every node of the set.
+        p = self.launch("--set", "sim", "--mode", "lockstep", "--ekf", "in", "--duration", "2")
+        self.assertEqual(p.wait(timeout=120), 0, self.output())
+        for node in ("fcs_plant_node", "fcs_noise_node", "fcs_ekf_node", "fcs_controller_node", "fcs_reference_node"):
+            self.assertIn("stopping after 400 steps", (self.tmp / "run" / f"{node}.log").read_text(), node)
+            self.assertRegex(self.output(), rf"fcs_launch: {node} .* exited 0")
 
     def test_a_secure_lockstep_run_is_bit_identical_and_the_launcher_reads_health_securely(self):
         sec = self.tmp / "sec"

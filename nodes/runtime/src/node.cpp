@@ -120,7 +120,9 @@ void addNodeOptions(CLI::App& app, NodeOptions& o) {
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
   app.add_option("--log-dir", o.log_dir, "write <node>.log there too");
   app.add_option("--scenario", o.scenario, "scenario name (config/scenarios/NAME.yaml)");
-  app.add_option("--duration", o.duration_s, "realtime: run this many seconds (0: until SIGINT/SIGTERM)")
+  app.add_option("--duration", o.duration_s,
+                 "realtime: run this many seconds (0: until SIGINT/SIGTERM); lockstep: the run's length in sim "
+                 "seconds (0: the scenario's duration_s)")
       ->check(CLI::Range(0.0, 86400.0));
   app.add_option("--start-timeout", o.start_timeout_s, "lockstep: fail if the first step has not come after this long [s]")
       ->check(CLI::Range(0.1, 86400.0));

@@ -11,6 +11,9 @@
 #include <mutex>
 #include <optional>
 #include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <thread>
 
@@ -141,8 +144,15 @@ class NodeContext {
   bool lockstep() const { return mode == RunMode::kLockstep; }
   /// A hot standby: nothing waits for it, so in lockstep it may miss a step (skipped, counted stale).
   bool standby() const { return options.standby; }
+  /// The steps of a lockstep run: --duration seconds of sim time when given (the launcher's
+  /// option of the whole set), else the scenario's duration_s.
+  std::int64_t runSteps() const {
+    if (options.duration_s > 0.0)
+      return std::max<std::int64_t>(1, std::llround(options.duration_s / config.plant.Ts_s));
+    return scenarioSteps(config);
+  }
   /// Index of the last step of a lockstep run.
-  std::int64_t lastStep() const { return scenarioSteps(config) - 1; }
+  std::int64_t lastStep() const { return runSteps() - 1; }
   HealthReporter::Counters& counters() { return health_->counters(); }
   /// Rejections and failsafe changes, logged by the health thread (never by the loop).
   EventLog& events() { return events_; }

@@ -21,9 +21,10 @@ import time
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(REPO / "tests" / "dds"))
-from netns import run_isolated  # noqa: E402
-from nodeset import NODES, NodeSet  # noqa: E402
+sys.path.insert(0, str(REPO / "launch_scripts"))
+from fcs_harness.machine import cpu_ticks  # noqa: E402
+from fcs_harness.netns import run_isolated  # noqa: E402
+from fcs_harness.nodes import NODES, NodeProcesses  # noqa: E402
 
 NODE_NAMES = [f"fcs_{n}_node" for n in NODES] + ["fcs_plant_node"]
 PAPER_STEPS = 12000
@@ -31,13 +32,6 @@ HOPS_PER_STEP = 4  # plant -> noise -> EKF -> controller -> plant
 
 
 # ------------------------------------------------------------------ helpers
-def cpu_times():
-    """The machine's (steal, total) CPU ticks from /proc/stat: on a VM the hypervisor's steal
-    explains runs that come out slow, so the table says how much there was."""
-    f = [int(x) for x in Path("/proc/stat").read_text().split("\n")[0].split()[1:]]
-    return f[7], sum(f)
-
-
 def percentiles(values):
     """p50/p90/p99/p99.9/max of a list of numbers (nearest rank), and n."""
     v = sorted(values)
@@ -105,7 +99,7 @@ def pingpong(bench_dir, domain, samples, work, variant):
 
 def lockstep_run(bin_dir, work, domain):
     peaks = {}
-    with NodeSet(bin_dir, work / "lockstep", domain) as ns:
+    with NodeProcesses(bin_dir, work / "lockstep", domain) as ns:
         for n in NODES:
             ns.start_node(n)
         ns.start_node("plant", "--expect", *[f"fcs_{n}_node" for n in NODES])
@@ -132,7 +126,7 @@ def realtime_run(bin_dir, bench_dir, work, domain, seconds, sched, publish="inli
     lat_dir = work / tag / "latency"
     lat_dir.mkdir(parents=True, exist_ok=True)
     peaks = {}
-    with NodeSet(bin_dir, work / tag, domain, mode="realtime") as ns:
+    with NodeProcesses(bin_dir, work / tag, domain, mode="realtime") as ns:
         common = ["--sched", sched, "--latency-dir", str(lat_dir), "--publish", publish]
         for n in NODES:
             ns.start_node(n, "--duration", str(seconds + 4), *common)
@@ -405,12 +399,13 @@ def main():
             return 2
     out.mkdir(parents=True, exist_ok=True)
     argv = [sys.executable, __file__, "--build", str(build), "--out", str(out), "--inner"] + (["--quick"] if a.quick else [])
-    steal0, total0 = cpu_times()
+    # On a VM the hypervisor's steal explains runs that come out slow: the table says how much there was.
+    steal0, _, total0 = cpu_ticks()
     if run_isolated(argv, timeout=1800) != 0:
         print("perf_harness: the measurement run failed (see above)", file=sys.stderr)
         return 1
     result = json.loads((out / "inner.json").read_text())
-    steal1, total1 = cpu_times()
+    steal1, _, total1 = cpu_ticks()
     result["machine"]["steal_percent"] = 100.0 * (steal1 - steal0) / max(total1 - total0, 1)
     scale_n = a.scale_n or ([1, 2] if a.quick else [1, 2, 4, 8])
     print(f"scale: N = {' '.join(map(str, scale_n))} vehicles ...", flush=True)

@@ -26,9 +26,9 @@ import time
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(REPO / "tests" / "dds"))
-from netns import run_isolated  # noqa: E402
-from nodeset import NODES, NodeSet  # noqa: E402
+sys.path.insert(0, str(REPO / "launch_scripts"))
+from fcs_harness.netns import can_isolate, run_isolated  # noqa: E402
+from fcs_harness.nodes import NODES, NodeProcesses  # noqa: E402
 
 PLANT = "fcs_plant_node"
 OTHERS = [f"fcs_{n}_node" for n in NODES]
@@ -139,7 +139,7 @@ def run_n(bin_dir, work, n, seconds, domain_base):
     ledger = CpuLedger()
     errors = []
     with contextlib.ExitStack() as stack:
-        sets = [stack.enter_context(NodeSet(bin_dir, work / f"n{n}" / f"vehicle_{i}", domain_base + i,
+        sets = [stack.enter_context(NodeProcesses(bin_dir, work / f"n{n}" / f"vehicle_{i}", domain_base + i,
                                             mode="realtime")) for i in range(n)]
         t0 = time.monotonic()
         end = t0 + seconds + SLACK_S
@@ -250,7 +250,7 @@ def print_table(rows, cpus, seconds):
 
 
 def inner(bin_dir, work, ns_list, seconds, domain_base, json_path):
-    # A SIGTERM to this process unwinds the NodeSets, which stop their nodes by PID.
+    # A SIGTERM to this process unwinds the NodeProcesses, which stop their nodes by PID.
     signal.signal(signal.SIGTERM, lambda *_: sys.exit(128 + signal.SIGTERM))
     t_start = time.monotonic()
     cpus = os.cpu_count()
@@ -306,7 +306,7 @@ def main():
     json_path = str(Path(a.json).resolve()) if a.json else None
     if a.inner:
         return inner(bin_dir, Path(a.inner), a.n, a.seconds, a.domain_base, json_path)
-    if os.geteuid() != 0 or shutil.which("ip") is None:  # run_isolated's own condition
+    if not can_isolate():
         print("note: no private network namespace (needs root and ip): relying on the local-only default profile")
     if a.keep:
         work = Path(a.keep).resolve()

@@ -1,12 +1,16 @@
 """Start and stop the fcs node processes of a test, by PID, always."""
-import os
 import signal
 import subprocess
+import sys
 import time
 from pathlib import Path
 
-NODES = ("reference", "ekf", "noise", "controller")
-SHM_PREFIXES = ("fastrtps_", "fast_datasharing_")  # Fast DDS SHM transport and data-sharing files
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "launch_scripts"))
+# The free helpers moved to fcs_harness (bench/ uses them too); importable from here as before.
+from fcs_harness.nodes import NODES, exe_name  # noqa: E402
+from fcs_harness.shm import SHM_PREFIXES, remove_leaked_shm, shm_files, shm_holders  # noqa: E402
+
+__all__ = ["NodeSet", "NODES", "SHM_PREFIXES", "exe_name", "remove_leaked_shm", "shm_files", "shm_holders"]
 
 
 class NodeSet:
@@ -50,51 +54,3 @@ class NodeSet:
 
     def __exit__(self, *exc):
         self.stop_all()
-
-
-def exe_name(pid):
-    try:
-        return os.path.basename(Path(f"/proc/{pid}/cmdline").read_bytes().split(b"\0")[0].decode())
-    except (OSError, IndexError):
-        return ""
-
-
-def shm_files():
-    try:
-        return {n for n in os.listdir("/dev/shm") if n.startswith(SHM_PREFIXES)}
-    except OSError:
-        return set()
-
-
-def shm_holders():
-    """{/dev/shm file name: [(pid, exe)]} of the files live processes map or hold open (root sees every process)."""
-    held = {}
-    for pid in filter(str.isdigit, os.listdir("/proc")):
-        names = set()
-        try:
-            for line in open(f"/proc/{pid}/maps"):
-                i = line.find("/dev/shm/")
-                if i >= 0:
-                    names.add(line[i + 9:].split()[0])
-            for fd in os.listdir(f"/proc/{pid}/fd"):
-                target = os.readlink(f"/proc/{pid}/fd/{fd}")
-                if target.startswith("/dev/shm/"):
-                    names.add(target[9:].split()[0])
-        except OSError:
-            continue
-        for n in names:
-            held.setdefault(n, []).append((int(pid), exe_name(pid)))
-    return held
-
-
-def remove_leaked_shm(before):
-    """Removes the /dev/shm files that appeared since `before` (a shm_files() set) and
-    that no live process holds: those of a node the test killed with SIGKILL, which
-    could not remove them itself. Returns their names."""
-    leaked = sorted(shm_files() - before - set(shm_holders()))
-    for name in leaked:
-        try:
-            os.unlink(f"/dev/shm/{name}")
-        except OSError:
-            pass
-    return leaked

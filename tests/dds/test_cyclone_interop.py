@@ -31,12 +31,10 @@ process is stopped by its PID.
       --subscriber BUILD/tests/dds/cyclone/fcs_cyclone_subscriber [--profiles-file FILE]
 """
 import argparse
-import csv
 import json
 import os
 import shutil
 import socket
-import struct
 import subprocess
 import sys
 import tempfile
@@ -47,6 +45,9 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
+sys.path.insert(0, str(HERE.parent.parent / "launch_scripts"))
+from fcs_harness.netns import can_isolate  # noqa: E402
+from fcs_harness.traces import exact, read_csv  # noqa: E402
 from nodeset import NODES, NodeSet  # noqa: E402
 
 ARGS = None
@@ -69,10 +70,6 @@ CYCLONE_XML = """<?xml version="1.0" encoding="UTF-8" ?>
   </Domain>
 </CycloneDDS>
 """
-
-
-def can_use_namespaces():
-    return os.geteuid() == 0 and shutil.which("ip") is not None
 
 
 def sh(ns, *argv):
@@ -154,20 +151,10 @@ def fly(run_dir, domain):
     (run_dir / "results.json").write_text(json.dumps(res, indent=1))
 
 
-def read_csv(path):
-    with open(path) as f:
-        return list(csv.DictReader(f))
-
-
-def same_double(a, b):
-    """The same double, bit for bit (%.17g round-trips)."""
-    return struct.pack("<d", float(a)) == struct.pack("<d", float(b))
-
-
 class CycloneSeesTheSet(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        if not can_use_namespaces():
+        if not can_isolate():
             raise unittest.SkipTest("needs root and iproute2 (a private network namespace)")
         cls.t0 = time.monotonic()
         cls.tmp = Path(tempfile.mkdtemp(prefix="fcs_cyclone_"))
@@ -241,7 +228,7 @@ class CycloneSeesTheSet(unittest.TestCase):
             r = by_seq[c["seq"]]
             for f in fields:
                 if f in DOUBLE_FIELDS:
-                    self.assertTrue(same_double(c[f], r[f]),
+                    self.assertTrue(exact(c[f], r[f]),
                                     f"seq {c['seq']}: {f} {c[f]} (Cyclone) vs {r[f]} (fcs_record)")
                 else:  # whole numbers, both sides (fcs_record's %.17g of the mode prints "2")
                     self.assertEqual(int(c[f]), int(r[f]), f"seq {c['seq']}: {f}")

@@ -50,8 +50,12 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent.parent
 sys.path.insert(0, str(HERE))
+sys.path.insert(0, str(REPO / "launch_scripts"))
+from fcs_harness.logs import wait_for_line  # noqa: E402
+from fcs_harness.netns import add_namespace, ip  # noqa: E402
+from fcs_harness.traces import exact, read_csv  # noqa: E402
 from nodeset import NODES, NodeSet  # noqa: E402
-from test_lockstep_matches_sim import CMD_COLUMNS, STEPS, TRUTH_PAIRS, exact, read_csv  # noqa: E402
+from test_lockstep_matches_sim import CMD_COLUMNS, STEPS, TRUTH_PAIRS  # noqa: E402
 
 ARGS = None
 SUBNET, PREFIX_LEN = "10.214.0", 24
@@ -62,11 +66,6 @@ LATE = ("v5", "a")
 GENERATOR = REPO / "launch_scripts" / "multihost_profile.py"
 SERVER = shutil.which("fast-discovery-server")
 TRAFFIC_WINDOW_S = 10.0
-
-
-def ip(*args, ns=None):
-    argv = ["ip", *(["netns", "exec", ns, "ip"] if ns else []), *args]
-    return subprocess.run(argv, check=True, capture_output=True, text=True, timeout=20)
 
 
 class Lan:
@@ -81,11 +80,8 @@ class Lan:
     def __enter__(self):
         try:
             for ns in self.ns.values():
-                ip("netns", "add", ns)
+                add_namespace(ns)
                 self.created.append(ns)
-                subprocess.run(["ip", "netns", "exec", ns, "sysctl", "-q", "-w", "net.ipv6.conf.all.disable_ipv6=1",
-                                "net.ipv6.conf.default.disable_ipv6=1"], check=True, timeout=20)
-                ip("link", "set", "lo", "up", ns=ns)
             g = self.ns["ground"]
             ip("link", "add", "br0", "type", "bridge", ns=g)
             ip("addr", "add", f"{ADDR['ground']}/{PREFIX_LEN}", "dev", "br0", ns=g)
@@ -155,15 +151,6 @@ class Vehicle(NodeSet):
         for node in ["fcs_record"] + [f"fcs_{n}_node" for n in NODES]:
             rc = self.wait(node, 30)
             assert rc == 0, f"{self.name}: {node} exited {rc}:\n{self.log(node)[-3000:]}"
-
-
-def wait_for_line(path, what, timeout_s):
-    end = time.monotonic() + timeout_s
-    while time.monotonic() < end:
-        if path.exists() and what in path.read_text():
-            return time.monotonic()
-        time.sleep(0.01)
-    raise AssertionError(f"no '{what}' in {path} within {timeout_s} s")
 
 
 def skip_reason():

@@ -34,14 +34,16 @@ import sys
 import tempfile
 import time
 import unittest
-import uuid
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent.parent
 sys.path.insert(0, str(HERE))
+sys.path.insert(0, str(REPO / "launch_scripts"))
+from fcs_harness.netns import LoopbackNamespace  # noqa: E402
+from fcs_harness.traces import exact, read_csv  # noqa: E402
 from nodeset import remove_leaked_shm, shm_files, shm_holders  # noqa: E402
-from test_lockstep_matches_sim import CMD_COLUMNS, STEPS, TRUTH_PAIRS, exact, read_csv  # noqa: E402
+from test_lockstep_matches_sim import CMD_COLUMNS, STEPS, TRUTH_PAIRS  # noqa: E402
 
 ARGS = None
 SIM_SET = REPO / "config" / "nodesets" / "sim.yaml"
@@ -49,27 +51,6 @@ SIM_SET = REPO / "config" / "nodesets" / "sim.yaml"
 
 def launch_exe():
     return str(Path(ARGS.bin_dir) / "fcs_launch")
-
-
-class Namespace:
-    """A private network namespace, loopback only (as root; else the host, with the local-only profile)."""
-
-    def __init__(self):
-        self.name = "fcs_launch_" + uuid.uuid4().hex[:8] if os.geteuid() == 0 and shutil.which("ip") else None
-
-    def __enter__(self):
-        if self.name:
-            subprocess.run(["ip", "netns", "add", self.name], check=True)
-            subprocess.run(["ip", "netns", "exec", self.name, "sh", "-c", "ip link set lo up; ip link set lo multicast "
-                            "on; ip route replace 224.0.0.0/4 dev lo"], check=True)
-        return self
-
-    def __exit__(self, *exc):
-        if self.name:
-            subprocess.run(["ip", "netns", "delete", self.name], check=False)
-
-    def prefix(self):
-        return ["ip", "netns", "exec", self.name] if self.name else []
 
 
 def pids_of(run_dir):
@@ -102,7 +83,7 @@ def alive(pid):
 class LaunchTest(unittest.TestCase):
     def setUp(self):
         self.tmp = Path(tempfile.mkdtemp(prefix="fcs_launch_"))
-        self.ns = Namespace().__enter__()
+        self.ns = LoopbackNamespace("fcs_launch_").__enter__()
         self.domain = str(60 + os.getpid() % 40)
 
     def tearDown(self):

@@ -27,7 +27,9 @@ import unittest
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
-from netns import run_isolated  # noqa: E402
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "launch_scripts"))
+from fcs_harness.logs import tail  # noqa: E402
+from fcs_harness.netns import run_isolated  # noqa: E402
 from nodeset import NODES, NodeSet, exe_name, remove_leaked_shm, shm_files, shm_holders  # noqa: E402
 
 ARGS = None
@@ -398,10 +400,6 @@ def missing_ranges(steps):
             ranges.append(f"{start}-{k}" if k > start else str(k))
             start = None
     return ", ".join(ranges) or "none"
-
-
-def tail(text, n=25):
-    return "\n".join(text.splitlines()[-n:])
 
 
 class LaunchScripts(unittest.TestCase):

@@ -7,7 +7,6 @@ deterministic too; and with a hot standby of the controller and the EKF beside
 them, whose samples the plant and the controller never use while the primaries
 live (writer_arbiter.hpp). Each run stays in its own network namespace."""
 import argparse
-import csv
 import os
 import shutil
 import subprocess
@@ -18,7 +17,9 @@ import unittest
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
-from netns import run_isolated  # noqa: E402
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "launch_scripts"))
+from fcs_harness.netns import run_isolated  # noqa: E402
+from fcs_harness.traces import exact, read_csv  # noqa: E402
 from nodeset import NODES, NodeSet  # noqa: E402
 
 ARGS = None
@@ -67,15 +68,6 @@ def fly_lockstep(run_dir, ekf, domain, config=None, standby=False):
         for name in ["fcs_record"] + [f"fcs_{n}_node" for n in NODES] + standbys:
             assert ns.wait(name, timeout=20) == 0, f"{name} failed:\n{ns.log(name)}"
     (run_dir / "wall_s").write_text(f"{wall:.3f}\n")
-
-
-def read_csv(path):
-    with open(path) as f:
-        return list(csv.DictReader(f))
-
-
-def exact(a, b):
-    return float(a).hex() == float(b).hex()
 
 
 class LockstepMatchesSim(unittest.TestCase):

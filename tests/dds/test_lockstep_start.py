@@ -24,7 +24,9 @@ import unittest
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
-from netns import run_isolated  # noqa: E402
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "launch_scripts"))
+from fcs_harness.logs import wait_for_log  # noqa: E402
+from fcs_harness.netns import run_isolated  # noqa: E402
 from nodeset import NODES, NodeSet, remove_leaked_shm, shm_files  # noqa: E402
 
 ARGS = None
@@ -70,13 +72,6 @@ def inner_race(work, domain, seed):
         for h in hogs:
             h.kill()
             h.wait()
-
-
-def wait_for_log(ns, name, text, timeout=30):
-    deadline = time.monotonic() + timeout
-    while text not in ns.log(name):
-        assert time.monotonic() < deadline, f"{name} did not log '{text}' in {timeout} s:\n{ns.log(name)}"
-        time.sleep(0.05)
 
 
 def inner_late_subscriber(work, domain):

@@ -41,8 +41,12 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent.parent
 sys.path.insert(0, str(HERE))
+sys.path.insert(0, str(REPO / "launch_scripts"))
+from fcs_harness.netns import add_namespace, can_isolate, ip  # noqa: E402
+from fcs_harness.shm import shm_of  # noqa: E402
+from fcs_harness.traces import exact, read_csv  # noqa: E402
 from nodeset import NODES, NodeSet  # noqa: E402
-from test_lockstep_matches_sim import CMD_COLUMNS, STEPS, TRUTH_PAIRS, exact, read_csv  # noqa: E402
+from test_lockstep_matches_sim import CMD_COLUMNS, STEPS, TRUTH_PAIRS  # noqa: E402
 
 ARGS = None
 ADDR_A, ADDR_B, PREFIX_LEN = "10.213.0.1", "10.213.0.2", 30
@@ -52,15 +56,6 @@ LOCAL_PROFILES = REPO / "config" / "dds" / "profiles.xml"
 MULTIHOST_PROFILES = REPO / "config" / "dds" / "profiles_multihost.xml"
 GENERATOR = REPO / "launch_scripts" / "multihost_profile.py"
 DDS_NS = "{http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles}"
-
-
-def can_use_namespaces():
-    return os.geteuid() == 0 and shutil.which("ip") is not None
-
-
-def ip(*args, ns=None, check=True):
-    argv = ["ip", *(["netns", "exec", ns, "ip"] if ns else []), *args]
-    return subprocess.run(argv, check=check, capture_output=True, text=True, timeout=20)
 
 
 class Hosts:
@@ -77,12 +72,8 @@ class Hosts:
     def __enter__(self):
         try:
             for ns in self.ns.values():
-                ip("netns", "add", ns)
+                add_namespace(ns)
                 self.created.append(ns)
-                # No IPv6 (no router or neighbour solicitations on the veth): only what the nodes send.
-                subprocess.run(["ip", "netns", "exec", ns, "sysctl", "-q", "-w", "net.ipv6.conf.all.disable_ipv6=1",
-                                "net.ipv6.conf.default.disable_ipv6=1"], check=True, timeout=20)
-                ip("link", "set", "lo", "up", ns=ns)
             if self.two:
                 # created straight inside the two namespaces: never an interface of the host's namespace
                 ip("link", "add", self.veth["a"], "netns", self.ns["a"], "type", "veth",
@@ -112,24 +103,6 @@ class Hosts:
     def veth_bytes(self, side):
         link = json.loads(ip("-s", "-j", "link", "show", "dev", self.veth[side], ns=self.ns[side]).stdout)[0]
         return link["stats64"]["rx"]["bytes"], link["stats64"]["tx"]["bytes"]
-
-
-def shm_of(pid):
-    """The /dev/shm files PID maps or holds open."""
-    names = set()
-    try:
-        with open(f"/proc/{pid}/maps") as maps:
-            for line in maps:
-                i = line.find("/dev/shm/")
-                if i >= 0:
-                    names.add(line[i + 9:].split()[0])
-        for fd in os.listdir(f"/proc/{pid}/fd"):
-            target = os.readlink(f"/proc/{pid}/fd/{fd}")
-            if target.startswith("/dev/shm/"):
-                names.add(target[9:].split()[0])
-    except OSError:
-        pass
-    return names
 
 
 def igmp_groups(pid):
@@ -327,18 +300,18 @@ class MultiHost(unittest.TestCase):
         print(f"\nEKF in on one host, run {run + 1}: bit-identical, {r['wall_s']:.2f} s, "
               f"SHM files mapped by every node")
 
-    @unittest.skipUnless(can_use_namespaces(), "needs root and iproute2 (network namespaces)")
+    @unittest.skipUnless(can_isolate(), "needs root and iproute2 (network namespaces)")
     def test_b_lockstep_across_a_veth_matches_sim(self):
         for ekf in ("in", "out"):
             self.two_hosts_run(ekf, 0)
 
-    @unittest.skipUnless(can_use_namespaces(), "needs root and iproute2 (network namespaces)")
+    @unittest.skipUnless(can_isolate(), "needs root and iproute2 (network namespaces)")
     def test_c_one_host_control(self):
         """The same run on one host with the local profile: bit-identical too, and the SHM sampler
         does see the segments there (so its empty result across the veth means something)."""
         self.one_host_run(0)
 
-    @unittest.skipUnless(can_use_namespaces(), "needs root and iproute2 (network namespaces)")
+    @unittest.skipUnless(can_isolate(), "needs root and iproute2 (network namespaces)")
     def test_e_wall_time(self):
         """--runs N: N more EKF-in runs each way, alternated (the load of a shared machine drifts)."""
         if ARGS.runs <= 1:
@@ -347,7 +320,7 @@ class MultiHost(unittest.TestCase):
             self.two_hosts_run("in", run)
             self.one_host_run(run)
 
-    @unittest.skipUnless(can_use_namespaces(), "needs root and iproute2 (network namespaces)")
+    @unittest.skipUnless(can_isolate(), "needs root and iproute2 (network namespaces)")
     def test_d_multicast_control(self):
         """The base profile (multicast discovery) does join 239.255.0.1, and the sampler sees it (so its
         empty result across the veth means something). One node, a loopback-only namespace."""

@@ -36,8 +36,9 @@ import unittest
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "launch_scripts"))
 import test_launch_scripts as tls  # noqa: E402
-from netns import run_isolated  # noqa: E402
+from fcs_harness.netns import run_isolated  # noqa: E402
 from nodeset import remove_leaked_shm, shm_files  # noqa: E402
 from test_launch_scripts import Script, leftovers, read_pids, start_args, wait_for, wait_running  # noqa: E402
 from test_respawn import current, kill_and_wait_new  # noqa: E402

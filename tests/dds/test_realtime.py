@@ -21,7 +21,6 @@ its deadlines at 11-14 % steal, while the set lost 2-3 % of its steps). What doe
 not depend on timing is asserted on every flight. Every flight prints its figures
 and the machine's steal during it."""
 import argparse
-import csv
 import json
 import os
 import shutil
@@ -32,8 +31,10 @@ import unittest
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
-from machine import cpu_ticks, describe_probe, read_probe, start_probe  # noqa: E402
-from netns import run_isolated  # noqa: E402
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "launch_scripts"))
+from fcs_harness.machine import cpu_ticks, describe_probe, read_probe, start_probe  # noqa: E402
+from fcs_harness.netns import run_isolated  # noqa: E402
+from fcs_harness.traces import read_csv  # noqa: E402
 from nodeset import NODES, NodeSet  # noqa: E402
 
 ARGS = None
@@ -57,11 +58,6 @@ def fly_realtime(run_dir, domain):
         for name in ["fcs_plant_node"] + [f"fcs_{n}_node" for n in NODES] + ["fcs_record"]:
             rc = ns.wait(name, timeout=DURATION_S + 30)
             assert rc == 0, f"{name} exited {rc}:\n{ns.log(name)}"
-
-
-def read_csv(path):
-    with open(path) as f:
-        return list(csv.DictReader(f))
 
 
 def reports(health, node):

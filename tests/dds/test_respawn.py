@@ -25,8 +25,10 @@ import unittest
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "launch_scripts"))
 import test_launch_scripts as tls  # noqa: E402
-from netns import run_isolated  # noqa: E402
+from fcs_harness.logs import tail  # noqa: E402
+from fcs_harness.netns import run_isolated  # noqa: E402
 from nodeset import remove_leaked_shm, shm_files  # noqa: E402
 from test_launch_scripts import Script, leftovers, read_pids, same_process, start_args, wait_for, wait_running  # noqa: E402
 
@@ -200,10 +202,6 @@ def case_usage(work, domain):
 
 def run_inner(case, work, domain):
     return tls.run_case(globals(), case, work, domain)
-
-
-def tail(text, n=25):
-    return "\n".join(text.splitlines()[-n:])
 
 
 class Respawn(unittest.TestCase):

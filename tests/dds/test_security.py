@@ -33,9 +33,11 @@ import unittest
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
-from netns import run_isolated  # noqa: E402
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "launch_scripts"))
+from fcs_harness.netns import run_isolated  # noqa: E402
+from fcs_harness.traces import exact, read_csv  # noqa: E402
 from nodeset import NODES, NodeSet  # noqa: E402
-from test_lockstep_matches_sim import CMD_COLUMNS, STEPS, TRUTH_PAIRS, exact, read_csv  # noqa: E402
+from test_lockstep_matches_sim import CMD_COLUMNS, STEPS, TRUTH_PAIRS  # noqa: E402
 
 ARGS = None
 NODE_NAMES = [f"fcs_{n}_node" for n in NODES]

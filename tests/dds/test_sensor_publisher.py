@@ -28,7 +28,10 @@ import unittest
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
-from netns import run_isolated  # noqa: E402
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "launch_scripts"))
+from fcs_harness.logs import wait_for_log  # noqa: E402
+from fcs_harness.netns import run_isolated  # noqa: E402
+from fcs_harness.traces import exact, read_csv  # noqa: E402
 from nodeset import NODES, NodeSet  # noqa: E402
 
 ARGS = None
@@ -68,14 +71,6 @@ class SensorSet(NodeSet):
         finish(self, key, timeout=10)
 
 
-def wait_for_text(ns, name, text, timeout):
-    deadline = time.monotonic() + timeout
-    while text not in ns.log(name):
-        assert ns.procs[name].poll() is None, f"{name} exited:\n{ns.log(name)}"
-        assert time.monotonic() < deadline, f"no '{text}' from {name}:\n{ns.log(name)}"
-        time.sleep(0.05)
-
-
 def finish(ns, name, timeout):
     try:
         rc = ns.wait(name, timeout=timeout)
@@ -100,7 +95,7 @@ def inner_flight(run_dir, domain):
         # readers of fcs/sensors/clean (noise node, recorder, fcs_echo) and one of fcs/clock.
         ns.start_publisher(ARGS.csv, "--expect", ",".join(NODE_NAMES + ["fcs_record"]), "--min-readers", "3",
                            "--wait-timeout", "30")
-        wait_for_text(ns, PUBLISHER, "node set ready", timeout=40)
+        wait_for_log(ns, PUBLISHER, "node set ready", timeout=40)
         ns.start_capture("fcs_topics", "fcs_topics", run_dir / "topics.json", "--mode", "realtime", "--duration", "3",
                          "--json")
         finish(ns, PUBLISHER, timeout=40)
@@ -127,7 +122,7 @@ def inner_bad_input(run_dir, domain):
     with SensorSet(ARGS.bin_dir, run_dir, domain, mode="realtime") as ns:
         ns.start_capture("fcs_echo", "fcs_echo", run_dir / "echo.csv", "fcs/sensors/clean", "--mode", "realtime",
                          "--csv")
-        wait_for_text(ns, "fcs_echo", "] up: ", timeout=20)
+        wait_for_log(ns, "fcs_echo", "] up: ", timeout=20)
         results = {}
         for case in [*files, "missing.csv"]:
             p = subprocess.run([ARGS.publisher, str(run_dir / case), "--domain", str(domain), "--wait-timeout", "2"],
@@ -138,18 +133,9 @@ def inner_bad_input(run_dir, domain):
     (run_dir / "results.json").write_text(json.dumps(results))
 
 
-def rows(path):
-    with open(path) as f:
-        return list(csv.DictReader(f))
-
-
 def sensor_rows(path):
     with open(path) as f:
         return list(csv.DictReader(line for line in f if line.strip() and not line.startswith("#")))
-
-
-def exact(a, b):
-    return float(a).hex() == float(b).hex()
 
 
 class SensorPublisher(unittest.TestCase):
@@ -174,7 +160,7 @@ class SensorPublisher(unittest.TestCase):
         print("\n" + next(l for l in log.splitlines() if "published" in l))
 
         # fcs/sensors/clean: every row, converted bit for bit, header as promised.
-        clean = rows(run_dir / "rec" / "sensors_clean.csv")
+        clean = read_csv(run_dir / "rec" / "sensors_clean.csv")
         self.assertEqual(len(clean), n, "fcs_record's sensors_clean.csv: one row per file row")
         for k, (src, rec) in enumerate(zip(source, clean)):
             self.assertEqual(int(rec["step"]), k, f"step of row {k}")
@@ -190,7 +176,7 @@ class SensorPublisher(unittest.TestCase):
         # stamp from t_s, stamp_ns (CLOCK_REALTIME) 5 ms apart on average. fcs_echo may miss the
         # first samples (a VOLATILE reader that matched the writer a moment after the writer matched it).
         for key, version in (("echo_clean", 1), ("echo_clock", 1)):  # SENSOR_SAMPLE_VERSION, SIM_TICK_VERSION
-            echo = rows(run_dir / f"{key}.csv")
+            echo = read_csv(run_dir / f"{key}.csv")
             self.assertGreaterEqual(len(echo), 0.95 * n, f"{key}: {len(echo)} samples for {n} rows")
             for e in echo:
                 k = int(e["step"])
@@ -205,7 +191,7 @@ class SensorPublisher(unittest.TestCase):
             print(f"{key}: {len(echo)} headers as promised, stamp_ns {period_ms:.4f} ms apart on average")
 
         by_t = {r["t_s"]: r for r in clean}
-        measured = rows(run_dir / "rec" / "sensors_measured.csv")
+        measured = read_csv(run_dir / "rec" / "sensors_measured.csv")
         self.assertGreaterEqual(len(measured), 0.95 * n, "fcs/sensors/measured: too few samples")
         for m in measured:
             k = int(m["step"])
@@ -216,8 +202,8 @@ class SensorPublisher(unittest.TestCase):
                 self.assertTrue(exact(m[col], src[col]), f"measured step {k} {col}: {m[col]} vs clean {src[col]}")
         print(f"fcs/sensors/measured: {len(measured)} samples, each an earlier clean sample (delay, no noise before 12 s)")
 
-        est = rows(run_dir / "rec" / "estimate.csv")
-        cmd = rows(run_dir / "rec" / "actuators_command.csv")
+        est = read_csv(run_dir / "rec" / "estimate.csv")
+        cmd = read_csv(run_dir / "rec" / "actuators_command.csv")
         # After the file's last row the set keeps flying on its failsafes: the EKF predicts (updated 0),
         # the controller holds trim once the last measurement is 50 ms old (10 steps).
         est_after = [r for r in est if int(r["step"]) >= n]

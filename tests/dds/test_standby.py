@@ -19,7 +19,6 @@ Realtime sets, each in a private network namespace when root:
 The failover figures (p50 and max), the transient and the standby's CPU are printed.
 """
 import argparse
-import csv
 import math
 import os
 import shutil
@@ -33,7 +32,10 @@ import unittest
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
-from netns import run_isolated  # noqa: E402
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "launch_scripts"))
+from fcs_harness.logs import wait_for_line  # noqa: E402
+from fcs_harness.netns import run_isolated  # noqa: E402
+from fcs_harness.traces import read_csv  # noqa: E402
 from nodeset import NODES, NodeSet, remove_leaked_shm, shm_files  # noqa: E402
 
 ARGS = None
@@ -48,20 +50,6 @@ FAILOVER_MAX_STEPS = 3
 TRANSIENT_TOL_DEG = 0.5
 WINDOW_S = (-0.2, 1.0)                         # around the fault, for the attitude error
 END_MARGIN_S = 0.5                             # the end of the flight, left out of "nominal again"
-
-
-def read_csv(path):
-    with open(path) as f:
-        return list(csv.DictReader(f))
-
-
-def wait_for_line(path, what, timeout_s):
-    end = time.monotonic() + timeout_s
-    while time.monotonic() < end:
-        if Path(path).exists() and what in Path(path).read_text():
-            return
-        time.sleep(0.01)
-    raise AssertionError(f"no '{what}' in {path} within {timeout_s} s")
 
 
 def cpu_s(pid):

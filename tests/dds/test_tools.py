@@ -8,7 +8,6 @@ namespace when root, on its own domain):
       no plant, makes the EKF and the controller compute bit-identical estimates and commands;
   (d) bad input (unknown topic, missing or malformed replay file) exits 2 with a clear message."""
 import argparse
-import csv
 import json
 import os
 import signal
@@ -20,7 +19,10 @@ import unittest
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
-from netns import run_isolated  # noqa: E402
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "launch_scripts"))
+from fcs_harness.logs import wait_for_log  # noqa: E402
+from fcs_harness.netns import run_isolated  # noqa: E402
+from fcs_harness.traces import exact, read_csv  # noqa: E402
 from nodeset import NODES, NodeSet  # noqa: E402
 
 ARGS = None
@@ -47,14 +49,6 @@ class ToolSet(NodeSet):
             self.procs[name] = subprocess.Popen([str(self.bin_dir / name), "--domain", str(self.domain), *args,
                                                  *profile_args()], stdout=out, stderr=log)
         return self.procs[name]
-
-
-def wait_for_text(ns, name, text, timeout):
-    deadline = time.monotonic() + timeout
-    while text not in ns.log(name):
-        assert ns.procs[name].poll() is None, f"{name} exited:\n{ns.log(name)}"
-        assert time.monotonic() < deadline, f"no '{text}' from {name}:\n{ns.log(name)}"
-        time.sleep(0.05)
 
 
 def finish(ns, names, timeout=30):
@@ -88,7 +82,7 @@ def inner_recorded_run(run_dir, domain):
         # the first seconds of the ~5 s run. (fcs_echo is the late joiner.)
         ns.start_capture("fcs_topics", run_dir / "topics.json", "--duration", "4", "--json")
         ns.start_node("plant", "--expect", *NODE_NAMES, "fcs_record")
-        wait_for_text(ns, "fcs_plant_node", "node set ready", timeout=60)
+        wait_for_log(ns, "fcs_plant_node", "node set ready", timeout=60)
         time.sleep(0.3)  # well into the run
         ns.start_capture("fcs_echo", run_dir / "echo.csv", "fcs/plant/truth", "--count", str(ECHO_COUNT), "--csv")
         plant_alive = ns.procs["fcs_plant_node"].poll() is None
@@ -136,15 +130,6 @@ def inner_bad_input(run_dir, domain):
     (run_dir / "results.json").write_text(json.dumps(results))
 
 
-def rows(path):
-    with open(path) as f:
-        return list(csv.DictReader(f))
-
-
-def exact(a, b):
-    return float(a).hex() == float(b).hex()
-
-
 class Tools(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
@@ -166,12 +151,12 @@ class Tools(unittest.TestCase):
     def test_a_late_echo_gets_its_rows(self):
         self.assertEqual((self.recorded / "echo_joined_during_run").read_text().strip(), "True",
                          "the run ended before fcs_echo started: not a late join")
-        echo = rows(self.recorded / "echo.csv")
+        echo = read_csv(self.recorded / "echo.csv")
         self.assertEqual(len(echo), ECHO_COUNT)
         steps = [int(r["step"]) for r in echo]
         self.assertGreater(steps[0], 0, "fcs_echo should have joined a run already going")
         self.assertEqual(steps, list(range(steps[0], steps[0] + ECHO_COUNT)), "fcs_echo lost samples")
-        truth = {int(r["step"]): r for r in rows(self.recorded / "rec" / "plant_truth.csv")}
+        truth = {int(r["step"]): r for r in read_csv(self.recorded / "rec" / "plant_truth.csv")}
         for r in echo:
             self.assertIn(int(r["step"]), truth, "fcs_record lost the truth sample fcs_echo printed")
             t = truth[int(r["step"])]
@@ -194,7 +179,7 @@ class Tools(unittest.TestCase):
         rc = self.inner("replay", replay, 190 + os.getpid() % 40)
         self.assertEqual(rc, 0, f"the replay run failed (logs in {replay})")
         for name, cols in (("sensors_clean.csv", None), ("estimate.csv", X_HAT), ("actuators_command.csv", CMD)):
-            a, b = rows(self.recorded / "rec" / name), rows(replay / "rec" / name)
+            a, b = read_csv(self.recorded / "rec" / name), read_csv(replay / "rec" / name)
             # A recorder that falls behind loses samples (KEEP_LAST history): nothing to compare then.
             self.assertEqual((len(a), len(b)), (STEPS, STEPS), f"{name}: rows recorded (recorded run, replay run)")
             for k, (x, y) in enumerate(zip(a, b)):

@@ -40,8 +40,10 @@ import unittest
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
-from machine import cpu_ticks, describe_probe, read_probe, start_probe  # noqa: E402
-from netns import run_isolated  # noqa: E402
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "launch_scripts"))
+from fcs_harness.logs import first_line, wait_for_line  # noqa: E402
+from fcs_harness.machine import cpu_ticks, describe_probe, read_probe, start_probe  # noqa: E402
+from fcs_harness.netns import run_isolated  # noqa: E402
 from nodeset import NODES, NodeSet, remove_leaked_shm, shm_files  # noqa: E402
 
 ARGS = None
@@ -59,23 +61,6 @@ STOP_TOL_S = 0.1
 def log_time(line):
     """The wall-clock time (s) of a node's log line ("[2026-12-21 16:38:29.312] ...", local time)."""
     return datetime.datetime.strptime(line[1:24], "%Y-%m-%d %H:%M:%S.%f").timestamp()
-
-
-def first_line(path, what):
-    for line in Path(path).read_text().splitlines():
-        if what in line:
-            return line
-    return None
-
-
-def wait_for_line(path, what, timeout_s):
-    end = time.monotonic() + timeout_s
-    while time.monotonic() < end:
-        if Path(path).exists() and (line := first_line(path, what)):
-            return line
-        time.sleep(0.01)
-    raise AssertionError(f"no '{what}' in {path} within {timeout_s} s:\n"
-                         f"{Path(path).read_text() if Path(path).exists() else '(no log)'}")
 
 
 # --- the long flight whose inputs stop -----------------------------------------------------

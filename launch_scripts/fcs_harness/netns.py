@@ -7,6 +7,7 @@ import os
 import shutil
 import subprocess
 import uuid
+from pathlib import Path
 
 # Loopback only, multicast routed to it: Fast DDS's default discovery (SPDP multicast) works
 # inside, and no other interface exists to leave by (launch_scripts/private_netns.sh does the same).
@@ -35,6 +36,25 @@ def add_namespace(name):
     except BaseException:
         subprocess.run(["ip", "netns", "delete", name], check=False, timeout=20)
         raise
+
+
+def igmp_groups(pid="self"):
+    """{interface: [group]} joined in PID's network namespace (/proc/PID/net/igmp), 224.0.0.1 (all
+    hosts, always joined) aside; {} once PID is gone."""
+    groups, dev = {}, None
+    try:
+        lines = Path(f"/proc/{pid}/net/igmp").read_text().splitlines()[1:]
+    except OSError:
+        return groups
+    for line in lines:
+        f = line.split()
+        if not line[:1].isspace():
+            dev = f[1].rstrip(":")
+        elif f and len(f[0]) == 8:
+            group = ".".join(str(int(f[0][i:i + 2], 16)) for i in (6, 4, 2, 0))  # little-endian hex
+            if group != "224.0.0.1":
+                groups.setdefault(dev, set()).add(group)
+    return {d: sorted(g) for d, g in groups.items()}
 
 
 class LoopbackNamespace:

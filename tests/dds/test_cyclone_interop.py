@@ -46,7 +46,7 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 sys.path.insert(0, str(HERE.parent.parent / "launch_scripts"))
-from fcs_harness.netns import can_isolate  # noqa: E402
+from fcs_harness.netns import can_isolate, igmp_groups  # noqa: E402
 from fcs_harness.traces import exact, read_csv  # noqa: E402
 from nodeset import NODES, NodeSet  # noqa: E402
 
@@ -92,20 +92,6 @@ def add_second_interface(ns, sink):
 
 def tx_packets():
     return int(Path(f"/sys/class/net/{IFACE}/statistics/tx_packets").read_text())
-
-
-def igmp_groups():
-    """{interface: [group]} joined in this network namespace (/proc/net/igmp), 224.0.0.1 aside."""
-    groups, dev = {}, None
-    for line in Path("/proc/net/igmp").read_text().splitlines()[1:]:
-        f = line.split()
-        if not line[:1].isspace():
-            dev = f[1].rstrip(":")
-        elif f and len(f[0]) == 8:
-            group = ".".join(str(int(f[0][i:i + 2], 16)) for i in (6, 4, 2, 0))  # little-endian hex
-            if group != "224.0.0.1":
-                groups.setdefault(dev, set()).add(group)
-    return {d: sorted(g) for d, g in groups.items()}
 
 
 def fly(run_dir, domain):

@@ -42,7 +42,7 @@ HERE = Path(__file__).resolve().parent
 REPO = HERE.parent.parent
 sys.path.insert(0, str(HERE))
 sys.path.insert(0, str(REPO / "launch_scripts"))
-from fcs_harness.netns import add_namespace, can_isolate, ip  # noqa: E402
+from fcs_harness.netns import add_namespace, can_isolate, igmp_groups, ip  # noqa: E402
 from fcs_harness.shm import shm_of  # noqa: E402
 from fcs_harness.traces import exact, read_csv  # noqa: E402
 from nodeset import NODES, NodeSet  # noqa: E402
@@ -103,24 +103,6 @@ class Hosts:
     def veth_bytes(self, side):
         link = json.loads(ip("-s", "-j", "link", "show", "dev", self.veth[side], ns=self.ns[side]).stdout)[0]
         return link["stats64"]["rx"]["bytes"], link["stats64"]["tx"]["bytes"]
-
-
-def igmp_groups(pid):
-    """{interface: [group]} joined in PID's network namespace (/proc/PID/net/igmp), 224.0.0.1 aside."""
-    groups, dev = {}, None
-    try:
-        lines = Path(f"/proc/{pid}/net/igmp").read_text().splitlines()[1:]
-    except OSError:
-        return groups
-    for line in lines:
-        f = line.split()
-        if not line[:1].isspace():
-            dev = f[1].rstrip(":")
-        elif f and len(f[0]) == 8:
-            group = ".".join(str(int(f[0][i:i + 2], 16)) for i in (6, 4, 2, 0))  # little-endian hex
-            if group != "224.0.0.1":
-                groups.setdefault(dev, []).append(group)
-    return groups
 
 
 def udp_errors(ns):

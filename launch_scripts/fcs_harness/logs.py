@@ -23,7 +23,7 @@ def wait_for_line(path, what, timeout_s):
                          f"{Path(path).read_text() if Path(path).exists() else '(no log)'}")
 
 
-def wait_for_log(nodes, name, text, timeout):
+def wait_for_log(nodes, name, text, timeout=30):
     """Until process NAME of nodes (a NodeSet or NodeProcesses) has logged text; fails at once
     when it exits first, so a node that died is not waited for."""
     deadline = time.monotonic() + timeout

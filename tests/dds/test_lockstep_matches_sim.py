@@ -8,7 +8,6 @@ them, whose samples the plant and the controller never use while the primaries
 live (writer_arbiter.hpp). The set is started as a user starts it, fcs_launch run
 --set sim (config/nodesets/sim.yaml). Each run stays in its own network namespace."""
 import argparse
-import csv
 import os
 import re
 import shutil
@@ -20,7 +19,9 @@ import unittest
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
-from netns import run_isolated  # noqa: E402
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "launch_scripts"))
+from fcs_harness.netns import run_isolated  # noqa: E402
+from fcs_harness.traces import exact, read_csv  # noqa: E402
 from nodeset import NODES, NodeSet  # noqa: E402
 
 ARGS = None
@@ -57,15 +58,6 @@ def fly_lockstep(run_dir, ekf, domain, config=None, standby=False):
         wall = time.monotonic() - t0
         assert rc == 0, f"fcs_launch exited {rc}:\n{ns.log('fcs_launch')}"
     (run_dir / "wall_s").write_text(f"{wall:.3f}\n")
-
-
-def read_csv(path):
-    with open(path) as f:
-        return list(csv.DictReader(f))
-
-
-def exact(a, b):
-    return float(a).hex() == float(b).hex()
 
 
 class LockstepMatchesSim(unittest.TestCase):

@@ -4,15 +4,12 @@
 #include <stdexcept>
 
 namespace fcs {
-namespace {
 
 TrimResult trimActualPlant(const PlantConfig& plant, const TrimCondition& condition) {
   const TrimResult t = trimLevel(Airframe(plant.airframe, plant.scale), condition);
   if (!t.converged) throw std::runtime_error("ClosedLoop: trim did not converge");
   return t;
 }
-
-}  // namespace
 
 DtibsInput controllerInput(const SensorSample& m, const EkfOutput& est, ControllerFeed feed, const Vec3& y_r) {
   DtibsInput in;

@@ -2,7 +2,7 @@
 # fcs::ClosedLoopConfig. yaml-cpp stays private: the API speaks only fcs types.
 find_package(yaml-cpp REQUIRED)
 
-add_library(fcs_config src/load.cpp src/default_dir.cpp)
+add_library(fcs_config src/load.cpp src/node_files.cpp src/default_dir.cpp)
 add_library(fcs::config ALIAS fcs_config)
 target_include_directories(fcs_config PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

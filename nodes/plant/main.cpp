@@ -31,9 +31,10 @@ int main(int argc, char** argv) {
     app.add_option("--expect", expect, "nodes that must report READY before step 0");
   };
   return runNode("fcs_plant_node", "6-DOF plant simulator", argc, argv, options, [&](NodeContext& ctx) {
-    const ClosedLoop initial(ctx.config);  // trims the actual plant exactly as fcs_sim does
-    Plant plant = initial.plant();
-    SurfaceFailsafe surfaces(ctx.config.plant.Ts_s, initial.plant().truth().servo_rad, ctx.config.validation,
+    // The plant of fcs_sim's ClosedLoop: the actual plant, trimmed (the node loads no EKF or controller config).
+    const TrimResult trim = trimActualPlant(ctx.config.plant, ctx.config.scenario.trim);
+    Plant plant(ctx.config.plant, trimPlantState(trim, ctx.config.plant.actuator), trim.thrust_N);
+    SurfaceFailsafe surfaces(ctx.config.plant.Ts_s, plant.truth().servo_rad, ctx.config.validation,
                              ctx.config.failsafe);
     LatestBox<CommandIn> command_box;
     std::uint64_t flown_stamp_ns = 0;  // of the last command the failsafe took

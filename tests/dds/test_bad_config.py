@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
-"""Bad configuration makes every node exit 2 naming the file and the key,
-before any DDS entity exists (no shared-memory segment appears, inside a
-private network namespace when root): missing directory, malformed YAML,
-missing key, wrong type, out of range, a bad fault entry, a missing or
-malformed XML profiles file, and a profiles file without the named profile."""
+"""Bad configuration makes every node that loads the file exit 2 naming the file
+and the key, before any DDS entity exists (no shared-memory segment appears, inside
+a private network namespace when root): missing directory, malformed YAML,
+missing key, wrong type, out of range, a bad fault entry, a bad --param, a missing
+or malformed XML profiles file, and a profiles file without the named profile.
+A node that does not load the broken file (fcs::config::nodeFiles) starts."""
 import argparse
 import shutil
 import subprocess
@@ -54,9 +55,29 @@ class BadConfigExitsTwo(unittest.TestCase):
                 self.assertIn(part, r.stderr, f"{node}: {r.stderr}")
             self.assertEqual(shm_files() - before, set(), f"{node} created DDS shared memory before failing")
 
+    def starts(self, nodes):
+        for node in nodes:
+            exe = str(Path(ARGS.bin_dir) / f"fcs_{node}_node")
+            r = subprocess.run(isolated([exe, "--config", str(self.cfg), "--mode", "realtime", "--duration", "1",
+                                         "--sched", "other"]), capture_output=True, text=True, timeout=30)
+            self.assertEqual(r.returncode, 0, f"{node}: {r.stderr}")
+
     def test_malformed_yaml_names_file_line_and_column(self):
         self.edit("ekf.yaml", "qx_factor: 0.02", "qx_factor: [0.02")
-        self.expect(str(self.cfg / "ekf.yaml"), "YAML syntax error at line")
+        self.expect(str(self.cfg / "ekf.yaml"), "YAML syntax error at line", nodes=["ekf"])
+
+    def test_a_broken_file_stops_only_the_node_that_loads_it(self):
+        self.edit("controller.yaml", "c1: 0.98", "c1: 1.5")
+        self.expect(str(self.cfg / "controller.yaml"), "c1: must be in (0, 1), got 1.5", nodes=["controller"])
+        self.starts(["noise", "ekf", "reference"])
+
+    def test_bad_param_is_named_with_what_is_allowed(self):
+        self.expect("--param controller.c1=2: config error: ", "controller.yaml: c1: must be in (0, 1), got 2",
+                    extra=["--param", "controller.c1=2"], nodes=["controller"])
+        self.expect("--param controller.filter1.wn=6: config error: ", "filter1.wn: unknown key; allowed keys: wn_radps",
+                    extra=["--param", "controller.filter1.wn=6"], nodes=["controller"])
+        self.expect("--param controller.c1=0.9: config error: a file this node does not load: controller; allowed: "
+                    "airframe, plant, ", extra=["--param", "controller.c1=0.9"], nodes=["ekf", "noise", "reference"])
 
     def test_missing_key_is_named(self):
         self.edit("failsafe.yaml", "  recover_s: 0.1", "")
@@ -64,7 +85,7 @@ class BadConfigExitsTwo(unittest.TestCase):
 
     def test_wrong_type_says_what_is_expected(self):
         self.edit("controller.yaml", "c1: 0.98", "c1: fast")
-        self.expect(str(self.cfg / "controller.yaml"), "c1: expected a number, got 'fast'")
+        self.expect(str(self.cfg / "controller.yaml"), "c1: expected a number, got 'fast'", nodes=["controller"])
 
     def test_out_of_range_says_the_allowed_range(self):
         self.edit("failsafe.yaml", "hold_s: 0.2", "hold_s: -1")

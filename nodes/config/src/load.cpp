@@ -20,8 +20,10 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::string message(const std::string& file, const std::string& key, const std::string& reason) {
-  return "config error: " + file + ": " + (key.empty() ? "" : key + ": ") + reason;
+std::string message(const std::string& param, const std::string& file, const std::string& key,
+                    const std::string& reason) {
+  return (param.empty() ? "" : "--param " + param + ": ") + "config error: " + (file.empty() ? "" : file + ": ") +
+         (key.empty() ? "" : key + ": ") + reason;
 }
 
 std::string num(double v) {
@@ -159,17 +161,63 @@ class Map {
   std::vector<std::string> keys_;
 };
 
-Map openFile(const fs::path& file) {
+/// A --param override of one key of one file.
+struct Override {
+  std::string text;  ///< as given: FILE.KEY=VALUE
+  std::string file;  ///< a name of configFiles()
+  std::string key;   ///< dotted path
+  std::string value; ///< YAML text
+};
+
+std::string yamlProblem(const YAML::Exception& e, const std::string& where) {
+  if (e.mark.is_null()) return "YAML error" + where + ": " + e.msg;
+  return "YAML syntax error" + where + " at line " + std::to_string(e.mark.line + 1) + ", column " +
+         std::to_string(e.mark.column + 1) + ": " + e.msg;
+}
+
+/// Replaces the key of `o` in `root` by its value. The key must be there: the file's own
+/// keys are the allowed ones (a valid file has every key).
+void apply(YAML::Node root, const std::string& name, const Override& o) {
+  YAML::Node node = root;
+  std::string path;
+  for (std::size_t from = 0;;) {
+    const std::size_t dot = o.key.find('.', from);
+    const std::string part = o.key.substr(from, dot == std::string::npos ? std::string::npos : dot - from);
+    const std::string parent = path;
+    path += (path.empty() ? "" : ".") + part;
+    if (!node.IsMap()) throw ConfigError(name, parent, "not a map, has no key '" + part + "'", o.text);
+    const YAML::Node& lookup = node;  // const lookup: does not insert the key
+    if (!lookup[part].IsDefined()) {
+      std::vector<std::string> keys;
+      for (const auto& kv : lookup) keys.push_back(kv.first.Scalar());
+      throw ConfigError(name, path, "unknown key; allowed keys: " + joined(keys), o.text);
+    }
+    if (dot == std::string::npos) {
+      try {
+        node[part] = YAML::Load(o.value);
+      } catch (const YAML::Exception& e) {
+        throw ConfigError(name, path, yamlProblem(e, " in the value"), o.text);
+      }
+      return;
+    }
+    node.reset(node[part]);  // rebinds: "=" would overwrite the tree
+    from = dot + 1;
+  }
+}
+
+/// The file, parsed, with the overrides of it applied.
+Map openFile(const fs::path& file, const std::vector<Override>& overrides = {}) {
   const std::string name = file.string();
   std::ifstream in(file);
   if (!fs::is_regular_file(file) || !in) throw ConfigError(name, "", "cannot open file (missing or unreadable)");
+  YAML::Node root;
   try {
-    return Map(Value{YAML::Load(in), name, ""});
+    root = YAML::Load(in);
   } catch (const YAML::Exception& e) {
-    if (e.mark.is_null()) throw ConfigError(name, "", "YAML error: " + e.msg);
-    throw ConfigError(name, "", "YAML syntax error at line " + std::to_string(e.mark.line + 1) + ", column " +
-                                    std::to_string(e.mark.column + 1) + ": " + e.msg);
+    throw ConfigError(name, "", yamlProblem(e, ""));
   }
+  for (const Override& o : overrides) apply(root, name, o);
+  return Map(Value{root, name, ""});
 }
 
 /// deg -> rad; .inf (no limit) becomes the core's "unlimited" value.
@@ -179,8 +227,7 @@ Vec3 limitRad(const Vec3& deg, const Vec3& unlimited) {
   return rad;
 }
 
-void loadPlant(const fs::path& file, PlantConfig& p) {
-  Map m = openFile(file);
+void readPlant(Map m, PlantConfig& p) {
   p.Ts_s = m.get<double>("sample_period_s", leftOpen(0, 0.1));
   p.substeps = m.get<int>("rk4_substeps", closed(1, 100));
   Map u = m.map("uncertainty");
@@ -194,8 +241,7 @@ void loadPlant(const fs::path& file, PlantConfig& p) {
   m.finish();
 }
 
-ActuatorConfig loadActuators(const fs::path& file) {
-  Map m = openFile(file);
+ActuatorConfig readActuators(Map m) {
   ActuatorConfig a;
   a.wn_radps = m.get<double>("wn_radps", leftOpen(0, 1000));
   a.zeta = m.get<double>("zeta", leftOpen(0, 10));
@@ -254,7 +300,7 @@ SensorFault readFault(Map m, int max_delay_samples) {
   return f;
 }
 
-NoiseConfig loadNoise(const fs::path& file) {
+NoiseConfig readNoise(Map m) {
   struct Channel {
     const char* key;
     double max;  ///< sigma in [0, max], bias in [-max, max], as written
@@ -266,7 +312,6 @@ NoiseConfig loadNoise(const fs::path& file) {
       {"r_degps", 1000, true},   {"phi_deg", 90, true},     {"theta_deg", 90, true},   {"psi_deg", 90, true},
       {"V_mps", 50, false},      {"h_m", 1000, false},      {"servo_a_deg", 90, true}, {"servo_e_deg", 90, true},
       {"servo_r_deg", 90, true}};
-  Map m = openFile(file);
   NoiseConfig n;
   n.switch_on_s = m.get<double>("switch_on_s", closed(0, 86400));
   for (const bool is_sigma : {true, false}) {
@@ -294,8 +339,7 @@ NoiseConfig loadNoise(const fs::path& file) {
   return n;
 }
 
-EkfConfig loadEkf(const fs::path& file, double Ts_s) {
-  Map m = openFile(file);
+EkfConfig readEkf(Map m, double Ts_s) {
   EkfConfig e;
   e.Ts_s = Ts_s;
   const char* const kSigma[5] = {"sigma_alpha_deg", "sigma_beta_deg", "sigma_p_degps", "sigma_q_degps",
@@ -324,8 +368,7 @@ CommandFilterConfig readFilter(Map m, const char* magnitude_key, const char* rat
   return f;
 }
 
-DtibsConfig loadController(const fs::path& file, double Ts_s, ControllerFeed& feed) {
-  Map m = openFile(file);
+DtibsConfig readController(Map m, double Ts_s, ControllerFeed& feed) {
   DtibsConfig c;
   c.Ts_s = Ts_s;
   c.c1 = m.get<double>("c1", openRange(0, 1));
@@ -352,8 +395,7 @@ DtibsConfig loadController(const fs::path& file, double Ts_s, ControllerFeed& fe
   return c;
 }
 
-void loadFailsafe(const fs::path& file, ValidationConfig& v, FailsafeConfig& f) {
-  Map m = openFile(file);
+void readFailsafe(Map m, ValidationConfig& v, FailsafeConfig& f) {
   Map val = m.map("validation");
   v.alpha_beta_max_rad = deg2rad(val.get<double>("alpha_beta_max_deg", leftOpen(0, 180)));
   v.rate_max_radps = val.get<double>("rate_max_radps", leftOpen(0, 1000));
@@ -383,13 +425,7 @@ void loadFailsafe(const fs::path& file, ValidationConfig& v, FailsafeConfig& f) 
   m.finish();
 }
 
-}  // namespace
-
-ConfigError::ConfigError(const std::string& file_path, const std::string& key_path, const std::string& why)
-    : std::runtime_error(message(file_path, key_path, why)), file(file_path), key(key_path), reason(why) {}
-
-AirframeConfig loadAirframe(const fs::path& file) {
-  Map m = openFile(file);
+AirframeConfig readAirframe(Map m) {
   AirframeConfig a;
   Map geo = m.map("geometry");
   a.b_m = geo.get<double>("b_m", leftOpen(0, 100));
@@ -450,8 +486,7 @@ AirframeConfig loadAirframe(const fs::path& file) {
   return a;
 }
 
-ScenarioConfig loadScenario(const fs::path& file) {
-  Map m = openFile(file);
+ScenarioConfig readScenario(Map m) {
   ScenarioConfig s;
   s.duration_s = m.get<double>("duration_s", leftOpen(0, 86400));
   Map trim = m.map("trim");
@@ -475,6 +510,50 @@ ScenarioConfig loadScenario(const fs::path& file) {
   return s;
 }
 
+/// FILE.KEY.PATH=VALUE, FILE one of `files`.
+Override parseOverride(const std::string& text, const std::vector<std::string>& files) {
+  const std::size_t eq = text.find('=');
+  const std::size_t dot = text.find('.');
+  if (eq == std::string::npos || dot == std::string::npos || dot == 0 || dot + 1 >= eq)
+    throw ConfigError("", "", "expected FILE.KEY=VALUE (e.g. controller.c1=0.97, controller.filter1.wn_radps=6)",
+                      text);
+  Override o{text, text.substr(0, dot), text.substr(dot + 1, eq - dot - 1), text.substr(eq + 1)};
+  if (std::find(files.begin(), files.end(), o.file) == files.end()) {
+    const auto& all = configFiles();
+    const bool known = std::find(all.begin(), all.end(), o.file) != all.end();
+    throw ConfigError("", "", (known ? "a file this node does not load: " + o.file
+                                     : "unknown config file '" + o.file + "'") +
+                                  "; allowed: " + joined(files), text);
+  }
+  return o;
+}
+
+/// Was the value at `key` of `file` made by `o`? (The key itself or a part of it: "c1", "g2bar[1]".)
+bool madeBy(const Override& o, const std::string& file, const std::string& key, const fs::path& path) {
+  if (path.string() != file || key.compare(0, o.key.size(), o.key) != 0) return false;
+  return key.size() == o.key.size() || key[o.key.size()] == '.' || key[o.key.size()] == '[';
+}
+
+}  // namespace
+
+ConfigError::ConfigError(const std::string& file_path, const std::string& key_path, const std::string& why,
+                         const std::string& param_text)
+    : std::runtime_error(message(param_text, file_path, key_path, why)),
+      file(file_path),
+      key(key_path),
+      reason(why),
+      param(param_text) {}
+
+const std::vector<std::string>& configFiles() {
+  static const std::vector<std::string> files = {"airframe",   "actuators", "plant",   "noise",
+                                                 "ekf",        "controller", "failsafe", "scenario"};
+  return files;
+}
+
+AirframeConfig loadAirframe(const fs::path& file) { return readAirframe(openFile(file)); }
+
+ScenarioConfig loadScenario(const fs::path& file) { return readScenario(openFile(file)); }
+
 std::vector<std::string> availableScenarios(const fs::path& dir) {
   std::vector<std::string> names;
   std::error_code ec;
@@ -485,36 +564,67 @@ std::vector<std::string> availableScenarios(const fs::path& dir) {
 }
 
 ClosedLoopConfig loadConfig(const fs::path& dir, const std::string& scenario_name) {
-  ClosedLoopConfig c;
-  c.plant.airframe = loadAirframe(dir / "airframe.yaml");
-  c.plant.actuator = loadActuators(dir / "actuators.yaml");
-  loadPlant(dir / "plant.yaml", c.plant);
-  c.noise = loadNoise(dir / "noise.yaml");
-  c.ekf = loadEkf(dir / "ekf.yaml", c.plant.Ts_s);
-  c.controller = loadController(dir / "controller.yaml", c.plant.Ts_s, c.feed);
-  const fs::path failsafe = dir / "failsafe.yaml";
-  loadFailsafe(failsafe, c.validation, c.failsafe);
-  // The plant must accept what the controller commands at its saturation.
-  if (c.validation.surface_max_rad < c.controller.surface_limit_rad)
-    throw ConfigError(failsafe.string(), "validation.surface_max_deg",
-                      "must be at least controller.yaml surface_limit_deg (" +
-                          num(rad2deg(c.controller.surface_limit_rad)) + "), got " +
-                          num(rad2deg(c.validation.surface_max_rad)));
+  return loadFiles(dir, scenario_name, configFiles());
+}
 
+ClosedLoopConfig loadFiles(const fs::path& dir, const std::string& scenario_name, const std::vector<std::string>& files,
+                           const std::vector<std::string>& params) {
+  std::vector<std::string> loaded = {"airframe", "plant"};  // shared by every node
+  for (const std::string& f : configFiles())
+    if (std::find(files.begin(), files.end(), f) != files.end() && f != "airframe" && f != "plant") loaded.push_back(f);
+  std::vector<Override> overrides;
+  for (const std::string& p : params) overrides.push_back(parseOverride(p, loaded));
+  const auto has = [&loaded](const char* f) { return std::find(loaded.begin(), loaded.end(), f) != loaded.end(); };
   const fs::path scenario = dir / "scenarios" / (scenario_name + ".yaml");
-  const std::vector<std::string> names = availableScenarios(dir);
-  if (std::find(names.begin(), names.end(), scenario_name) == names.end())
-    throw ConfigError(scenario.string(), "", "unknown scenario '" + scenario_name + "'; available: " + joined(names));
-  c.scenario = loadScenario(scenario);
-  // The run has llround(duration / period) samples: none at all is no run, and
-  // more than an int64 holds has no defined count (llround's result is unspecified).
-  const double samples = c.scenario.duration_s / c.plant.Ts_s;
-  if (!(samples >= 0.5 && samples < 9.2e18))
-    throw ConfigError(scenario.string(), "duration_s",
-                      "must make between 1 and 9.2e18 samples of the " + num(c.plant.Ts_s) +
-                          " s sample period (plant.yaml), got " + num(c.scenario.duration_s) + " s = " + num(samples) +
-                          " samples");
+  const auto path = [&](const std::string& f) { return f == "scenario" ? scenario : dir / (f + ".yaml"); };
+  const auto open = [&](const std::string& f) {
+    std::vector<Override> mine;
+    for (const Override& o : overrides)
+      if (o.file == f) mine.push_back(o);
+    return openFile(path(f), mine);
+  };
+  ClosedLoopConfig c;
+  try {
+    c.plant.airframe = readAirframe(open("airframe"));
+    if (has("actuators")) c.plant.actuator = readActuators(open("actuators"));
+    readPlant(open("plant"), c.plant);
+    if (has("noise")) c.noise = readNoise(open("noise"));
+    if (has("ekf")) c.ekf = readEkf(open("ekf"), c.plant.Ts_s);
+    if (has("controller")) c.controller = readController(open("controller"), c.plant.Ts_s, c.feed);
+    if (has("failsafe")) readFailsafe(open("failsafe"), c.validation, c.failsafe);
+    // The plant must accept what the controller commands at its saturation.
+    if (has("failsafe") && has("controller") && c.validation.surface_max_rad < c.controller.surface_limit_rad)
+      throw ConfigError(path("failsafe").string(), "validation.surface_max_deg",
+                        "must be at least controller.yaml surface_limit_deg (" +
+                            num(rad2deg(c.controller.surface_limit_rad)) + "), got " +
+                            num(rad2deg(c.validation.surface_max_rad)));
+    if (has("scenario")) {
+      const std::vector<std::string> names = availableScenarios(dir);
+      if (std::find(names.begin(), names.end(), scenario_name) == names.end())
+        throw ConfigError(scenario.string(), "",
+                          "unknown scenario '" + scenario_name + "'; available: " + joined(names));
+      c.scenario = readScenario(open("scenario"));
+      // The run has llround(duration / period) samples: none at all is no run, and
+      // more than an int64 holds has no defined count (llround's result is unspecified).
+      const double samples = c.scenario.duration_s / c.plant.Ts_s;
+      if (!(samples >= 0.5 && samples < 9.2e18))
+        throw ConfigError(scenario.string(), "duration_s",
+                          "must make between 1 and 9.2e18 samples of the " + num(c.plant.Ts_s) +
+                              " s sample period (plant.yaml), got " + num(c.scenario.duration_s) + " s = " +
+                              num(samples) + " samples");
+    }
+  } catch (const ConfigError& e) {
+    if (e.param.empty())
+      for (auto o = overrides.rbegin(); o != overrides.rend(); ++o)  // the last one given wins
+        if (madeBy(*o, e.file, e.key, path(o->file))) throw ConfigError(e.file, e.key, e.reason, o->text);
+    throw;
+  }
   return c;
+}
+
+void checkOverrides(const fs::path& dir, const std::string& node, const std::vector<std::string>& params,
+                    const std::string& scenario_name) {
+  loadFiles(dir, scenario_name, nodeFiles(node), params);
 }
 
 }  // namespace fcs::config

@@ -147,6 +147,11 @@ void addNodeOptions(CLI::App& app, NodeOptions& o) {
                                                  "'_', '-' or '.' (or '*', every vehicle, for a monitor)";
           },
           "NAME"));
+  app.add_option("--param", o.params,
+                 "FILE.KEY=VALUE: override a key of this node's config file FILE (e.g. controller.c1=0.97, "
+                 "controller.filter1.wn_radps=6, ekf.sigma_alpha_deg=0.5, plant.disturbance.d1_radps=[0,0,0]); "
+                 "checked as the file is; repeatable")
+      ->allow_extra_args(false);  // one value per --param
   app.add_option("--secure", o.secure_dir,
                  "DDS-Security: DIR/ca_cert.pem, DIR/governance.smime, DIR/<node>/ identity and permissions "
                  "(launch_scripts/make_security.sh DIR)");
@@ -224,10 +229,11 @@ void HealthReporter::loop() {
   }
 }
 
-NodeContext::NodeContext(const std::string& node_name, const NodeOptions& node_options)
+NodeContext::NodeContext(const std::string& node_name, const std::string& kind, const NodeOptions& node_options)
     : name(node_name),
       options(node_options),
-      config(config::loadConfig(node_options.config_dir, node_options.scenario)),
+      config(config::loadFiles(node_options.config_dir, node_options.scenario, config::nodeFiles(kind),
+                               node_options.params)),
       mode(node_options.mode == "realtime" ? RunMode::kRealtime : RunMode::kLockstep),
       log(makeLogger(node_name, node_options)),
       participant(ddsOptions(node_name, node_options)) {}
@@ -324,7 +330,7 @@ int runNode(const std::string& name, const std::string& description, int argc, c
     return config ? 2 : 1;
   };
   try {
-    NodeContext ctx(node, options);
+    NodeContext ctx(node, name, options);
     int rc = 0;
     try {
       rc = body(ctx);

@@ -51,6 +51,10 @@ std::int64_t scenarioSteps(const ClosedLoopConfig& config);
 DtibsInput controllerInput(const SensorSample& measured, const EkfOutput& estimate, ControllerFeed feed,
                            const Vec3& y_r);
 
+/// The trim of the actual plant (its airframe scaled by the uncertainty) at the
+/// scenario's condition, where ClosedLoop starts its plant; throws when it does not converge.
+TrimResult trimActualPlant(const PlantConfig& plant, const TrimCondition& condition);
+
 /// The surfaces the controller holds in hold-trim mode: the trim of the nominal
 /// airframe (the controller does not know the actual one).
 Vec3 nominalTrimSurfaces(const ClosedLoopConfig& config);

@@ -45,6 +45,8 @@ struct NodeOptions {
   bool standby = false;
   /// The vehicle (DDS partition) of the node (DdsOptions::vehicle); "" the default partition.
   std::string vehicle;
+  /// --param FILE.KEY=VALUE overrides of the node's config files (fcs::config::loadFiles).
+  std::vector<std::string> params;
 };
 
 /// What a node is to a vehicle: a flight node belongs to one vehicle; a monitor may
@@ -54,7 +56,7 @@ enum class NodeRole { kFlight, kMonitor };
 /// The ownership strength of a primary node's writers and of a standby's.
 constexpr std::uint16_t kPrimaryStrength = 2, kStandbyStrength = 1;
 
-/// --config DIR --domain N --profile NAME --mode lockstep|realtime --log-level L (+ a few more).
+/// --config DIR --domain N --profile NAME --mode lockstep|realtime --log-level L --param F.K=V (+ a few more).
 void addNodeOptions(CLI::App& app, NodeOptions& options);
 
 /// Set by SIGINT/SIGTERM.
@@ -123,11 +125,14 @@ class HealthReporter {
 /// logger, signal handling, participant; run() adds the executor and health.
 class NodeContext {
  public:
-  NodeContext(const std::string& name, const NodeOptions& options);
+  /// Loads the config files of `kind` (the executable: fcs::config::nodeFiles) with --param.
+  NodeContext(const std::string& name, const std::string& kind, const NodeOptions& options);
 
   const std::string name;
   const NodeOptions options;
-  ClosedLoopConfig config;  ///< nodes may adjust it (e.g. the controller's feed) before use
+  /// Nodes may adjust it (e.g. the controller's feed) before use. Only the parts of the
+  /// node's files (fcs::config::nodeFiles) are loaded; the others hold the core's defaults.
+  ClosedLoopConfig config;
   const RunMode mode;
   std::shared_ptr<spdlog::logger> log;
   Wakeup wakeup;

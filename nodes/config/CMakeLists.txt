@@ -2,7 +2,9 @@
 # fcs::ClosedLoopConfig. yaml-cpp stays private: the API speaks only fcs types.
 find_package(yaml-cpp REQUIRED)
 
-add_library(fcs_config src/load.cpp src/node_files.cpp src/default_dir.cpp)
+add_library(fcs_config src/load.cpp src/node_files.cpp src/default_dir.cpp
+  src/params/params.cpp src/params/actuators.cpp src/params/plant.cpp src/params/ekf.cpp src/params/controller.cpp
+  src/params/failsafe.cpp)
 add_library(fcs::config ALIAS fcs_config)
 target_include_directories(fcs_config PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -20,3 +22,7 @@ target_compile_definitions(fcs_config PRIVATE
 set_target_properties(fcs_config PROPERTIES EXPORT_NAME config)
 install(TARGETS fcs_config EXPORT fcsTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+# fcs_params_doc: docs/parameters.md from the parameter declarations (test parameters_md_generated).
+add_executable(fcs_params_doc params_doc.cpp)
+target_link_libraries(fcs_params_doc PRIVATE fcs_config)

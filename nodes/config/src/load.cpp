@@ -1,5 +1,7 @@
 #include "fcs/config/load.hpp"
 
+#include "fcs/config/params.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -8,6 +10,7 @@
 #include <fstream>
 #include <iomanip>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <type_traits>
 #include <utility>
@@ -37,19 +40,6 @@ std::string joined(const std::vector<std::string>& items) {
   for (const std::string& s : items) out += (out.empty() ? "" : ", ") + s;
   return out.empty() ? "(none)" : out;
 }
-
-/// Allowed interval of a numeric value (bounds excluded when *_open). The
-/// default admits every finite number; NaN is never inside.
-struct Range {
-  double lo = -kInf, hi = kInf;
-  bool lo_open = true, hi_open = true;
-
-  bool contains(double v) const { return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi); }
-  std::string str() const { return (lo_open ? "(" : "[") + num(lo) + ", " + num(hi) + (hi_open ? ")" : "]"); }
-};
-constexpr Range closed(double lo, double hi) { return {lo, hi, false, false}; }    // [lo, hi]
-constexpr Range leftOpen(double lo, double hi) { return {lo, hi, true, false}; }   // (lo, hi]
-constexpr Range openRange(double lo, double hi) { return {lo, hi, true, true}; }   // (lo, hi)
 
 std::string describe(const YAML::Node& n) {
   switch (n.Type()) {
@@ -81,17 +71,25 @@ struct Decode<std::string> {
   }
 };
 
-/// A node of a config file and where it is (file, dotted key path), for error messages.
+/// A node of a config file and where it is (file, dotted key path), for error messages,
+/// and the file's name in configFiles() (for its declarations, params.hpp).
 struct Value {
   YAML::Node node;
-  std::string file, path;
+  std::string file, path, name;
 
   [[noreturn]] void fail(const std::string& reason) const { throw ConfigError(file, path, reason); }
   Value element(std::size_t i) const {
     const YAML::Node& n = node;
-    return {n[i], file, path + "[" + std::to_string(i) + "]"};
+    return {n[i], file, path + "[" + std::to_string(i) + "]", name};
   }
 };
+
+/// The declared type of each T of read<T>.
+template <class T>
+constexpr ParamType kTypeOf = std::is_same_v<T, bool>     ? ParamType::kBool
+                              : std::is_same_v<T, Vec3>   ? ParamType::kVec3
+                              : std::is_same_v<T, double> ? ParamType::kNumber
+                                                          : ParamType::kInteger;
 
 /// The one typed read: `v` as a T (double, int, std::uint64_t, bool, std::string
 /// or Vec3 = a sequence of 3 numbers), numbers within `range`.
@@ -123,7 +121,7 @@ class Map {
   Value at(const std::string& key) {
     keys_.push_back(key);
     const YAML::Node& n = v_.node;  // const lookup: does not insert the key
-    Value child{n[key], v_.file, join(key)};
+    Value child{n[key], v_.file, join(key), v_.name};
     if (!child.node.IsDefined()) child.fail("missing required key");
     return child;
   }
@@ -131,6 +129,18 @@ class Map {
   T get(const std::string& key, const Range& range = {}) {
     return read<T>(at(key), range);
   }
+  /// A declared key (params.hpp): its type and range are the declaration's; `above`
+  /// replaces the declared lower bound by an open one (a cross-key range: V_max > V_min).
+  template <class T>
+  T param(const std::string& key, std::optional<double> above = std::nullopt) {
+    const ParamDecl& d = declared(key);
+    if (d.type != kTypeOf<T>) throw std::logic_error("config: " + v_.name + "." + join(key) + " read as another type");
+    Range range = d.range;
+    if (above) range = {*above, range.hi, true, range.hi_open};
+    return get<T>(key, range);
+  }
+  /// Index of a declared choice's value in its choices.
+  int choice(const std::string& key) { return choice(key, declared(key).choices); }
   Map map(const std::string& key) { return Map(at(key)); }
   /// Index of the string value in `options`.
   int choice(const std::string& key, const std::vector<std::string>& options) {
@@ -156,6 +166,12 @@ class Map {
 
  private:
   std::string join(const std::string& key) const { return v_.path.empty() ? key : v_.path + "." + key; }
+  /// A key the loader reads as declared must be declared: no check without its declaration.
+  const ParamDecl& declared(const std::string& key) const {
+    const ParamDecl* d = findParam(v_.name, join(key));
+    if (!d) throw std::logic_error("config: " + v_.name + "." + join(key) + " is not declared (params.hpp)");
+    return *d;
+  }
 
   Value v_;
   std::vector<std::string> keys_;
@@ -205,8 +221,8 @@ void apply(YAML::Node root, const std::string& name, const Override& o) {
   }
 }
 
-/// The file, parsed, with the overrides of it applied.
-Map openFile(const fs::path& file, const std::vector<Override>& overrides = {}) {
+/// The file of configFiles() `name`, parsed, with the overrides of it applied.
+Map openFile(const fs::path& file, const std::string& name_in_dir, const std::vector<Override>& overrides = {}) {
   const std::string name = file.string();
   std::ifstream in(file);
   if (!fs::is_regular_file(file) || !in) throw ConfigError(name, "", "cannot open file (missing or unreadable)");
@@ -217,7 +233,7 @@ Map openFile(const fs::path& file, const std::vector<Override>& overrides = {}) 
     throw ConfigError(name, "", yamlProblem(e, ""));
   }
   for (const Override& o : overrides) apply(root, name, o);
-  return Map(Value{root, name, ""});
+  return Map(Value{root, name, "", name_in_dir});
 }
 
 /// deg -> rad; .inf (no limit) becomes the core's "unlimited" value.
@@ -228,26 +244,25 @@ Vec3 limitRad(const Vec3& deg, const Vec3& unlimited) {
 }
 
 void readPlant(Map m, PlantConfig& p) {
-  p.Ts_s = m.get<double>("sample_period_s", leftOpen(0, 0.1));
-  p.substeps = m.get<int>("rk4_substeps", closed(1, 100));
+  p.Ts_s = m.param<double>("sample_period_s");
+  p.substeps = m.param<int>("rk4_substeps");
   Map u = m.map("uncertainty");
-  const Range kF = closed(-0.9, 2.0);
-  p.scale = {1 + u.get<double>("CL", kF), 1 + u.get<double>("CD", kF), 1 + u.get<double>("CY", kF),
-             1 + u.get<double>("Cl", kF), 1 + u.get<double>("Cm", kF), 1 + u.get<double>("Cn", kF)};
+  p.scale = {1 + u.param<double>("CL"), 1 + u.param<double>("CD"), 1 + u.param<double>("CY"),
+             1 + u.param<double>("Cl"), 1 + u.param<double>("Cm"), 1 + u.param<double>("Cn")};
   u.finish();
   Map d = m.map("disturbance");
-  p.disturbance.d1_radps = d.get<Vec3>("d1_radps", closed(-1, 1));
+  p.disturbance.d1_radps = d.param<Vec3>("d1_radps");
   d.finish();
   m.finish();
 }
 
 ActuatorConfig readActuators(Map m) {
   ActuatorConfig a;
-  a.wn_radps = m.get<double>("wn_radps", leftOpen(0, 1000));
-  a.zeta = m.get<double>("zeta", leftOpen(0, 10));
-  a.position_limit_rad = deg2rad(m.get<double>("position_limit_deg", leftOpen(0, 90)));
-  a.rate_limit_radps = deg2rad(m.get<double>("rate_limit_degps", leftOpen(0, 2000)));
-  a.bias_rad = deg2rad(m.get<double>("bias_deg", closed(-10, 10)));
+  a.wn_radps = m.param<double>("wn_radps");
+  a.zeta = m.param<double>("zeta");
+  a.position_limit_rad = deg2rad(m.param<double>("position_limit_deg"));
+  a.rate_limit_radps = deg2rad(m.param<double>("rate_limit_degps"));
+  a.bias_rad = deg2rad(m.param<double>("bias_deg"));
   m.finish();
   return a;
 }
@@ -344,26 +359,24 @@ EkfConfig readEkf(Map m, double Ts_s) {
   e.Ts_s = Ts_s;
   const char* const kSigma[5] = {"sigma_alpha_deg", "sigma_beta_deg", "sigma_p_degps", "sigma_q_degps",
                                  "sigma_r_degps"};
-  for (int i = 0; i < 5; ++i)
-    e.sigma_meas[i] = deg2rad(m.get<double>(kSigma[i], i < 2 ? leftOpen(0, 90) : leftOpen(0, 1000)));
-  e.qx_factor = m.get<double>("qx_factor", closed(0, 100));
-  e.qu_sigma_rad = deg2rad(m.get<double>("qu_sigma_deg", closed(0, 25)));
-  e.joseph_form = m.get<bool>("joseph_form");
-  e.nis_gate = m.get<double>("nis_gate", leftOpen(0, kInf));
-  e.nis_reset_after = m.get<int>("nis_reset_after", closed(1, 100000));
-  e.max_predict_s = m.get<double>("max_predict_s", closed(0, 10));
+  for (int i = 0; i < 5; ++i) e.sigma_meas[i] = deg2rad(m.param<double>(kSigma[i]));
+  e.qx_factor = m.param<double>("qx_factor");
+  e.qu_sigma_rad = deg2rad(m.param<double>("qu_sigma_deg"));
+  e.joseph_form = m.param<bool>("joseph_form");
+  e.nis_gate = m.param<double>("nis_gate");
+  e.nis_reset_after = m.param<int>("nis_reset_after");
+  e.max_predict_s = m.param<double>("max_predict_s");
   m.finish();
   return e;
 }
 
 CommandFilterConfig readFilter(Map m, const char* magnitude_key, const char* rate_key, const char* accel_key) {
-  const Range kLimit = leftOpen(0, kInf);
   CommandFilterConfig f;
-  f.wn_radps = m.get<double>("wn_radps", leftOpen(0, 1000));
-  f.zeta = m.get<double>("zeta", leftOpen(0, 10));
-  f.magnitude_limit = limitRad(m.get<Vec3>(magnitude_key, kLimit), CommandFilterConfig{}.magnitude_limit);
-  f.rate_limit = limitRad(m.get<Vec3>(rate_key, kLimit), CommandFilterConfig{}.rate_limit);
-  f.accel_limit = limitRad(m.get<Vec3>(accel_key, kLimit), CommandFilterConfig{}.accel_limit);
+  f.wn_radps = m.param<double>("wn_radps");
+  f.zeta = m.param<double>("zeta");
+  f.magnitude_limit = limitRad(m.param<Vec3>(magnitude_key), CommandFilterConfig{}.magnitude_limit);
+  f.rate_limit = limitRad(m.param<Vec3>(rate_key), CommandFilterConfig{}.rate_limit);
+  f.accel_limit = limitRad(m.param<Vec3>(accel_key), CommandFilterConfig{}.accel_limit);
   m.finish();
   return f;
 }
@@ -371,56 +384,55 @@ CommandFilterConfig readFilter(Map m, const char* magnitude_key, const char* rat
 DtibsConfig readController(Map m, double Ts_s, ControllerFeed& feed) {
   DtibsConfig c;
   c.Ts_s = Ts_s;
-  c.c1 = m.get<double>("c1", openRange(0, 1));
-  c.c2 = m.get<double>("c2", openRange(0, 1));
-  c.g2bar = m.get<Vec3>("g2bar_radps2_per_rad", closed(-1e4, 1e4));
+  c.c1 = m.param<double>("c1");
+  c.c2 = m.param<double>("c2");
+  c.g2bar = m.param<Vec3>("g2bar_radps2_per_rad");
   for (int i = 0; i < 3; ++i)
     if (c.g2bar[i] == 0.0)
       m.fail("g2bar_radps2_per_rad[" + std::to_string(i) + "]", "must be nonzero (the controller inverts g2bar)");
   c.filter1 = readFilter(m.map("filter1"), "magnitude_limit_deg", "rate_limit_degps", "accel_limit_degps2");
   c.filter2 = readFilter(m.map("filter2"), "magnitude_limit_degps", "rate_limit_degps2", "accel_limit_degps3");
   Map r = m.map("robust");
-  c.lambda1 = r.get<Vec3>("lambda1_per_sample", closed(0, 2));
-  c.lambda2 = r.get<Vec3>("lambda2_per_sample", closed(0, 2));
-  c.zeta1_limit_rad = r.get<Vec3>("zeta1_limit_rad", leftOpen(0, 10));
-  c.zeta2_limit_radps = r.get<Vec3>("zeta2_limit_radps", leftOpen(0, 10));
+  c.lambda1 = r.param<Vec3>("lambda1_per_sample");
+  c.lambda2 = r.param<Vec3>("lambda2_per_sample");
+  c.zeta1_limit_rad = r.param<Vec3>("zeta1_limit_rad");
+  c.zeta2_limit_radps = r.param<Vec3>("zeta2_limit_radps");
   r.finish();
   Map fil = m.map("fil");
-  c.fil_gain = fil.get<double>("gain", closed(0, 1));
-  c.fil_alpha = fil.get<double>("alpha", leftOpen(0, 1));
+  c.fil_gain = fil.param<double>("gain");
+  c.fil_alpha = fil.param<double>("alpha");
   fil.finish();
-  c.surface_limit_rad = deg2rad(m.get<double>("surface_limit_deg", leftOpen(0, 90)));
-  feed = m.choice("feed", {"ekf", "raw"}) == 0 ? ControllerFeed::kEkf : ControllerFeed::kRaw;
+  c.surface_limit_rad = deg2rad(m.param<double>("surface_limit_deg"));
+  feed = m.choice("feed") == 0 ? ControllerFeed::kEkf : ControllerFeed::kRaw;
   m.finish();
   return c;
 }
 
 void readFailsafe(Map m, ValidationConfig& v, FailsafeConfig& f) {
   Map val = m.map("validation");
-  v.alpha_beta_max_rad = deg2rad(val.get<double>("alpha_beta_max_deg", leftOpen(0, 180)));
-  v.rate_max_radps = val.get<double>("rate_max_radps", leftOpen(0, 1000));
-  v.phi_max_rad = deg2rad(val.get<double>("phi_max_deg", leftOpen(0, 180)));
-  v.theta_max_rad = deg2rad(val.get<double>("theta_max_deg", leftOpen(0, 90)));
-  v.V_min_mps = val.get<double>("V_min_mps", closed(0, 1000));
-  v.V_max_mps = val.get<double>("V_max_mps", leftOpen(v.V_min_mps, 1000));
-  v.h_min_m = val.get<double>("h_min_m", closed(-1e4, 1e5));
-  v.h_max_m = val.get<double>("h_max_m", leftOpen(v.h_min_m, 1e5));
-  v.surface_max_rad = deg2rad(val.get<double>("surface_max_deg", leftOpen(0, 90)));
-  v.thrust_max_N = val.get<double>("thrust_max_N", leftOpen(0, 1e6));
-  v.max_future_s = val.get<double>("max_future_s", closed(0, 3600));
-  v.max_age_s = val.get<double>("max_age_s", leftOpen(0, 3600));
+  v.alpha_beta_max_rad = deg2rad(val.param<double>("alpha_beta_max_deg"));
+  v.rate_max_radps = val.param<double>("rate_max_radps");
+  v.phi_max_rad = deg2rad(val.param<double>("phi_max_deg"));
+  v.theta_max_rad = deg2rad(val.param<double>("theta_max_deg"));
+  v.V_min_mps = val.param<double>("V_min_mps");
+  v.V_max_mps = val.param<double>("V_max_mps", v.V_min_mps);
+  v.h_min_m = val.param<double>("h_min_m");
+  v.h_max_m = val.param<double>("h_max_m", v.h_min_m);
+  v.surface_max_rad = deg2rad(val.param<double>("surface_max_deg"));
+  v.thrust_max_N = val.param<double>("thrust_max_N");
+  v.max_future_s = val.param<double>("max_future_s");
+  v.max_age_s = val.param<double>("max_age_s");
   val.finish();
   Map st = m.map("staleness");
-  const Range kAge = leftOpen(0, 10);
-  f.measurement_max_age_s = st.get<double>("measurement_max_age_s", kAge);
-  f.estimate_max_age_s = st.get<double>("estimate_max_age_s", kAge);
-  f.reference_max_age_s = st.get<double>("reference_max_age_s", kAge);
-  f.command_max_age_s = st.get<double>("command_max_age_s", kAge);
-  f.recover_s = st.get<double>("recover_s", closed(0, 10));
+  f.measurement_max_age_s = st.param<double>("measurement_max_age_s");
+  f.estimate_max_age_s = st.param<double>("estimate_max_age_s");
+  f.reference_max_age_s = st.param<double>("reference_max_age_s");
+  f.command_max_age_s = st.param<double>("command_max_age_s");
+  f.recover_s = st.param<double>("recover_s");
   st.finish();
   Map act = m.map("actuators");
-  f.hold_s = act.get<double>("hold_s", closed(0, 60));
-  f.ramp_rate_radps = deg2rad(act.get<double>("ramp_rate_degps", leftOpen(0, 2000)));
+  f.hold_s = act.param<double>("hold_s");
+  f.ramp_rate_radps = deg2rad(act.param<double>("ramp_rate_degps"));
   act.finish();
   m.finish();
 }
@@ -550,9 +562,9 @@ const std::vector<std::string>& configFiles() {
   return files;
 }
 
-AirframeConfig loadAirframe(const fs::path& file) { return readAirframe(openFile(file)); }
+AirframeConfig loadAirframe(const fs::path& file) { return readAirframe(openFile(file, "airframe")); }
 
-ScenarioConfig loadScenario(const fs::path& file) { return readScenario(openFile(file)); }
+ScenarioConfig loadScenario(const fs::path& file) { return readScenario(openFile(file, "scenario")); }
 
 std::vector<std::string> availableScenarios(const fs::path& dir) {
   std::vector<std::string> names;
@@ -581,7 +593,7 @@ ClosedLoopConfig loadFiles(const fs::path& dir, const std::string& scenario_name
     std::vector<Override> mine;
     for (const Override& o : overrides)
       if (o.file == f) mine.push_back(o);
-    return openFile(path(f), mine);
+    return openFile(path(f), f, mine);
   };
   ClosedLoopConfig c;
   try {

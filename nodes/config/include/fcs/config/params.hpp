@@ -1,0 +1,62 @@
+#pragma once
+// The one declaration of each parameter of a config file (PX4's module.yaml is the model):
+// name, type, unit, range, default and a one-line doc. The loader takes its type and range
+// checks from it, docs/parameters.md is generated from it (fcs_params_doc), and tests keep
+// the shipped config/*.yaml and the core's C++ defaults equal to its defaults. It is a C++
+// table, compiled into the loader, so a node needs no file to know what a key may hold.
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace fcs::config {
+
+/// Allowed interval of a numeric value (bounds excluded when *_open). The default admits
+/// every finite number; NaN is never inside.
+struct Range {
+  double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
+  bool lo_open = true, hi_open = true;
+
+  bool contains(double v) const { return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi); }
+  /// "[lo, hi]", "(lo, hi]", ...; numbers with 10 significant digits.
+  std::string str() const;
+};
+constexpr Range closed(double lo, double hi) { return {lo, hi, false, false}; }    // [lo, hi]
+constexpr Range leftOpen(double lo, double hi) { return {lo, hi, true, false}; }   // (lo, hi]
+constexpr Range openRange(double lo, double hi) { return {lo, hi, true, true}; }   // (lo, hi)
+constexpr double kNoLimit = std::numeric_limits<double>::infinity();              // .inf in a file
+
+enum class ParamType {
+  kNumber,   ///< a number, in range
+  kInteger,  ///< an integer, in range
+  kBool,     ///< true or false
+  kChoice,   ///< one of the choices
+  kVec3,     ///< a sequence of 3 numbers, each in range
+};
+
+struct ParamDecl {
+  std::string name;                  ///< dotted key path in the file, e.g. "filter1.wn_radps"
+  ParamType type = ParamType::kNumber;
+  std::string unit;                  ///< of the file's value; "" for a pure number
+  Range range;                       ///< kNumber, kInteger, kVec3 (each element)
+  std::string default_value;         ///< YAML, as the shipped file writes it
+  std::string doc;                   ///< one line; a cross-key condition of the loader is said here
+  std::vector<std::string> choices;  ///< kChoice
+};
+
+struct FileDecl {
+  std::string file;  ///< a name of configFiles() (load.hpp)
+  std::string doc;   ///< one line: what the file configures
+  std::vector<ParamDecl> params;
+};
+
+/// Every declared file, in configFiles() order. Files not declared (airframe, noise,
+/// scenario) still spell their checks in load.cpp.
+const std::vector<FileDecl>& declaredFiles();
+
+/// The declaration of `key` in `file`, nullptr when there is none.
+const ParamDecl* findParam(const std::string& file, const std::string& key);
+
+/// The type's name in the reference ("number", "integer", "boolean", "choice", "3 numbers").
+const char* typeName(ParamType type);
+
+}  // namespace fcs::config

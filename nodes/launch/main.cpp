@@ -123,7 +123,10 @@ int main(int argc, char** argv) {
     o.bin_dir = binDir(build);
     if (set.identities_only && !check->parsed())
       throw SetError(file, 0, "identities only (identities_only: true), for fcs_launch security: nothing to run");
-    if (!set.identities_only) resolveExecutables(set, o.bin_dir);
+    if (!set.identities_only) {
+      resolveExecutables(set, o.bin_dir);
+      checkParams(set, config_dir.empty() ? fcs::config::defaultConfigDir() : config_dir);
+    }
     if (check->parsed()) {
       std::printf("%s: set %s, %zu nodes: ok\n", file.c_str(), set.name.c_str(), set.nodes.size());
       return 0;

@@ -6,6 +6,7 @@
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
+#include "fcs/config/load.hpp"
 #include "fcs/runtime/topics.hpp"
 
 namespace fcs::launch {
@@ -116,7 +117,8 @@ class Parser {
     if (const YAML::Node p = n["params"]) {
       if (!d.fcs_options) fail(p, where + ": params are for an fcs node (its config files); this one has fcs_options: false");
       if (!p.IsMap()) fail(p, where + " params: expected a map FILE: {KEY: VALUE, ...}, e.g. controller: {c1: 0.97}");
-      d.params_line = lineOf(p);
+      for (const auto& kv : n)  // (the line of the key: a block map's own mark is its first entry)
+        if (kv.first.Scalar() == "params") d.params_line = lineOf(kv.first);
       flatten(p, "", where + " params", d.params);
     }
     return d;
@@ -236,6 +238,17 @@ bool parseVars(const std::vector<std::string>& args, std::map<std::string, std::
     out[v.substr(0, eq)] = v.substr(eq + 1);
   }
   return true;
+}
+
+void checkParams(const NodeSet& set, const fs::path& config_dir) {
+  for (const NodeDecl& d : set.nodes) {
+    if (d.params.empty()) continue;
+    try {
+      config::checkOverrides(config_dir, fs::path(d.exe).filename().string(), d.params);
+    } catch (const config::ConfigError& e) {
+      throw SetError(set.file, d.params_line, "node " + d.name + " params: " + e.what());
+    }
+  }
 }
 
 std::vector<fs::path> resolveExecutables(const NodeSet& set, const fs::path& bin_dir) {

@@ -66,6 +66,11 @@ NodeSet loadNodeSet(const std::filesystem::path& file);
 /// is not NAME=VALUE.
 bool parseVars(const std::vector<std::string>& args, std::map<std::string, std::string>& out);
 
+/// The params: of every node, loaded with its config files from config_dir exactly as the
+/// node loads them when it starts (fcs::config::checkOverrides); throws SetError naming the
+/// file, the line of the params and the config error (what is wrong and what is allowed).
+void checkParams(const NodeSet& set, const std::filesystem::path& config_dir);
+
 /// Each executable of the set, resolved in bin_dir; throws SetError for one that is missing.
 std::vector<std::filesystem::path> resolveExecutables(const NodeSet& set, const std::filesystem::path& bin_dir);
 

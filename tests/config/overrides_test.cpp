@@ -34,10 +34,9 @@ TEST(NodeFiles, EveryNodeLoadsTheSharedFilesAndItsOwn) {
             (std::vector<std::string>{"airframe", "plant", "controller", "failsafe", "scenario"}));
   EXPECT_EQ(nodeFiles("fcs_plant_node"),
             (std::vector<std::string>{"airframe", "actuators", "plant", "failsafe", "scenario"}));
-  EXPECT_EQ(nodeFiles("fcs_monitor_node"), (std::vector<std::string>{"airframe", "plant"}));
-  const ConfigError e = nodeError(kShipped, "fcs_nope");
-  EXPECT_NE(e.reason.find("no config files known for node 'fcs_nope'; known nodes: "), std::string::npos) << e.what();
-  EXPECT_NE(e.reason.find("fcs_controller_node"), std::string::npos);
+  EXPECT_EQ(nodeFiles("fcs_record"), (std::vector<std::string>{"airframe", "plant"}));
+  // A node of one's own, in no table: the shared files and those of every topic reader.
+  EXPECT_EQ(nodeFiles("fcs_my_imu_driver"), (std::vector<std::string>{"airframe", "plant", "failsafe", "scenario"}));
 }
 
 TEST(NodeFiles, ABrokenControllerFileStopsTheControllerAlone) {

@@ -242,6 +242,26 @@ class LockstepMatchesSim(LaunchTest):
             self.assertIn("stopping after 400 steps", (self.tmp / "run" / f"{node}.log").read_text(), node)
             self.assertRegex(self.output(), rf"fcs_launch: {node} .* exited 0")
 
+    def test_a_parameter_override_in_the_set_file_reaches_its_node_alone(self):
+        # GIVEN sim.yaml with params: controller: {c1: 0.9} on the controller, WHEN it flies 2 s in
+        # lockstep beside the shipped set, THEN its commands differ from the same first sample on.
+        mine = self.tmp / "my_set.yaml"
+        mine.write_text(SIM_SET.read_text().replace('    args: [--ekf, "${ekf}"]\n', '    args: [--ekf, "${ekf}"]\n'
+                                                    '    params:\n      controller: {c1: 0.9}\n', 1))
+        for run, set_file in (("shipped", "sim"), ("mine", str(mine))):
+            p = self.launch("--set", set_file, "--mode", "lockstep", "--duration", "2", "--record",
+                            str(self.tmp / f"rec_{run}"), run=run)
+            self.assertEqual(p.wait(timeout=120), 0, self.output(run))
+        self.assertIn("--param controller.c1=0.9", (self.tmp / "mine" / "commands.txt").read_text())
+        self.assertEqual((self.tmp / "mine" / "commands.txt").read_text().count("--param"), 1, "the controller's alone")
+        cmd = {run: [c["cmd_da_rad"] for c in read_csv(self.tmp / f"rec_{run}" / "actuators_command.csv")]
+               for run in ("shipped", "mine")}
+        self.assertEqual(len(cmd["shipped"]), 400)
+        self.assertNotEqual(cmd["shipped"], cmd["mine"], "c1 changed the commands")
+        clean = {run: (self.tmp / f"rec_{run}" / "sensors_clean.csv").read_text().splitlines()[:2]
+                 for run in ("shipped", "mine")}
+        self.assertEqual(clean["shipped"], clean["mine"], "the same first sample")
+
     def test_a_secure_lockstep_run_is_bit_identical_and_the_launcher_reads_health_securely(self):
         sec = self.tmp / "sec"
         subprocess.run([str(REPO / "launch_scripts" / "make_security.sh"), "--build", str(Path(ARGS.bin_dir).parent),

@@ -18,7 +18,6 @@ std::vector<std::string> nodeFiles(const std::string& node) {
       {"fcs_controller_node", {"airframe", "plant", "controller", "failsafe", "scenario"}},
       {"fcs_reference_node", {"airframe", "plant", "failsafe", "scenario"}},  // plant: the actual plant's trim
       {"fcs_replay", {"airframe", "plant", "failsafe", "scenario"}},
-      {"fcs_monitor_node", {"airframe", "plant"}},
       {"fcs_record", {"airframe", "plant"}},
       {"fcs_echo", {"airframe", "plant"}},
       {"fcs_fault", {"airframe", "plant"}},
@@ -27,9 +26,9 @@ std::vector<std::string> nodeFiles(const std::string& node) {
   };
   const auto it = kNodes.find(node);
   if (it != kNodes.end()) return it->second;
-  std::string known;
-  for (const auto& [name, files] : kNodes) known += (known.empty() ? "" : ", ") + name;
-  throw ConfigError("", "", "no config files known for node '" + node + "'; known nodes: " + known);
+  // A node of one's own (docs/adding-a-node.md) needs no entry: it gets what every node that
+  // reads topics needs, and no component's file (add it here if it uses one).
+  return {"airframe", "plant", "failsafe", "scenario"};
 }
 
 }  // namespace fcs::config

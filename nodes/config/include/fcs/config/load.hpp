@@ -33,8 +33,8 @@ const std::vector<std::string>& configFiles();
 /// loads airframe and plant (the shared airframe and sample period), a node that
 /// reads topics failsafe (the validation of every sample) and one that ends with a
 /// lockstep run scenario (its length), plus the files of its own component.
-/// `node` is the executable name (fcs_controller_node, fcs_record, ...); throws
-/// ConfigError naming the known nodes for another.
+/// `node` is the executable name (fcs_controller_node, fcs_record, ...); another (a node
+/// of one's own) loads airframe, plant, failsafe and scenario.
 std::vector<std::string> nodeFiles(const std::string& node);
 
 /// Loads airframe.yaml, actuators.yaml, plant.yaml, noise.yaml, ekf.yaml,

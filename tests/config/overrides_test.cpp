@@ -58,7 +58,7 @@ TEST(NodeFiles, FilesANodeDoesNotLoadAreNotOpened) {
   fs::remove(copy.dir() / "ekf.yaml");
   fs::remove(copy.dir() / "failsafe.yaml");
   fs::remove_all(copy.dir() / "scenarios");
-  EXPECT_NO_THROW(fcs::config::checkOverrides(copy.dir(), "fcs_monitor_node", {}));
+  EXPECT_NO_THROW(fcs::config::checkOverrides(copy.dir(), "fcs_record", {}));
 }
 
 TEST(NodeFiles, TheFilesLoadedEqualTheWholeLoad) {

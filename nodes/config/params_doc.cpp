@@ -47,6 +47,6 @@ int main() {
                 << allowed(p) << " | " << cell(p.default_value) << " | " << cell(p.doc) << " |\n";
   }
   std::cout << "\nNot declared yet (their keys and checks are spelled in `nodes/config/src/load.cpp`): "
-               "airframe.yaml, noise.yaml, scenarios/*.yaml.\n";
+               "noise.yaml, scenarios/*.yaml.\n";
   return 0;
 }

@@ -23,6 +23,7 @@ inline ParamDecl vec3(std::string name, std::string unit, Range range, std::stri
   return {std::move(name), ParamType::kVec3, std::move(unit), range, std::move(def), std::move(doc), {}};
 }
 
+FileDecl airframeParams();
 FileDecl actuatorParams();
 FileDecl plantParams();
 FileDecl ekfParams();

@@ -49,8 +49,8 @@ struct FileDecl {
   std::vector<ParamDecl> params;
 };
 
-/// Every declared file, in configFiles() order. Files not declared (airframe, noise,
-/// scenario) still spell their checks in load.cpp.
+/// Every declared file, in configFiles() order. Files not declared (noise, scenario)
+/// still spell their checks in load.cpp.
 const std::vector<FileDecl>& declaredFiles();
 
 /// The declaration of `key` in `file`, nullptr when there is none.

@@ -45,8 +45,11 @@ int main() {
     for (const fcs::config::ParamDecl& p : f.params)
       std::cout << "| `" << p.name << "` | " << fcs::config::typeName(p.type) << " | " << cell(p.unit) << " | "
                 << allowed(p) << " | " << cell(p.default_value) << " | " << cell(p.doc) << " |\n";
+    for (const fcs::config::ListDecl& l : f.lists)
+      std::cout << "\n`" << l.name << "`: a list, its entries checked by the loader (`nodes/config/src/load.cpp`): "
+                << l.doc << ".\n";
   }
   std::cout << "\nNot declared yet (their keys and checks are spelled in `nodes/config/src/load.cpp`): "
-               "noise.yaml, scenarios/*.yaml.\n";
+               "scenarios/*.yaml.\n";
   return 0;
 }

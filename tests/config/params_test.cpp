@@ -1,5 +1,5 @@
 // The parameter declarations (fcs/config/params.hpp) are the one source: the shipped
-// config/*.yaml holds exactly the declared keys with the declared defaults (and
+// config/*.yaml holds exactly the declared keys (and lists) with the declared defaults (and
 // ShippedConfigEqualsSpecDefaults in load_test.cpp keeps the core's C++ defaults equal
 // to the shipped files, so to the declarations), and each default is in its range.
 #include "fcs/config/params.hpp"
@@ -24,6 +24,12 @@ void leaves(const YAML::Node& n, const std::string& path, std::vector<std::strin
     return;
   }
   for (const auto& kv : n) leaves(kv.second, path.empty() ? kv.first.Scalar() : path + "." + kv.first.Scalar(), out);
+}
+
+bool isList(const fcs::config::FileDecl& f, const std::string& key) {
+  for (const fcs::config::ListDecl& l : f.lists)
+    if (l.name == key) return true;
+  return false;
 }
 
 void expectSame(const YAML::Node& shipped, const YAML::Node& declared, const ParamDecl& p) {
@@ -56,8 +62,13 @@ TEST(ParamDeclarations, ShippedFilesHoldTheDeclaredKeysWithTheirDefaults) {
     std::vector<std::string> keys;
     leaves(doc, "", keys);
     for (const std::string& key : keys)
-      EXPECT_NE(fcs::config::findParam(f.file, key), nullptr) << f.file << ".yaml " << key << " is not declared";
-    EXPECT_EQ(keys.size(), f.params.size()) << f.file;
+      EXPECT_TRUE(fcs::config::findParam(f.file, key) || isList(f, key))
+          << f.file << ".yaml " << key << " is not declared";
+    EXPECT_EQ(keys.size(), f.params.size() + f.lists.size()) << f.file;
+    for (const fcs::config::ListDecl& l : f.lists) {
+      EXPECT_TRUE(doc[l.name].IsSequence()) << f.file << ".yaml lacks the list " << l.name;
+      EXPECT_FALSE(l.doc.empty()) << l.name;
+    }
     for (const ParamDecl& p : f.params) {
       YAML::Node shipped = doc;
       for (std::size_t from = 0, dot = 0; dot != std::string::npos; from = dot + 1) {

@@ -318,28 +318,26 @@ SensorFault readFault(Map m, int max_delay_samples) {
 NoiseConfig readNoise(Map m) {
   struct Channel {
     const char* key;
-    double max;  ///< sigma in [0, max], bias in [-max, max], as written
-    bool degrees;
+    bool degrees;  ///< written in deg or deg/s: the core takes rad
   };
   // Order of ch::Index.
   static const Channel kChannels[ch::kCount] = {
-      {"alpha_deg", 90, true},   {"beta_deg", 90, true},    {"p_degps", 1000, true},   {"q_degps", 1000, true},
-      {"r_degps", 1000, true},   {"phi_deg", 90, true},     {"theta_deg", 90, true},   {"psi_deg", 90, true},
-      {"V_mps", 50, false},      {"h_m", 1000, false},      {"servo_a_deg", 90, true}, {"servo_e_deg", 90, true},
-      {"servo_r_deg", 90, true}};
+      {"alpha_deg", true}, {"beta_deg", true},  {"p_degps", true},     {"q_degps", true},     {"r_degps", true},
+      {"phi_deg", true},   {"theta_deg", true}, {"psi_deg", true},     {"V_mps", false},      {"h_m", false},
+      {"servo_a_deg", true}, {"servo_e_deg", true}, {"servo_r_deg", true}};
   NoiseConfig n;
-  n.switch_on_s = m.get<double>("switch_on_s", closed(0, 86400));
+  n.switch_on_s = m.param<double>("switch_on_s");
   for (const bool is_sigma : {true, false}) {
     Map group = m.map(is_sigma ? "sigma" : "bias");
     for (int i = 0; i < ch::kCount; ++i) {
       const Channel& c = kChannels[i];
-      const double v = group.get<double>(c.key, closed(is_sigma ? 0 : -c.max, c.max));
+      const double v = group.param<double>(c.key);
       (is_sigma ? n.sigma : n.bias)[i] = c.degrees ? deg2rad(v) : v;
     }
     group.finish();
   }
-  n.delay_samples = m.get<int>("delay_samples", closed(0, NoiseInjector::kMaxDelay));
-  n.seed = m.get<std::uint64_t>("seed");
+  n.delay_samples = m.param<int>("delay_samples");
+  n.seed = m.param<std::uint64_t>("seed");
   const Value faults = m.at("faults");
   if (!faults.node.IsSequence()) faults.fail("expected a sequence of faults (or []), got " + describe(faults.node));
   if (faults.node.size() > static_cast<std::size_t>(FaultTable::kSlots))

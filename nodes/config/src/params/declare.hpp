@@ -26,6 +26,7 @@ inline ParamDecl vec3(std::string name, std::string unit, Range range, std::stri
 FileDecl airframeParams();
 FileDecl actuatorParams();
 FileDecl plantParams();
+FileDecl noiseParams();
 FileDecl ekfParams();
 FileDecl controllerParams();
 FileDecl failsafeParams();

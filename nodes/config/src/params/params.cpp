@@ -18,8 +18,9 @@ std::string num(double v) {
 std::string Range::str() const { return (lo_open ? "(" : "[") + num(lo) + ", " + num(hi) + (hi_open ? ")" : "]"); }
 
 const std::vector<FileDecl>& declaredFiles() {
-  static const std::vector<FileDecl> files = {airframeParams(), actuatorParams(), plantParams(), ekfParams(),
-                                              controllerParams(), failsafeParams()};
+  static const std::vector<FileDecl> files = {airframeParams(),   actuatorParams(), plantParams(),
+                                              noiseParams(),      ekfParams(),      controllerParams(),
+                                              failsafeParams()};
   return files;
 }
 

@@ -43,14 +43,22 @@ struct ParamDecl {
   std::vector<std::string> choices;  ///< kChoice
 };
 
+/// A key of a file that holds a list of entries (noise faults, scenario steps): a
+/// structure, not a parameter, so the loader checks its entries by hand.
+struct ListDecl {
+  std::string name;  ///< key in the file
+  std::string doc;   ///< one line: what an entry holds
+};
+
 struct FileDecl {
   std::string file;  ///< a name of configFiles() (load.hpp)
   std::string doc;   ///< one line: what the file configures
   std::vector<ParamDecl> params;
+  std::vector<ListDecl> lists = {};  ///< every other key of the file
 };
 
-/// Every declared file, in configFiles() order. Files not declared (noise, scenario)
-/// still spell their checks in load.cpp.
+/// Every declared file, in configFiles() order. The scenario is not declared yet: it
+/// still spells its checks in load.cpp.
 const std::vector<FileDecl>& declaredFiles();
 
 /// The declaration of `key` in `file`, nullptr when there is none.

@@ -4,7 +4,7 @@ find_package(yaml-cpp REQUIRED)
 
 add_library(fcs_config src/load.cpp src/node_files.cpp src/default_dir.cpp
   src/params/params.cpp src/params/airframe.cpp src/params/actuators.cpp src/params/plant.cpp src/params/noise.cpp
-  src/params/ekf.cpp src/params/controller.cpp src/params/failsafe.cpp)
+  src/params/ekf.cpp src/params/controller.cpp src/params/failsafe.cpp src/params/scenario.cpp)
 add_library(fcs::config ALIAS fcs_config)
 target_include_directories(fcs_config PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

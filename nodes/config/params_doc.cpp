@@ -40,7 +40,9 @@ int main() {
                "loads (checked as the file is). Ranges: `[` `]` include the bound, `(` `)` exclude it; `inf` is "
                "`.inf` in a file (no limit).\n";
   for (const fcs::config::FileDecl& f : fcs::config::declaredFiles()) {
-    std::cout << "\n## " << f.file << ".yaml\n\n" << cell(f.doc) << ".\n\n"
+    // configFiles(): "scenario" is any one of scenarios/*.yaml.
+    const std::string heading = f.file == "scenario" ? "scenarios/NAME.yaml" : f.file + ".yaml";
+    std::cout << "\n## " << heading << "\n\n" << cell(f.doc) << ".\n\n"
               << "| key | type | unit | allowed | default | doc |\n|---|---|---|---|---|---|\n";
     for (const fcs::config::ParamDecl& p : f.params)
       std::cout << "| `" << p.name << "` | " << fcs::config::typeName(p.type) << " | " << cell(p.unit) << " | "
@@ -49,7 +51,5 @@ int main() {
       std::cout << "\n`" << l.name << "`: a list, its entries checked by the loader (`nodes/config/src/load.cpp`): "
                 << l.doc << ".\n";
   }
-  std::cout << "\nNot declared yet (their keys and checks are spelled in `nodes/config/src/load.cpp`): "
-               "scenarios/*.yaml.\n";
   return 0;
 }

@@ -497,10 +497,10 @@ AirframeConfig readAirframe(Map m) {
 
 ScenarioConfig readScenario(Map m) {
   ScenarioConfig s;
-  s.duration_s = m.get<double>("duration_s", leftOpen(0, 86400));
+  s.duration_s = m.param<double>("duration_s");
   Map trim = m.map("trim");
-  s.trim.V_mps = trim.get<double>("V_mps", leftOpen(0, 100));
-  s.trim.h_m = trim.get<double>("h_m", closed(0, 10000));
+  s.trim.V_mps = trim.param<double>("V_mps");
+  s.trim.h_m = trim.param<double>("h_m");
   trim.finish();
   const Value steps = m.at("steps");
   if (!steps.node.IsSequence()) steps.fail("expected a sequence of steps, got " + describe(steps.node));

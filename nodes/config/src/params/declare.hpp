@@ -30,5 +30,6 @@ FileDecl noiseParams();
 FileDecl ekfParams();
 FileDecl controllerParams();
 FileDecl failsafeParams();
+FileDecl scenarioParams();
 
 }  // namespace fcs::config

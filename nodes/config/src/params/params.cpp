@@ -20,7 +20,7 @@ std::string Range::str() const { return (lo_open ? "(" : "[") + num(lo) + ", " +
 const std::vector<FileDecl>& declaredFiles() {
   static const std::vector<FileDecl> files = {airframeParams(),   actuatorParams(), plantParams(),
                                               noiseParams(),      ekfParams(),      controllerParams(),
-                                              failsafeParams()};
+                                              failsafeParams(),   scenarioParams()};
   return files;
 }
 

@@ -57,8 +57,8 @@ struct FileDecl {
   std::vector<ListDecl> lists = {};  ///< every other key of the file
 };
 
-/// Every declared file, in configFiles() order. The scenario is not declared yet: it
-/// still spells its checks in load.cpp.
+/// Every file of configFiles(), in its order. The loader still spells by hand what is
+/// not a declared key: the entries of a list and the cross-key conditions.
 const std::vector<FileDecl>& declaredFiles();
 
 /// The declaration of `key` in `file`, nullptr when there is none.

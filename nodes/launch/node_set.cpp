@@ -80,7 +80,7 @@ class Parser {
 
   NodeDecl node(const YAML::Node& n) const {
     if (!n.IsMap()) fail(n, "a node: expected a map with at least name");
-    if (!n["name"]) fail(n, "a node without a name (the node's participant name, e.g. fcs_ekf_node)");
+    if (!n["name"]) fail(n, "a node without a name (its participant name and its name on fcs/health)");
     NodeDecl d;
     d.line = lineOf(n);
     d.name = text(n["name"], "name");

@@ -73,7 +73,7 @@ stage_build() {
     normal) ./launch_scripts/build.sh ;;
     asan) asan_configure &&
           cmake --build "$asan_dir" -j "$jobs" --target fcs_core_tests fcs_config_tests fcs_closed_loop_tests \
-            fcs_runtime_tests fcs_docker_compose_check ;;
+            fcs_runtime_tests fcs_docker_compose_check fcs_params_doc ;;
     tsan) configure "$tsan_dir" -DFCS_SANITIZE=thread &&
           cmake --build "$tsan_dir" -j "$jobs" --target fcs_runtime_tests ;;
     fuzz) asan_configure &&

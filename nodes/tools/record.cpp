@@ -31,7 +31,8 @@ namespace {
 /// One CSV file written from a listener thread.
 class Csv {
  public:
-  Csv(const std::filesystem::path& path, const char* header) : file_(std::fopen(path.c_str(), "w")) {
+  Csv(const std::filesystem::path& path, const char* header)
+      : name_(path.filename().string()), file_(std::fopen(path.c_str(), "w")) {
     if (!file_) throw std::runtime_error("cannot write " + path.string());
     std::fprintf(file_, "step,sample_stamp_ns,%s\n", header);
   }
@@ -52,8 +53,10 @@ class Csv {
     rows_.fetch_add(1, std::memory_order_relaxed);
   }
   long long rows() const { return rows_.load(std::memory_order_relaxed); }
+  const std::string& name() const { return name_; }
 
  private:
+  std::string name_;
   std::FILE* file_;
   std::atomic<long long> rows_{0};
 };
@@ -78,17 +81,23 @@ long long lastStep(const std::filesystem::path& csv) {
   }
 }
 
-/// Where a restarted recorder writes (DIR/restart-N), and its gap.txt.
-std::filesystem::path restartPart(const std::filesystem::path& out_dir, int restart, const std::vector<const char*>& files) {
-  const std::filesystem::path before = restart == 1 ? out_dir : out_dir / ("restart-" + std::to_string(restart - 1));
-  const std::filesystem::path part = out_dir / ("restart-" + std::to_string(restart));
-  std::filesystem::create_directories(part);
-  std::ofstream gap(part / "gap.txt");
+/// The part a recorder writes, DIR or, restarted (FCS_RESTART=N), DIR/restart-N; 0 when it was not restarted.
+int restartOf() {
+  const char* restart = std::getenv("FCS_RESTART");
+  return restart ? std::max(0, std::atoi(restart)) : 0;
+}
+std::filesystem::path partDir(const std::filesystem::path& out_dir, int restart) {
+  return restart == 0 ? out_dir : out_dir / ("restart-" + std::to_string(restart));
+}
+
+/// PART/gap.txt of a restarted recorder: the last complete row of each of its files in the part before.
+void writeGap(const std::filesystem::path& out_dir, int restart, const std::vector<const Csv*>& files) {
+  const std::filesystem::path before = partDir(out_dir, restart - 1);
+  std::ofstream gap(partDir(out_dir, restart) / "gap.txt");
   gap << "fcs_record restart " << restart << ": the recorder before this one stopped; this part continues "
       << before.string() << " after a gap.\nthe last complete row of each file there (step; -1: none), "
       << "and this part's files begin at their first row:\n";
-  for (const char* f : files) gap << "  " << f << " " << lastStep(before / f) << "\n";
-  return part;
+  for (const Csv* f : files) gap << "  " << f->name() << " " << lastStep(before / f->name()) << "\n";
 }
 
 }  // namespace
@@ -101,14 +110,11 @@ int main(int argc, char** argv) {
     app.add_option("--count", count, "stop once every topic has this many samples (0: until signalled)");
   };
   return runNode("fcs_record", "every fcs topic to one CSV each", argc, argv, options, [&](NodeContext& ctx) {
-    const char* restart = std::getenv("FCS_RESTART");
-    const std::vector<const char*> files = {"plant_truth.csv",   "actuators_command.csv", "estimate.csv",
-                                            "sensors_clean.csv", "sensors_measured.csv",  "reference.csv",
-                                            "health.csv",        "controller_status.csv"};
-    if (restart && std::atoi(restart) > 0) {
-      out_dir = restartPart(out_dir, std::atoi(restart), files);
+    const int restart = restartOf();
+    const std::filesystem::path record_dir = out_dir;
+    out_dir = partDir(record_dir, restart);
+    if (restart > 0)
       ctx.log->info("restarted (FCS_RESTART={}): recording to {} (gap.txt: where the gap is)", restart, out_dir.string());
-    }
     std::filesystem::create_directories(out_dir);
 
     Csv truth_csv(out_dir / "plant_truth.csv",
@@ -125,6 +131,10 @@ int main(int argc, char** argv) {
     Csv status_csv(out_dir / "controller_status.csv",
                    "t_s,yc_phi,yc_alpha,yc_beta,ydotc_phi,ydotc_alpha,ydotc_beta,x2c_p,x2c_q,x2c_r,z1_phi,z1_alpha,"
                    "z1_beta,z2_p,z2_q,z2_r,zeta1_phi,zeta1_alpha,zeta1_beta,zeta2_p,zeta2_q,zeta2_r,saturated,mode");
+
+    if (restart > 0)
+      writeGap(record_dir, restart,
+               {&truth_csv, &cmd_csv, &est_csv, &clean_csv, &meas_csv, &ref_csv, &health_csv, &status_csv});
 
     const auto sensorRow = [](Csv& c, const msg::SensorSample& m) {
       c.begin(m.header());

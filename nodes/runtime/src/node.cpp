@@ -1,5 +1,7 @@
 #include "fcs/runtime/node.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <spdlog/async.h>
@@ -238,7 +240,10 @@ NodeContext::NodeContext(const std::string& node_name, const std::string& kind, 
                                node_options.params)),
       mode(node_options.mode == "realtime" ? RunMode::kRealtime : RunMode::kLockstep),
       log(makeLogger(node_name, node_options)),
-      participant(ddsOptions(node_name, node_options)) {}
+      participant(ddsOptions(node_name, node_options)),
+      run_steps_(node_options.duration_s > 0.0
+                     ? std::max<std::int64_t>(1, std::llround(node_options.duration_s / config.plant.Ts_s))
+                     : scenarioSteps(config)) {}
 
 int NodeContext::run(Drive drive, const std::function<bool(Event)>& poll, const LoopOptions& loop) {
   ExecutorConfig ec;

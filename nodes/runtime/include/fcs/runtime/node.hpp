@@ -11,9 +11,6 @@
 #include <mutex>
 #include <optional>
 #include <spdlog/spdlog.h>
-
-#include <algorithm>
-#include <cmath>
 #include <string>
 #include <thread>
 
@@ -151,13 +148,9 @@ class NodeContext {
   bool standby() const { return options.standby; }
   /// The steps of a lockstep run: --duration seconds of sim time when given (the launcher's
   /// option of the whole set), else the scenario's duration_s.
-  std::int64_t runSteps() const {
-    if (options.duration_s > 0.0)
-      return std::max<std::int64_t>(1, std::llround(options.duration_s / config.plant.Ts_s));
-    return scenarioSteps(config);
-  }
+  std::int64_t runSteps() const { return run_steps_; }
   /// Index of the last step of a lockstep run.
-  std::int64_t lastStep() const { return runSteps() - 1; }
+  std::int64_t lastStep() const { return run_steps_ - 1; }
   HealthReporter::Counters& counters() { return health_->counters(); }
   /// Rejections and failsafe changes, logged by the health thread (never by the loop).
   EventLog& events() { return events_; }
@@ -314,6 +307,7 @@ class NodeContext {
 
   EventLog events_;
   std::optional<HealthReporter> health_;
+  const std::int64_t run_steps_;  ///< runSteps(), once (relay checks it every step)
 };
 
 /// Parses the common command line (plus the node's own options), builds the

@@ -17,7 +17,7 @@
   - the recorder (a monitor) killed with SIGKILL does not: the flight goes on to the end
     of --duration, exit 0, the plant's steps all there; under --respawn it is restarted and
     records into RECORD/restart-1/, whose gap.txt names where the first part ends, and the
-    plant never held a stale command meanwhile;
+    plant's stale steps stay within the host's miss budget;
   - SIGINT on an open-ended run stops every node: exit 0;
   - fcs_launch itself killed with SIGKILL: its nodes end within 5 s by themselves and leave
     no /dev/shm segment;
@@ -314,13 +314,16 @@ class Supervision(LaunchTest):
         complete = (rec / "plant_truth.csv").read_text().split("\n")[1:-1]  # (a row cut by the kill has no newline)
         self.assertEqual(last, int(complete[-1].split(",")[0]), gap)
         self.assertGreater(first, last, "the new part begins after the old one")
-        # The flight went on through the gap: the plant never held a stale command (its
-        # fcs/health stale_inputs, recorded by the new recorder at the end) and stepped on.
+        # The flight went on through the gap: the plant's steps on a stale command (its
+        # fcs/health stale_inputs, recorded by the new recorder at the end) stay within the
+        # host's miss budget of any realtime run here (0.5 % of the steps, test_realtime.py:
+        # a run without a kill has a few), where a stopped flight would count hundreds.
         plant = [h for h in read_csv(rec / "restart-1" / "health.csv") if h["node"] == "fcs_plant_node"]
-        self.assertEqual(plant[-1]["stale_inputs"], "0", "the plant went without a fresh command")
+        stale, steps = float(plant[-1]["stale_inputs"]), float(plant[-1]["steps"])
+        self.assertLessEqual(stale, 0.005 * steps, f"the plant went without a fresh command {stale:.0f} times")
         self.assertGreater(self.summary_steps("fcs_controller_node"), 0.95 * 10 * 200 - 200)
         print(f"\nrecorder killed at 3 s: part 1 ends at step {last}, restart-1 begins at {first} "
-              f"({(first - last) * 5} ms gap in the recording); the plant's stale inputs: 0", flush=True)
+              f"({(first - last) * 5} ms gap in the recording); the plant's stale steps: {stale:.0f} of {steps:.0f}", flush=True)
 
     def test_sigint_stops_an_open_ended_run_cleanly(self):
         p = self.launch(*self.REALTIME)

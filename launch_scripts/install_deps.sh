@@ -11,8 +11,12 @@ packages=(
   python3 python3-matplotlib
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools libssl-dev openssl iproute2
   cyclonedds-dev cyclonedds-tools  # another vendor's DDS (C library + idlc): tests/dds/test_cyclone_interop.py
+  zlib1g-dev libzstd-dev liblz4-dev  # fcs::mcap: CRC32, zstd and lz4 chunks of the MCAP recordings
   slurm-wlm munge  # a one-node Slurm (slurmctld, slurmd, sbatch, sacct) + its auth: tests/slurm/test_montecarlo_slurm.py
 )
+# tests/mcap reads our MCAP files with npm's @mcap/core: Debian's nodejs + npm, unless a
+# Node.js with npm is there already (another vendor's nodejs package conflicts with Debian's npm).
+command -v node >/dev/null && command -v npm >/dev/null || packages+=(nodejs npm)
 if (($#)); then
   echo "install_deps.sh: takes no arguments (got: $*)" >&2
   exit 2

@@ -1,6 +1,7 @@
 # Executables and their edge glue: YAML config loading (fcs::config), the
 # in-process simulator fcs_sim, and the DDS node set.
 add_subdirectory(config)
+add_subdirectory(mcap)  # fcs::mcap: MCAP writer/readers (no DDS)
 add_subdirectory(sim)
 if(FCS_BUILD_DDS)
   find_package(Threads REQUIRED)

@@ -38,9 +38,39 @@ target_include_directories(fcs_idl PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/fcs/msg>)
 target_link_libraries(fcs_idl PUBLIC fastrtps fastcdr)
+# fcs/msg/mcap_topics.hpp (header-only: decoding an MCAP recording with these types) and idl_schemas.hpp.
+target_include_directories(fcs_idl PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 # Installed as include/fcs/msg/*.h (included as "sensorsPubSubTypes.h" or "fcs/msg/sensorsPubSubTypes.h");
 # the IDL sources go to share/fcs/idl.
 set_target_properties(fcs_idl PROPERTIES EXPORT_NAME idl)
 install(TARGETS fcs_idl EXPORT fcsTargets)
 install(FILES ${gen_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/fcs/msg)
 install(FILES ${idl_paths} DESTINATION ${CMAKE_INSTALL_DATADIR}/fcs/idl)
+
+# fcs::idl_schemas — the self-contained IDL text of each topic type (MCAP schemas, encoding
+# omgidl): each file preprocessed as `cc -x c -E -P -I idl idl/X.idl` does, embedded as strings.
+set(schema_dir ${CMAKE_CURRENT_BINARY_DIR}/schemas)
+file(MAKE_DIRECTORY ${schema_dir})
+set(schema_texts "")
+foreach(name ${FCS_IDL_FILES})
+  add_custom_command(
+    OUTPUT ${schema_dir}/${name}.idl
+    COMMAND ${CMAKE_CXX_COMPILER} -x c -E -P -I ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/${name}.idl
+            -o ${schema_dir}/${name}.idl
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.idl ${CMAKE_CURRENT_SOURCE_DIR}/header.idl
+    VERBATIM)
+  list(APPEND schema_texts ${schema_dir}/${name}.idl)
+endforeach()
+set(schema_types SimTick=plant PlantTruth=plant SensorSample=sensors StateEstimate=estimate
+                 AttitudeReference=reference ActuatorCommand=actuators ControllerStatus=actuators NodeHealth=health
+                 FaultCommand=faults)
+add_custom_command(
+  OUTPUT ${schema_dir}/idl_schemas.cpp
+  COMMAND ${CMAKE_COMMAND} -DOUT=${schema_dir}/idl_schemas.cpp -DSCHEMA_DIR=${schema_dir} "-DTYPES=${schema_types}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_schemas.cmake
+  DEPENDS ${schema_texts} ${CMAKE_CURRENT_SOURCE_DIR}/embed_schemas.cmake
+  COMMENT "embedding the self-contained IDL schemas"
+  VERBATIM)
+add_library(fcs_idl_schemas STATIC ${schema_dir}/idl_schemas.cpp)
+add_library(fcs::idl_schemas ALIAS fcs_idl_schemas)
+target_include_directories(fcs_idl_schemas PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

@@ -9,6 +9,14 @@ add_executable(fcs_sim main.cpp sim_commands.cpp metrics_report.cpp trace_csv.cp
                        montecarlo.cpp)
 target_link_libraries(fcs_sim PRIVATE fcs::core fcs::config CLI11::CLI11 nlohmann_json::nlohmann_json yaml-cpp Threads::Threads
                       OpenSSL::Crypto)
+# With the DDS types: run --mcap writes the node set's topics (the fastddsgen serialization,
+# convert.cpp's conversions) and metrics reads MCAP recordings.
+if(FCS_BUILD_DDS)
+  target_sources(fcs_sim PRIVATE mcap_run.cpp recording_mcap.cpp ${PROJECT_SOURCE_DIR}/nodes/runtime/src/convert.cpp)
+  target_include_directories(fcs_sim PRIVATE ${PROJECT_SOURCE_DIR}/nodes/runtime/include)
+  target_link_libraries(fcs_sim PRIVATE fcs::idl fcs::mcap fcs::idl_schemas)
+  target_compile_definitions(fcs_sim PRIVATE FCS_SIM_MCAP)
+endif()
 # shard.json records the version that flew the shard; merge warns when shards disagree.
 target_compile_definitions(fcs_sim PRIVATE FCS_VERSION="${PROJECT_VERSION}")
 # Default --config: fcs::config::defaultConfigDir() (installed share/fcs/config, else the source tree's).

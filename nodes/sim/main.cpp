@@ -2,7 +2,8 @@
 //   fcs_sim run --scenario paper --ekf in|out|both --out DIR [--seed N] [--uncertainty F] [--duration S] [--config DIR]
 //   fcs_sim trim --speed V [--uncertainty F] [--config DIR]
 //   fcs_sim linearize --speed V [--uncertainty F] [--config DIR]
-//   fcs_sim metrics --ekf-in REC_DIR [--ekf-out REC_DIR] [--json FILE]   (node-set recordings)
+//   fcs_sim run ... --mcap FILE   (one run, --ekf in|out: also as MCAP on the node set's topics)
+//   fcs_sim metrics --ekf-in REC [--ekf-out REC] [--json FILE]   (node-set recordings: CSV dirs or MCAP files)
 //   fcs_sim montecarlo --runs N --jobs J --seed S --out DIR [--ekf in|out|both] [--campaign FILE] [--scenario X]
 //                      [--duration S] [--shard I/N]   (only runs [floor(I*R/N), floor((I+1)*R/N)) of R)
 //   fcs_sim montecarlo merge OUT DIR...   (shard directories -> OUT/summary.json + runs.csv, as one machine writes them)
@@ -15,6 +16,9 @@
 #include "fcs/config/default_dir.hpp"
 #include "fcs/config/load.hpp"
 #include "montecarlo.hpp"
+#ifdef FCS_SIM_MCAP
+#include "fcs/mcap/format.hpp"
+#endif
 #include "sim_commands.hpp"
 
 namespace {
@@ -47,13 +51,18 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--seed", run.seed, "noise seed (overrides noise.yaml)");
   run_cmd->add_option("--duration", run.duration_s, "simulated seconds (overrides the scenario)")
       ->check(CLI::Range(0.005, 3600.0));
+#ifdef FCS_SIM_MCAP
+  run_cmd->add_option("--mcap", run.mcap_path, "also write the run as an MCAP recording (the node set's topics and types)");
+#endif
 
   MetricsOptions metrics;
   CLI::App* metrics_cmd = app.add_subcommand("metrics", "score node-set recordings (fcs_record directories)");
   add_common(metrics_cmd);
   metrics_cmd->add_option("--scenario", metrics.scenario, "scenario the recordings flew");
-  metrics_cmd->add_option("--ekf-in", metrics.ekf_in_dir, "recording of the EKF-in run")->check(CLI::ExistingDirectory);
-  metrics_cmd->add_option("--ekf-out", metrics.ekf_out_dir, "recording of the EKF-out run")->check(CLI::ExistingDirectory);
+  metrics_cmd->add_option("--ekf-in", metrics.ekf_in_dir, "recording of the EKF-in run (CSV directory or MCAP file)")
+      ->check(CLI::ExistingPath);
+  metrics_cmd->add_option("--ekf-out", metrics.ekf_out_dir, "recording of the EKF-out run (CSV directory or MCAP file)")
+      ->check(CLI::ExistingPath);
   metrics_cmd->add_option("--json", metrics.json_path, "write metrics.json here");
 
   MonteCarloOptions mc;
@@ -127,6 +136,11 @@ int main(int argc, char** argv) {
   } catch (const fcs::config::ConfigError& e) {
     std::cerr << "fcs_sim: " << e.what() << "\n";
     return kExitUsage;
+#ifdef FCS_SIM_MCAP
+  } catch (const fcs::mcap::FormatError& e) {  // a cut or corrupt recording given to metrics
+    std::cerr << "fcs_sim: " << e.what() << "\n";
+    return kExitUsage;
+#endif
   } catch (const std::exception& e) {
     std::cerr << "fcs_sim: error: " << e.what() << "\n";
     return 1;

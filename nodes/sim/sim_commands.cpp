@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <vector>
@@ -11,6 +12,10 @@
 #include "metrics_report.hpp"
 #include "recording.hpp"
 #include "trace_csv.hpp"
+#ifdef FCS_SIM_MCAP
+#include "mcap_run.hpp"
+#include "recording_mcap.hpp"
+#endif
 
 namespace fcs::sim {
 namespace {
@@ -21,17 +26,28 @@ ClosedLoopConfig loadWithOverrides(const CommonOptions& common, const std::strin
   return c;
 }
 
-RunMetrics runOnce(const ClosedLoopConfig& cfg, const std::filesystem::path& trace_path) {
+RunMetrics runOnce(const ClosedLoopConfig& cfg, const std::filesystem::path& trace_path,
+                   [[maybe_unused]] const std::filesystem::path& mcap_path) {
   ClosedLoop loop(cfg);
   TraceCsvWriter csv(trace_path);
+#ifdef FCS_SIM_MCAP
+  std::unique_ptr<McapRunWriter> mcap;
+  if (!mcap_path.empty()) mcap = std::make_unique<McapRunWriter>(mcap_path, mcap::WriterOptions{});
+#endif
   std::vector<MetricsSample> trace;
   trace.reserve(static_cast<std::size_t>(loop.totalSteps()));
   while (!loop.done()) {
     const ClosedLoopSample& s = loop.step();
     csv.write(s);
+#ifdef FCS_SIM_MCAP
+    if (mcap) mcap->write(s);
+#endif
     trace.push_back(metricsSample(s));
   }
   csv.close();
+#ifdef FCS_SIM_MCAP
+  if (mcap) mcap->close();
+#endif
   return computeMetrics(trace, metricsConfig(cfg));
 }
 
@@ -40,6 +56,8 @@ nlohmann::json modeJson(const Mode& m) { return {{"re", m.re}, {"im", m.im}, {"w
 }  // namespace
 
 int runCommand(const CommonOptions& common, const RunOptions& run, std::ostream& out) {
+  if (!run.mcap_path.empty() && run.ekf == "both")
+    throw config::ConfigError("--mcap", "", "one MCAP file holds one run: give --ekf in or --ekf out with it");
   ClosedLoopConfig base = loadWithOverrides(common, run.scenario);
   if (run.seed) base.noise.seed = *run.seed;
   if (run.duration_s) base.scenario.duration_s = *run.duration_s;
@@ -50,12 +68,12 @@ int runCommand(const CommonOptions& common, const RunOptions& run, std::ostream&
   if (run.ekf != "out") {
     ClosedLoopConfig c = base;
     c.feed = ControllerFeed::kEkf;
-    runs["ekf_in"] = runOnce(c, run.out_dir / "trace_ekf_in.csv");
+    runs["ekf_in"] = runOnce(c, run.out_dir / "trace_ekf_in.csv", run.mcap_path);
   }
   if (run.ekf != "in") {
     ClosedLoopConfig c = base;
     c.feed = ControllerFeed::kRaw;
-    runs["ekf_out"] = runOnce(c, run.out_dir / "trace_ekf_out.csv");
+    runs["ekf_out"] = runOnce(c, run.out_dir / "trace_ekf_out.csv", run.mcap_path);
   }
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
@@ -75,7 +93,11 @@ int metricsCommand(const CommonOptions& common, const MetricsOptions& o, std::os
   std::size_t rows = 0;
   for (const auto& [name, dir] : {std::pair{"ekf_in", o.ekf_in_dir}, std::pair{"ekf_out", o.ekf_out_dir}}) {
     if (dir.empty()) continue;
+#ifdef FCS_SIM_MCAP
+    const std::vector<MetricsSample> trace = isMcapRecording(dir) ? readMcapRecording(dir) : readRecording(dir);
+#else
     const std::vector<MetricsSample> trace = readRecording(dir);
+#endif
     if (trace.empty()) throw std::runtime_error("no complete step in the recording " + dir.string());
     rows = trace.size();
     runs[name] = computeMetrics(trace, metricsConfig(c));

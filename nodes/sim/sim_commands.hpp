@@ -19,6 +19,8 @@ struct RunOptions {
   std::filesystem::path out_dir;
   std::optional<std::uint64_t> seed;
   std::optional<double> duration_s;
+  /// --mcap FILE (builds with the DDS types): the run as an MCAP recording too (one run: --ekf in or out).
+  std::filesystem::path mcap_path;
 };
 
 /// Runs the scenario, prints the metrics table, writes DIR/metrics.json and
@@ -27,7 +29,7 @@ int runCommand(const CommonOptions& common, const RunOptions& run, std::ostream&
 
 struct MetricsOptions {
   std::string scenario = "paper";
-  std::filesystem::path ekf_in_dir, ekf_out_dir;  ///< fcs_record directories (either may be empty)
+  std::filesystem::path ekf_in_dir, ekf_out_dir;  ///< fcs_record directories or MCAP files (either may be empty)
   std::filesystem::path json_path;                ///< metrics.json to write (optional)
 };
 

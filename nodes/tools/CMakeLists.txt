@@ -8,6 +8,11 @@ foreach(tool record echo topics replay fault)
 endforeach()
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(fcs_topics PRIVATE nlohmann_json::nlohmann_json)
+# fcs_record --format mcap (mcap_record.cpp) and fcs_replay read/write MCAP.
+target_sources(fcs_record PRIVATE mcap_record.cpp)
+target_link_libraries(fcs_record PRIVATE fcs::mcap fcs::idl_schemas)
+target_sources(fcs_replay PRIVATE replay_mcap.cpp)
+target_link_libraries(fcs_replay PRIVATE fcs::mcap)
 # Next to the node executables: the multi-process tests take one --bin-dir.
 set_target_properties(fcs_record fcs_echo fcs_topics fcs_replay fcs_fault
                       PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/..)

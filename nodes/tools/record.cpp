@@ -1,4 +1,10 @@
-// fcs_record --out DIR: every fcs topic to one CSV each (doubles at %.17g, lossless).
+// fcs_record --out DIR [--format mcap|csv]: every fcs topic to DIR/run.mcap, or to one CSV each.
+// MCAP (mcap_record.cpp): one channel per topic, the samples' serialized payloads as received
+// (schema: the type's self-contained IDL, encoding omgidl; messages cdr), zstd/lz4/no chunk
+// compression (--compression, --chunk-size), split by --split-size MB or --split-duration S
+// (DIR/run-000.mcap, run-001.mcap, ...); a kill -9 loses only the open chunk, and
+// `fcs_record recover IN OUT` rewrites such a file complete and indexed.
+// CSV: doubles at %.17g, lossless.
 // actuators_command.csv also has the rest of the command's header (seq, stamp_ns, version),
 // so that it holds every field of the sample (tests/dds/test_cyclone_interop.py matches
 // another vendor's decoding against it by seq).
@@ -22,6 +28,7 @@
 
 #include "fcs/runtime/node.hpp"
 #include "fcs/runtime/topics.hpp"
+#include "mcap_record.hpp"
 
 using namespace fcs;
 using namespace fcs::runtime;
@@ -103,19 +110,53 @@ void writeGap(const std::filesystem::path& out_dir, int restart, const std::vect
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc >= 2 && std::string(argv[1]) == "recover") return tools::recoverCommand(argc - 1, argv + 1);
   std::filesystem::path out_dir;
   long long count = 0;
+  std::string format = "csv";
+  std::string compression = "zstd";
+  tools::McapRecordOptions mcap_options;
+  double split_size_mb = 0.0, split_duration_s = 0.0;
   const auto options = [&](CLI::App& app) {
     app.add_option("--out", out_dir, "output directory")->required();
     app.add_option("--count", count, "stop once every topic has this many samples (0: until signalled)");
+    app.add_option("--format", format, "DIR/run.mcap (MCAP, Foxglove opens it) or one CSV per topic")
+        ->check(CLI::IsMember({"mcap", "csv"}));
+    app.add_option("--compression", compression, "MCAP chunk compression: zstd, lz4, none")
+        ->check(CLI::IsMember({"zstd", "lz4", "none"}));
+    app.add_option("--chunk-size", mcap_options.writer.chunk_size,
+                   "MCAP: uncompressed bytes per chunk (a kill -9 loses at most the open one)")
+        ->check(CLI::Range(std::size_t{1024}, std::size_t{1} << 30));
+    app.add_option("--split-size", split_size_mb, "MCAP: a new file after this many MB (0: one file)")->check(CLI::NonNegativeNumber);
+    app.add_option("--split-duration", split_duration_s, "MCAP: a new file after this many seconds (0: one file)")
+        ->check(CLI::NonNegativeNumber);
+    // Checked while parsing, before any DDS entity: a bad --out exits 2 and leaves nothing behind.
+    app.callback([&] {
+      mcap_options.writer.compression = mcap::parseCompression(compression);
+      mcap_options.split.max_bytes = static_cast<std::uint64_t>(split_size_mb * 1e6);
+      mcap_options.split.max_duration_ns = static_cast<std::uint64_t>(split_duration_s * 1e9);
+      const std::filesystem::path part = partDir(out_dir, restartOf());
+      for (std::filesystem::path d = part; !d.empty(); d = d.parent_path()) {
+        std::error_code ec;
+        if (std::filesystem::exists(d, ec) && !std::filesystem::is_directory(d, ec))
+          throw CLI::ValidationError("--out", d.string() + " exists and is not a directory");
+        if (d == d.parent_path()) break;
+      }
+      const std::filesystem::path first = tools::mcapFirstFile(part, mcap_options.split);
+      if (format == "mcap" && std::filesystem::exists(first))
+        throw CLI::ValidationError("--out", first.string() + " exists: a recorder never overwrites a recording (give another --out)");
+    });
   };
-  return runNode("fcs_record", "every fcs topic to one CSV each", argc, argv, options, [&](NodeContext& ctx) {
+  return runNode("fcs_record", "every fcs topic to an MCAP file or one CSV each", argc, argv, options, [&](NodeContext& ctx) {
     const int restart = restartOf();
     const std::filesystem::path record_dir = out_dir;
     out_dir = partDir(record_dir, restart);
     if (restart > 0)
       ctx.log->info("restarted (FCS_RESTART={}): recording to {} (gap.txt: where the gap is)", restart, out_dir.string());
     std::filesystem::create_directories(out_dir);
+    if (format == "mcap")
+      return tools::recordMcap(ctx, out_dir, restart > 0 ? partDir(record_dir, restart - 1) : std::filesystem::path(),
+                               mcap_options, count);
 
     Csv truth_csv(out_dir / "plant_truth.csv",
                   "t_s,pn,pe,pd,u,v,w,phi,theta,psi,p,q,r,servo_a,servo_e,servo_r,servo_rate_a,servo_rate_e,"

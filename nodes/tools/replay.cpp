@@ -1,5 +1,6 @@
 // fcs_replay FILE [--rate-hz 200]: publishes recorded fcs/sensors/clean samples
-// (the sensors_clean.csv that fcs_record writes) so the estimator and the
+// (the sensors_clean.csv that fcs_record writes, or an MCAP recording: fcs_record's run.mcap,
+// fcs_sim run --mcap's file; told apart by the MCAP magic) so the estimator and the
 // controller run with no plant: the sensor source swap of DESIGN.md.
 //  - realtime: one row per period of a 200 Hz timer on absolute deadlines;
 //  - lockstep: like the plant: for step k publish fcs/clock k and
@@ -19,6 +20,8 @@
 #include "fcs/runtime/node.hpp"
 #include "fcs/runtime/start_gate.hpp"
 #include "fcs/runtime/topics.hpp"
+#include "fcs/msg/mcap_topics.hpp"
+#include "replay_mcap.hpp"
 
 using namespace fcs;
 using namespace fcs::runtime;
@@ -126,12 +129,12 @@ int main(int argc, char** argv) {
   const auto options = [&](CLI::App& app) {
     // The file is read and checked while the command line is parsed, so a bad
     // file exits 2 with its line and column before any DDS entity exists.
-    app.add_option("file", file, "sensors_clean.csv written by fcs_record")
+    app.add_option("file", file, "sensors_clean.csv or run.mcap written by fcs_record")
         ->required()
         ->check(CLI::Validator(
             [&rows](std::string& path) -> std::string {
               try {
-                rows = loadSensorCsv(path);
+                rows = msg::isMcapFile(path) ? tools::loadSensorMcap(path) : loadSensorCsv(path);
                 return {};
               } catch (const std::exception& e) {
                 return e.what();

@@ -184,7 +184,8 @@ StreamEnd readStream(const File& file, const Visitor& v, bool tolerant) {
           }
           break;
         case Op::kMessage: {
-          const Message m = parseMessage(c);
+          Message m = parseMessage(c);
+          m.chunk_offset = pos;
           if (!channels.count(m.channel_id)) c.fail("Message on channel " + std::to_string(m.channel_id) + ", which comes nowhere before it");
           if (v.on_message) v.on_message(m);
           ++end.messages;
@@ -206,7 +207,8 @@ StreamEnd readStream(const File& file, const Visitor& v, bool tolerant) {
               Channel ch = parseChannel(content);
               if (chunk_channels.insert(ch.id).second) new_channels.push_back(std::move(ch));
             } else if (inner == static_cast<std::uint8_t>(Op::kMessage)) {
-              const Message m = parseMessage(content);
+              Message m = parseMessage(content);
+              m.chunk_offset = pos;
               if (!chunk_channels.count(m.channel_id))
                 content.fail("Message on channel " + std::to_string(m.channel_id) + ", which comes nowhere before it");
               messages.push_back(m);
@@ -366,7 +368,8 @@ Summary readIndexed(const File& file, const Visitor& v) {
     decodeChunk(file, at, r, codec, records);
     forEachInChunk(file, at, records, [&](std::uint8_t inner, Cursor& content) {
       if (inner != static_cast<std::uint8_t>(Op::kMessage)) return;
-      const Message m = parseMessage(content);
+      Message m = parseMessage(content);
+      m.chunk_offset = at;
       if (!s.channels.count(m.channel_id)) content.fail("Message on channel " + std::to_string(m.channel_id) + ", which the summary does not list");
       if (v.on_message) v.on_message(m);
       ++messages;

@@ -33,6 +33,7 @@ struct Message {
   std::uint64_t log_time_ns = 0, publish_time_ns = 0;
   const std::uint8_t* data = nullptr;
   std::size_t size = 0;
+  std::uint64_t chunk_offset = 0;  ///< the file offset of its Chunk (of itself, outside chunks): for errors
 };
 
 struct Visitor {

@@ -175,7 +175,9 @@ fs::path mcapFirstFile(const fs::path& dir, const mcap::SplitOptions& split) {
 
 int recordMcap(NodeContext& ctx, const fs::path& part_dir, const fs::path& previous_part, const McapRecordOptions& o,
                long long count) {
-  Participant& p = ctx.participant;
+  // The raw readers need a participant of their own: in one participant a type name has one
+  // TypeSupport, and this node's own health writer has fcs::msg::NodeHealth's real one.
+  Participant p(ddsOptions(ctx.name, ctx.options));
   McapRecording rec(part_dir, o, readerQos(p));
   if (!previous_part.empty()) writeGap(part_dir, previous_part, std::atoi(std::getenv("FCS_RESTART")));
   ctx.log->info("recording to {} (chunks of {} bytes, compression {})", rec.files().front().string(), o.writer.chunk_size,

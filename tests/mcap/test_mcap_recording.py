@@ -20,7 +20,6 @@ import shutil
 import signal
 import subprocess
 import sys
-import tempfile
 import time
 import unittest
 from pathlib import Path
@@ -57,7 +56,8 @@ def readers_dir():
 def node_check(*args):
     """check_recording.mjs ARGS: (exit code, its JSON report or None, stderr)."""
     d = readers_dir()
-    p = subprocess.run(["node", str(d / "check_recording.mjs"), *map(str, args)], cwd=d, capture_output=True, text=True,
+    args = [str(a.resolve()) if isinstance(a, Path) else str(a) for a in args]  # (node runs in d)
+    p = subprocess.run(["node", str(d / "check_recording.mjs"), *args], cwd=d, capture_output=True, text=True,
                        timeout=600)
     report = json.loads(p.stdout) if p.returncode == 0 and p.stdout.strip() else None
     return p.returncode, report, p.stderr
@@ -106,10 +106,10 @@ def inner_flight(run_dir, domain, recorder_args, kill_at_bytes=0):
 
 class McapRecording(unittest.TestCase):
     def setUp(self):
-        self.tmp = Path(tempfile.mkdtemp(prefix="fcs_mcap_", dir=ARGS.work_dir))
-
-    def tearDown(self):
+        # Kept after the case (logs, recordings) until it runs again.
+        self.tmp = Path(ARGS.work_dir) / f"run_{self._testMethodName}"
         shutil.rmtree(self.tmp, ignore_errors=True)
+        self.tmp.mkdir(parents=True)
 
     def inner(self, kind, run_dir, *extra):
         # Its own domain (the cases run in parallel, and shared memory crosses network namespaces).
@@ -224,6 +224,7 @@ if __name__ == "__main__":
     parser.add_argument("--work-dir", required=True, help="where npm installs the readers (the build directory)")
     parser.add_argument("--inner", nargs=3, metavar=("KIND", "RUN_DIR", "DOMAIN"))
     ARGS, rest = parser.parse_known_args()
+    ARGS.work_dir = str(Path(ARGS.work_dir).resolve())
     if ARGS.inner:
         kind, run_dir, domain = ARGS.inner[0], Path(ARGS.inner[1]), int(ARGS.inner[2])
         if kind == "flight":

@@ -5,6 +5,8 @@
 //       the node-set recording against fcs_sim's: one schema per type, one channel per topic,
 //       STEPS messages per step-rate topic; every command and truth sample bit-equal to the
 //       fcs_sim run (its --mcap file and its trace CSV)
+//   node check_recording.mjs same A.mcap B.mcap TOPIC FIELD STEPS
+//       TOPIC's FIELD (an array of doubles) bit-equal in both files at each of STEPS steps
 //   node check_recording.mjs indexed FILE    messages per topic through McapIndexedReader (JSON)
 //   node check_recording.mjs stream FILE     messages per topic through McapStreamReader (JSON),
 //       and how reading ended (a cut file: an error or no footer)
@@ -157,6 +159,18 @@ async function check(runFile, simFile, tracePath, stepsText) {
     chunks: r.chunkIndexes.length, compression: [...new Set(r.chunkIndexes.map((c) => c.compression))] }));
 }
 
+async function same(fileA, fileB, topic, field, stepsText) {
+  const a = byStep((await decodeAll(fileA)).byTopic[topic] ?? [], fileA);
+  const b = byStep((await decodeAll(fileB)).byTopic[topic] ?? [], fileB);
+  const steps = Number(stepsText);
+  if (a.size !== steps || b.size !== steps) fail(`${topic}: ${a.size} and ${b.size} steps, expected ${steps}`);
+  for (const [step, m] of a) {
+    if (!b.has(step)) { fail(`${topic}: step ${step} only in ${fileA}`); continue; }
+    sameDoubles(Array.from(m[field]), Array.from(b.get(step)[field]), `${topic} step ${step} ${field}`);
+  }
+  console.log(JSON.stringify({ topic, field, compared: a.size }));
+}
+
 async function indexed(file) {
   const { handle, reader } = await openIndexed(file);
   const messages = {};
@@ -186,9 +200,9 @@ async function stream(file) {
 }
 
 const [command, ...args] = process.argv.slice(2);
-const commands = { check, indexed, stream };
+const commands = { check, same, indexed, stream };
 if (!commands[command]) {
-  console.error("usage: check_recording.mjs check RUN.mcap SIM.mcap TRACE.csv STEPS | indexed FILE | stream FILE");
+  console.error("usage: check_recording.mjs check RUN.mcap SIM.mcap TRACE.csv STEPS | same A B TOPIC FIELD STEPS | indexed FILE | stream FILE");
   process.exit(2);
 }
 try {

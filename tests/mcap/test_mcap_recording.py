@@ -5,7 +5,8 @@ committed package-lock.json into the build directory). Each case is its own ctes
   Flight      a lockstep paper run (12,000 steps) recorded as MCAP: one schema per type, one
               channel per topic, a message per step and topic; every command and truth sample
               bit-equal to fcs_sim's (its trace CSV and its run --mcap file); fcs_sim metrics of
-              the recording equal those of fcs_sim's own run
+              the recording equal those of fcs_sim's own run; fcs_replay of the recording (no
+              plant) gives bit-equal estimates and commands
   Killed      the recorder is SIGKILLed mid-run: a stream reader reads the cut file up to its
               last complete chunk, and `fcs_record recover` gives an indexed file with exactly
               the messages of those chunks
@@ -78,6 +79,24 @@ def bin_path(name):
     return str(Path(ARGS.bin_dir) / name)
 
 
+def inner_replay(run_dir, domain, recording):
+    """Inside the namespace: the set without its plant, fcs_replay publishing the MCAP recording's
+    fcs/sensors/clean in lockstep, recorded again as MCAP to run_dir/rec."""
+    before = shm_files()
+    with NodeProcesses(ARGS.bin_dir, run_dir, domain) as ns:
+        ns.start("fcs_record", "--mode", "lockstep", "--out", str(run_dir / "rec"), "--format", "mcap")
+        for node in NODES:
+            ns.start_node(node, *(["--ekf", "in"] if node == "controller" else []))
+        ns.start("fcs_replay", str(recording), "--mode", "lockstep", "--expect", *NODE_NAMES, "fcs_record")
+        for name in ["fcs_replay", *NODE_NAMES]:
+            rc = ns.wait(name, timeout=300)
+            assert rc == 0, f"{name} exited {rc}:\n{ns.log(name)[-3000:]}"
+        ns.procs["fcs_record"].send_signal(signal.SIGTERM)  # (no fcs/plant/truth: --count would never end it)
+        rc = ns.wait("fcs_record", timeout=60)
+        assert rc == 0, f"fcs_record exited {rc}:\n{ns.log('fcs_record')[-3000:]}"
+    remove_leaked_shm(before)
+
+
 def inner_flight(run_dir, domain, recorder_args, kill_at_bytes=0):
     """Inside the namespace: a lockstep paper run (EKF in) with fcs_record writing run_dir/rec.
     kill_at_bytes > 0: SIGKILL the recorder once run.mcap has grown that big, then let the set end."""
@@ -98,9 +117,17 @@ def inner_flight(run_dir, domain, recorder_args, kill_at_bytes=0):
             ns.procs["fcs_record"].send_signal(signal.SIGKILL)
             ns.procs["fcs_record"].wait()
             (run_dir / "killed_at").write_text(f"{mcap.stat().st_size}\n")
+            # Restarted as fcs_launch --respawn restarts it: it records the rest to rec/restart-1/.
+            os.environ["FCS_RESTART"] = "1"
+            ns.start("fcs_record", "--mode", "lockstep", "--out", str(run_dir / "rec"), "--format", "mcap")
+            del os.environ["FCS_RESTART"]
         for name in ["fcs_plant_node", *NODE_NAMES] + ([] if kill_at_bytes else ["fcs_record"]):
             rc = ns.wait(name, timeout=300)
             assert rc == 0, f"{name} exited {rc}:\n{ns.log(name)[-3000:]}"
+        if kill_at_bytes:
+            ns.procs["fcs_record"].send_signal(signal.SIGTERM)  # (it never gets --count of every topic)
+            rc = ns.wait("fcs_record", timeout=60)
+            assert rc == 0, f"the restarted fcs_record exited {rc}:\n{ns.log('fcs_record')[-3000:]}"
     remove_leaked_shm(before)
 
 
@@ -113,7 +140,7 @@ class McapRecording(unittest.TestCase):
 
     def inner(self, kind, run_dir, *extra):
         # Its own domain (the cases run in parallel, and shared memory crosses network namespaces).
-        domain = {"flight": 100, "killed": 140}[kind] + os.getpid() % 40
+        domain = {"flight": 100, "replay": 180, "killed": 140}[kind] + os.getpid() % 40
         return run_isolated([sys.executable, __file__, "--inner", kind, str(run_dir), str(domain),
                              "--bin-dir", ARGS.bin_dir, "--fcs-sim", ARGS.fcs_sim, "--work-dir", ARGS.work_dir, *extra],
                             timeout=600)
@@ -142,6 +169,14 @@ class McapRecording(unittest.TestCase):
         ours = json.loads((self.tmp / "rec_metrics.json").read_text())["runs"]
         theirs = json.loads((sim / "metrics.json").read_text())["runs"]
         self.assertEqual(ours, theirs, "metrics of the MCAP recording differ from fcs_sim's run")
+        # fcs_replay of the MCAP recording as the sensor source: the same estimates and commands.
+        replay = self.tmp / "replay"
+        self.assertEqual(self.inner("replay", replay, str(run_dir / "rec" / "run.mcap")), 0,
+                         f"the replay run failed (logs in {replay})")
+        for topic, field in (("fcs/estimate", "x_hat"), ("fcs/actuators/command", "delta_cmd_rad")):
+            rc, report, err = node_check("same", run_dir / "rec" / "run.mcap", replay / "rec" / "run.mcap", topic, field,
+                                         STEPS)
+            self.assertEqual(rc, 0, f"replay of the MCAP recording, {topic}:\n{err}")
 
     def test_killed(self):
         run_dir = self.tmp / "killed"
@@ -165,6 +200,14 @@ class McapRecording(unittest.TestCase):
         self.assertEqual(rc, 0, err)
         self.assertEqual(indexed["messages"], stream["messages"], "recover kept other messages than the complete chunks hold")
         self.assertEqual(indexed["statistics"], streamed)
+        # The restarted recorder: a complete file of the rest, and gap.txt naming where the first part ends.
+        rc, rest, err = node_check("indexed", run_dir / "rec" / "restart-1" / "run.mcap")
+        self.assertEqual(rc, 0, err)
+        self.assertGreater(rest["messages"].get("fcs/plant/truth", 0), 0)
+        gap = dict(line.split() for line in (run_dir / "rec" / "restart-1" / "gap.txt").read_text().splitlines()
+                   if line.startswith("  fcs/"))
+        self.assertGreaterEqual(int(gap["fcs/plant/truth"]), 0, gap)
+        self.assertLess(int(gap["fcs/plant/truth"]), STEPS - 1, gap)
         print(f"\nkilled at {(run_dir / 'killed_at').read_text().strip()} bytes: {streamed} messages in complete chunks, "
               f"all in the recovered file ({indexed['chunks']} chunks)")
         # recover refuses to overwrite, and what is not MCAP.
@@ -229,6 +272,8 @@ if __name__ == "__main__":
         kind, run_dir, domain = ARGS.inner[0], Path(ARGS.inner[1]), int(ARGS.inner[2])
         if kind == "flight":
             inner_flight(run_dir, domain, [])
+        elif kind == "replay":
+            inner_replay(run_dir, domain, Path(rest.pop(0)))
         else:
             inner_flight(run_dir, domain, ["--chunk-size", "16384", "--compression", "lz4"], kill_at_bytes=300_000)
         sys.exit(0)

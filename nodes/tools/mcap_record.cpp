@@ -118,6 +118,36 @@ std::unique_ptr<TopicReader> rawReader(Participant& p, McapRecording& rec, const
   return std::make_unique<RawReaderOf<PubSubType>>(p, rec, rec.topic(topic, PubSubType().getName()));
 }
 
+/// fcs/health, the one topic this node also writes: in one participant a type name has one
+/// TypeSupport, and the node's own health writer has NodeHealth's real one, so this reader
+/// decodes the samples and serializes them again with the same fastddsgen code (the bytes an
+/// fcs node sent; a second participant for a raw reader was seen to miss discovery after a
+/// kill -9 and restart of the recorder).
+struct HealthRecorder : TopicReader {
+  HealthRecorder(Participant& p, McapRecording& rec)
+      : topic(rec.topic(kTopicHealth, msg::NodeHealthPubSubType().getName())),
+        payload(msg::NodeHealthPubSubType().m_typeSize),
+        reader(p, kTopicHealth, SampleSink<msg::NodeHealth>{[this, &rec](const msg::NodeHealth& m, const WriterId& w) {
+                                                              record(rec, m, w);
+                                                            },
+                                                            {}}) {
+    sample.bytes.reserve(payload.max_size);
+  }
+  int matchedWriters() const override { return reader.matchedWriters(); }
+  void record(McapRecording& rec, const msg::NodeHealth& m, const WriterId& w) {  // (one listener thread)
+    // (serialize takes a non-const pointer but only reads the sample)
+    if (!type.serialize(const_cast<msg::NodeHealth*>(&m), &payload)) return;
+    sample.bytes.assign(payload.data, payload.data + payload.length);
+    sample.header = m.header();
+    rec.record(topic, sample, w);
+  }
+  McapRecording::Topic& topic;
+  msg::NodeHealthPubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload;
+  RawSample sample;
+  HealthReader reader;
+};
+
 /// The reader QoS every channel was recorded with (channel metadata).
 std::map<std::string, std::string> readerQos(Participant& p) {
   dds::DataReaderQos qos;
@@ -173,13 +203,11 @@ fs::path mcapFirstFile(const fs::path& dir, const mcap::SplitOptions& split) {
   return dir / (split.enabled() ? "run-000.mcap" : "run.mcap");
 }
 
-int recordMcap(NodeContext& ctx, const fs::path& part_dir, const fs::path& previous_part, const McapRecordOptions& o,
-               long long count) {
-  // The raw readers need a participant of their own: in one participant a type name has one
-  // TypeSupport, and this node's own health writer has fcs::msg::NodeHealth's real one.
-  Participant p(ddsOptions(ctx.name, ctx.options));
+int recordMcap(NodeContext& ctx, const fs::path& part_dir, int restart, const fs::path& previous_part,
+               const McapRecordOptions& o, long long count) {
+  Participant& p = ctx.participant;
   McapRecording rec(part_dir, o, readerQos(p));
-  if (!previous_part.empty()) writeGap(part_dir, previous_part, std::atoi(std::getenv("FCS_RESTART")));
+  if (restart > 0) writeGap(part_dir, previous_part, restart);
   ctx.log->info("recording to {} (chunks of {} bytes, compression {})", rec.files().front().string(), o.writer.chunk_size,
                 o.writer.compression == mcap::Compression::kNone ? "none" : mcap::compressionName(o.writer.compression));
   // The topics fcs_record's node-set entries subscribe (the clock and the fault commands aside).
@@ -191,7 +219,7 @@ int recordMcap(NodeContext& ctx, const fs::path& part_dir, const fs::path& previ
   readers.push_back(rawReader<msg::SensorSamplePubSubType>(p, rec, kTopicSensorsMeasured));
   readers.push_back(rawReader<msg::AttitudeReferencePubSubType>(p, rec, kTopicReference));
   readers.push_back(rawReader<msg::ControllerStatusPubSubType>(p, rec, kTopicControllerStatus));
-  readers.push_back(rawReader<msg::NodeHealthPubSubType>(p, rec, kTopicHealth));
+  readers.push_back(std::make_unique<HealthRecorder>(p, rec));
   const std::size_t health = readers.size() - 1;
 
   // READY as the CSV recorder: once every topic of the estimator and controller side has a

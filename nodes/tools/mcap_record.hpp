@@ -19,9 +19,9 @@ struct McapRecordOptions {
 std::filesystem::path mcapFirstFile(const std::filesystem::path& dir, const mcap::SplitOptions& split);
 
 /// Records into `part_dir` until stopped or until every topic with a writer has `count`
-/// samples; `previous_part` (restarted recorder: "" otherwise) is the directory whose last
-/// steps go to part_dir/gap.txt. Returns the exit code.
-int recordMcap(runtime::NodeContext& ctx, const std::filesystem::path& part_dir,
+/// samples. A restarted recorder (restart N > 0) first writes part_dir/gap.txt with the
+/// last steps of `previous_part`. Returns the exit code.
+int recordMcap(runtime::NodeContext& ctx, const std::filesystem::path& part_dir, int restart,
                const std::filesystem::path& previous_part, const McapRecordOptions& options, long long count);
 
 /// fcs_record recover IN OUT [--compression C] [--chunk-size B]: returns the exit code.

@@ -155,7 +155,7 @@ int main(int argc, char** argv) {
       ctx.log->info("restarted (FCS_RESTART={}): recording to {} (gap.txt: where the gap is)", restart, out_dir.string());
     std::filesystem::create_directories(out_dir);
     if (format == "mcap")
-      return tools::recordMcap(ctx, out_dir, restart > 0 ? partDir(record_dir, restart - 1) : std::filesystem::path(),
+      return tools::recordMcap(ctx, out_dir, restart, restart > 0 ? partDir(record_dir, restart - 1) : record_dir,
                                mcap_options, count);
 
     Csv truth_csv(out_dir / "plant_truth.csv",

@@ -41,8 +41,6 @@ std::shared_ptr<spdlog::logger> makeLogger(const std::string& node, const NodeOp
   return logger;
 }
 
-}  // namespace
-
 /// DDS options of a node; the profiles file is checked here, so a bad XML file
 /// is a configuration error reported before any entity exists.
 DdsOptions ddsOptions(const std::string& node, const NodeOptions& o) {
@@ -62,8 +60,6 @@ DdsOptions ddsOptions(const std::string& node, const NodeOptions& o) {
   checkProfiles(d.profiles_file, d.participant_profile);
   return d;
 }
-
-namespace {
 
 /// Lockstep: the time since the step count last moved, against --start-timeout
 /// before the first step and --stall-timeout after it.

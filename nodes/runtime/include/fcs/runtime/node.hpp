@@ -53,10 +53,6 @@ struct NodeOptions {
 /// watch every vehicle (--vehicle '*').
 enum class NodeRole { kFlight, kMonitor };
 
-/// The DDS options of node `node` run with `o` (checks the profiles file: a ConfigError).
-/// NodeContext's participant has them; fcs_record makes a second participant with them.
-DdsOptions ddsOptions(const std::string& node, const NodeOptions& o);
-
 /// The ownership strength of a primary node's writers and of a standby's.
 constexpr std::uint16_t kPrimaryStrength = 2, kStandbyStrength = 1;
 

@@ -1,5 +1,7 @@
-# Extended Kalman filter on x_F = [alpha beta p q r], H = I. Loaded into fcs::EkfConfig;
-# its sample period is plant.yaml's sample_period_s (control-law.md "EKF").
+# Generated from nodes/config/src/params/ekf.cpp by fcs_params_doc --config-dir (docs/parameters.md); do not edit.
+# Extended Kalman filter on x_F = [alpha beta p q r], H = I; its period is plant sample_period_s.
+# Loaded into fcs::EkfConfig (control-law.md "EKF"). nis_gate: P(chi2_5 > 30) = 1.5e-5, a sound
+# sensor trips it about once in 18 min at 200 Hz.
 sigma_alpha_deg: 2.0        # measurement noise sigma of alpha: R = diag(sigma^2)
 sigma_beta_deg: 2.0         # measurement noise sigma of beta
 sigma_p_degps: 5.0          # measurement noise sigma of p
@@ -8,7 +10,8 @@ sigma_r_degps: 5.0          # measurement noise sigma of r
 qx_factor: 0.02             # process noise Qx = qx_factor * R
 qu_sigma_deg: 0.3           # servo position uncertainty: Qu = (qu_sigma)^2 I
 joseph_form: true           # covariance update in Joseph form ("Joseph form welcome")
-nis_gate: 30.0              # chi-square gate on the NIS (5 dof): above it a measurement is an outlier, not used, counted
-                            # (P(chi2_5 > 30) = 1.5e-5: a sound sensor trips it about once in 18 min at 200 Hz)
-nis_reset_after: 20         # this many outliers in a row: the filter, not the sensor, is wrong -> restart from the measurement
-max_predict_s: 0.05         # without measurements: predict this long, then hold the estimate and report it invalid
+nis_gate: 30.0              # chi-square gate on the NIS (5 dof): above it a measurement is an outlier, not
+                            # used, counted
+nis_reset_after: 20         # this many outliers in a row: the filter is wrong, restart from the measurement
+max_predict_s: 0.05         # without measurements: predict this long, then hold the estimate and report it
+                            # invalid

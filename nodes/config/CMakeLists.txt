@@ -23,6 +23,8 @@ set_target_properties(fcs_config PROPERTIES EXPORT_NAME config)
 install(TARGETS fcs_config EXPORT fcsTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
-# fcs_params_doc: docs/parameters.md from the parameter declarations (test parameters_md_generated).
+# fcs_params_doc: docs/parameters.md and the shipped config/*.yaml from the parameter
+# declarations (test parameters_generated).
+find_package(CLI11 REQUIRED)
 add_executable(fcs_params_doc params_doc.cpp)
-target_link_libraries(fcs_params_doc PRIVATE fcs_config)
+target_link_libraries(fcs_params_doc PRIVATE fcs_config CLI11::CLI11)

@@ -7,10 +7,11 @@ target_link_libraries(fcs_config_tests PRIVATE fcs::config yaml-cpp GTest::gtest
 target_compile_definitions(fcs_config_tests PRIVATE FCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(fcs_config_tests PROPERTIES LABELS unit)
 
-# docs/parameters.md is generated from the parameter declarations: it must equal
-# fcs_params_doc's output; on a difference the test prints the diff and the command.
+# docs/parameters.md and the shipped config/*.yaml (with scenarios/paper.yaml) are generated
+# from the parameter declarations: each must equal fcs_params_doc's output; on a difference
+# the test prints the diff and the command.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
-add_test(NAME parameters_md_generated
+add_test(NAME parameters_generated
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_parameters_generated.py
                  --repo ${PROJECT_SOURCE_DIR} --generator $<TARGET_FILE:fcs_params_doc>)
-set_tests_properties(parameters_md_generated PROPERTIES LABELS "unit" TIMEOUT 60)
+set_tests_properties(parameters_generated PROPERTIES LABELS "unit" TIMEOUT 60)

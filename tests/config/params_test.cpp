@@ -1,9 +1,10 @@
-// The parameter declarations (fcs/config/params.hpp) are the one source: the shipped
-// config/*.yaml holds exactly the declared keys (and lists) with the declared defaults
-// (and ShippedConfigEqualsSpecDefaults in load_test.cpp keeps the core's C++ defaults equal
-// to the shipped files, so to the declarations), and each default is in its range. The
-// scenarios differ by design: each holds the declared keys within range, and the paper
-// scenario holds the defaults.
+// The parameter declarations (fcs/config/params.hpp) are the one source: each default is
+// read from the core's config struct, the shipped config/*.yaml is generated from them
+// (test parameters_generated keeps the committed files equal), and here: a shipped file
+// holds exactly the declared keys (and lists) with the declared defaults, each default in its
+// range (ShippedConfigEqualsSpecDefaults in load_test.cpp loads the shipped files back into
+// the core's defaults, bit for bit). The other scenarios differ by design: each holds the
+// declared keys within range.
 #include "fcs/config/params.hpp"
 
 #include <gtest/gtest.h>

@@ -266,9 +266,17 @@ std::vector<fs::path> resolveExecutables(const NodeSet& set, const fs::path& bin
 
 fs::path findNodeSet(const std::string& name_or_path, const fs::path& config_dir) {
   const fs::path shipped = config_dir / "nodesets" / (name_or_path + ".yaml");
-  if (name_or_path.find('/') == std::string::npos && name_or_path.find(".yaml") == std::string::npos &&
-      fs::exists(shipped))
-    return shipped;
+  const bool bare_name = name_or_path.find('/') == std::string::npos && name_or_path.find(".yaml") == std::string::npos;
+  if (bare_name && fs::exists(shipped)) return shipped;
+  std::error_code ec;
+  if (bare_name && !fs::exists(name_or_path, ec)) {
+    std::vector<std::string> names;
+    for (const fs::directory_entry& e : fs::directory_iterator(config_dir / "nodesets", ec))
+      if (e.path().extension() == ".yaml") names.push_back(e.path().stem().string());
+    std::sort(names.begin(), names.end());
+    throw SetError(name_or_path, 0, "no shipped node set of this name in " + (config_dir / "nodesets").string() +
+                                        "; shipped: " + joined(names) + " (or give a file's path)");
+  }
   return name_or_path;
 }
 

@@ -138,6 +138,13 @@ class CheckRefusesBadSets(unittest.TestCase):
             r = subprocess.run([launch_exe(), "check", "--set", name], capture_output=True, text=True, timeout=30)
             self.assertEqual(r.returncode, 0, f"{name}: {r.stderr}")
 
+    def test_an_unknown_set_name_is_refused_listing_the_shipped_sets(self):
+        r = subprocess.run([launch_exe(), "check", "--set", "simm"], capture_output=True, text=True, timeout=30)
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("simm: no shipped node set of this name", r.stderr)
+        for name in ("external", "replay", "sensor_publisher", "sim"):
+            self.assertIn(name, r.stderr.split("shipped:")[1])
+
     def test_an_unknown_key_is_named_with_the_allowed_ones(self):
         text = self.BASE.replace("  - name: fcs_ekf_node\n", "  - name: fcs_ekf_node\n    colour: red\n")
         self.assertRefused(text, self.line_of(text, "    colour: red"), "unknown key 'colour'", "allowed: name, exe, args")

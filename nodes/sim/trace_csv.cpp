@@ -1,5 +1,6 @@
 #include "trace_csv.hpp"
 
+#include <charconv>
 #include <stdexcept>
 
 namespace fcs::sim {
@@ -28,21 +29,43 @@ TraceCsvWriter::~TraceCsvWriter() {
   if (file_) std::fclose(file_);
 }
 
+namespace {
+
+/// A row's text, built with std::to_chars: doubles in their shortest form that reads back to
+/// the same bits (lossless as %.17g, and several times faster than printf).
+class Row {
+ public:
+  template <class T>
+  Row& operator<<(T v) {
+    if (end_ != buf_) *end_++ = ',';
+    end_ = std::to_chars(end_, buf_ + sizeof buf_, v).ptr;
+    return *this;
+  }
+  void writeTo(std::FILE* f) {
+    *end_++ = '\n';
+    std::fwrite(buf_, 1, static_cast<std::size_t>(end_ - buf_), f);
+  }
+
+ private:
+  char buf_[1024];  // 39 fields of at most 24 characters (-2.2250738585072014e-308) and a comma each
+  char* end_ = buf_;
+};
+
+}  // namespace
+
 void TraceCsvWriter::write(const ClosedLoopSample& s) {
   const PlantTruth& t = s.truth;
   const SensorVector& y = s.measured.y;
   const Vec5& e = s.estimate.x_hat;
   const Vec3& c = s.delta_cmd;  // what the controller sent: trim in hold trim
-  std::fprintf(file_,
-               "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
-               "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
-               "%.17g,%.17g,%.17g,%.17g,%d,%d,%d\n",
-               t.t_s, s.y_r[0], s.y_r[1], s.y_r[2], s.control.y_c[0], s.control.y_c[1], s.control.y_c[2],
-               t.x[rb::kPhi], t.x[rb::kTheta], t.x[rb::kPsi], t.alpha_rad, t.beta_rad, t.x[rb::kP], t.x[rb::kQ],
-               t.x[rb::kR], t.V_mps, -t.x[rb::kPd], y[ch::kAlpha], y[ch::kBeta], y[ch::kP], y[ch::kQ], y[ch::kR],
-               y[ch::kPhi], y[ch::kTheta], y[ch::kV], e[0], e[1], e[2], e[3], e[4], c[0], c[1], c[2],
-               t.surface_rad[0], t.surface_rad[1], t.surface_rad[2], static_cast<int>(s.mode), s.rejected,
-               s.estimate.valid ? 1 : 0);
+  Row row;
+  row << t.t_s << s.y_r[0] << s.y_r[1] << s.y_r[2] << s.control.y_c[0] << s.control.y_c[1] << s.control.y_c[2]
+      << t.x[rb::kPhi] << t.x[rb::kTheta] << t.x[rb::kPsi] << t.alpha_rad << t.beta_rad << t.x[rb::kP] << t.x[rb::kQ]
+      << t.x[rb::kR] << t.V_mps << -t.x[rb::kPd] << y[ch::kAlpha] << y[ch::kBeta] << y[ch::kP] << y[ch::kQ]
+      << y[ch::kR] << y[ch::kPhi] << y[ch::kTheta] << y[ch::kV] << e[0] << e[1] << e[2] << e[3] << e[4] << c[0]
+      << c[1] << c[2] << t.surface_rad[0] << t.surface_rad[1] << t.surface_rad[2] << static_cast<int>(s.mode)
+      << s.rejected << (s.estimate.valid ? 1 : 0);
+  row.writeTo(file_);
 }
 
 void TraceCsvWriter::close() {

@@ -1,5 +1,5 @@
 #pragma once
-// Per-sample CSV trace of a closed-loop run, doubles written losslessly (%.17g).
+// Per-sample CSV trace of a closed-loop run, doubles written losslessly (std::to_chars, shortest round trip).
 #include <cstdio>
 #include <filesystem>
 #include <string>

@@ -2,13 +2,22 @@
 #   fcs_record  every fcs topic to CSV          fcs_echo    print the samples of one topic
 #   fcs_topics  topics, publishers and rates    fcs_replay  recorded fcs/sensors/clean as the sensor source
 #   fcs_fault   switch the noise injector's fault modes while it runs
+#   fcs_top     a live view of a running set (top/): topics and nodes, refreshed at 2 Hz
 foreach(tool record echo topics replay fault)
   add_executable(fcs_${tool} ${tool}.cpp)
   target_link_libraries(fcs_${tool} PRIVATE fcs::runtime)
 endforeach()
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(fcs_topics PRIVATE nlohmann_json::nlohmann_json)
+# fcs_top's rows (what the listeners saw, rates, verdicts, text) are a library of their own: tests/tools.
+find_package(Curses REQUIRED)
+add_library(fcs_top_rows STATIC top/seen.cpp top/view.cpp)
+target_include_directories(fcs_top_rows PUBLIC top)
+target_link_libraries(fcs_top_rows PUBLIC fcs::runtime)
+add_executable(fcs_top top/main.cpp top/screen.cpp)
+target_include_directories(fcs_top PRIVATE ${CURSES_INCLUDE_DIRS})
+target_link_libraries(fcs_top PRIVATE fcs_top_rows ${CURSES_LIBRARIES})
 # Next to the node executables: the multi-process tests take one --bin-dir.
-set_target_properties(fcs_record fcs_echo fcs_topics fcs_replay fcs_fault
+set_target_properties(fcs_record fcs_echo fcs_topics fcs_replay fcs_fault fcs_top
                       PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/..)
-install(TARGETS fcs_record fcs_echo fcs_topics fcs_replay fcs_fault)
+install(TARGETS fcs_record fcs_echo fcs_topics fcs_replay fcs_fault fcs_top)

@@ -22,6 +22,7 @@ std::vector<std::string> nodeFiles(const std::string& node) {
       {"fcs_echo", {"airframe", "plant"}},
       {"fcs_fault", {"airframe", "plant"}},
       {"fcs_topics", {"airframe", "plant"}},
+      {"fcs_top", {"airframe", "plant"}},
       {"fcs_hop_probe", {"airframe", "plant"}},  // bench/
   };
   const auto it = kNodes.find(node);

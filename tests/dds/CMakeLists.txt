@@ -130,3 +130,11 @@ foreach(_case SecondControllerJoins StandbyController StandbyEkf LauncherStartsS
                    --bin-dir ${CMAKE_BINARY_DIR}/nodes --repo ${PROJECT_SOURCE_DIR} ${_case})
   set_tests_properties(dds_standby_${_case} PROPERTIES LABELS "dds" TIMEOUT 900 RUN_SERIAL TRUE)
 endforeach()
+# fcs_top (issue 13 part 4) on a realtime set: its screen in tmux (rates, RUNNING, sort keys, the
+# EKF killed shown LOST within 1 s and its estimate stale, q quits, no colour on vt100 / NO_COLOR)
+# and its plain lines off a terminal (--once, periodic); bad options exit 2.
+foreach(_case Screen Plain Usage)
+  add_test(NAME dds_top_${_case}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_top.py --bin-dir ${CMAKE_BINARY_DIR}/nodes ${_case})
+  set_tests_properties(dds_top_${_case} PROPERTIES LABELS "dds" TIMEOUT 300 RUN_SERIAL TRUE)
+endforeach()

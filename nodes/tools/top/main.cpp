@@ -31,6 +31,10 @@ namespace {
 
 constexpr double kOnceWindowS = 1.0;  // --once: long enough for 10 health reports and a rate
 
+/// A hangup (the ssh session or the terminal went away) ends the view as SIGTERM does, so the
+/// participant is deleted and its shared-memory files with it (the default action would leak them).
+void onHangup(int) { stopFlag().store(true); }
+
 /// no-color.org: NO_COLOR set to anything but "" turns colour off.
 bool colourAllowed() {
   const char* v = std::getenv("NO_COLOR");
@@ -74,15 +78,19 @@ int main(int argc, char** argv) {
     for (const SortKeyInfo& k : kSortKeys) keys.push_back(k.label);
     app.add_option("--sort", sort_name, "the topics' order at the start")->check(CLI::IsMember(keys));
     app.add_flag("--once", once, "listen 1 s (or --duration), print one snapshot as plain lines, exit");
+    // The common --vehicle takes '*' (every vehicle) for monitors; fcs_top's node table is of one set.
+    app.get_option("--vehicle")->check(CLI::Validator(
+        [](const std::string& v) -> std::string {
+          return v == kEveryVehicle ? "fcs_top shows one vehicle's set: give its name ('*' is for fcs_topics, "
+                                      "which lists the topics of every vehicle)"
+                                    : "";
+        },
+        "NAME"));
   };
   std::signal(SIGPIPE, SIG_IGN);  // a closed pipe ends the run where stdout is flushed
   return runNode("fcs_top", "a live view of a running set: topics and nodes", argc, argv, options,
                  [&](NodeContext& ctx) {
-    if (ctx.options.vehicle == kEveryVehicle) {
-      std::fprintf(stderr, "fcs_top: --vehicle '*' is not supported: it shows one vehicle's set (give its name); "
-                           "fcs_topics --vehicle '*' lists the topics of every vehicle\n");
-      return 2;
-    }
+    std::signal(SIGHUP, onHangup);
     SortKey sort = SortKey::kName;
     for (const SortKeyInfo& k : kSortKeys)
       if (sort_name == k.label) sort = k.sort;

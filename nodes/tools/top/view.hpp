@@ -56,7 +56,7 @@ struct SortKeyInfo {
 };
 inline constexpr SortKeyInfo kSortKeys[] = {
     {'n', SortKey::kName, "name"}, {'r', SortKey::kRate, "rate"}, {'g', SortKey::kGaps, "gaps"},
-    {'a', SortKey::kAge, "age"},   {'b', SortKey::kBytes, "bytes/s"},
+    {'a', SortKey::kAge, "age"},   {'b', SortKey::kBytes, "bytes"},
 };
 const char* sortLabel(SortKey k);
 std::optional<SortKey> sortKeyOf(char key);

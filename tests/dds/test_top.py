@@ -13,7 +13,7 @@ not through fcs_launch: the launcher stops the whole set when a flight node dies
   (rate 0), the controller's mode becomes DEGRADED_RAW, the others stay RUNNING; `q` quits
   with exit 0. Colour: the default pane has colour; one with TERM=vt100 (a terminal without
   colour, as over ssh to one) and one with NO_COLOR=1 have none, but still their bold and
-  reverse video.
+  reverse video; on TERM=dumb (no cursor addressing) it prints the plain lines instead.
 - Plain: with stdout a pipe, `--once` prints one snapshot of key=value lines (every topic
   and node, the same figures) and exits 0; without --once, a snapshot every --interval.
 - Usage: a bad --interval, --sort or --vehicle '*' exits 2 naming the option.
@@ -175,6 +175,7 @@ class Screen(TopTest):
         tmux.window("main", top)
         tmux.window("vt100", f"env TERM=vt100 {top}")
         tmux.window("nocolor", f"env NO_COLOR=1 {top}")
+        tmux.window("dumb", f"env TERM=dumb {top} --duration 4")  # no cursor addressing: plain lines
 
         def every_node_running(text):
             nodes = parse_screen(text)[1]
@@ -198,6 +199,11 @@ class Screen(TopTest):
             self.assertIn("fcs_plant_node", escaped, plain)
             self.assertFalse(has_colour(escaped), f"{plain}: no colour\n{escaped!r}")
             self.assertIn("\x1b[7m", escaped, f"{plain}: the headers in reverse video")
+
+        dumb = wait_for("TERM=dumb: fcs_top exit=0", lambda: (t := tmux.capture("dumb")) and "fcs_top exit=0" in t
+                        and t, 20)
+        self.assertIn("node=fcs_plant_node state=RUNNING", dumb)
+        self.assertNotIn("TOPIC ", dumb, "no screen on a terminal that cannot place its cursor")
 
         # Sort keys: r by rate (the largest first), r again reversed, n back to names.
         def order(key, label):
@@ -224,6 +230,7 @@ class Screen(TopTest):
         text = screen_when(tmux, "the controller DEGRADED_RAW",
                            lambda t: parse_screen(t)[1]["fcs_controller_node"][1] == "DEGRADED_RAW", 5)
         topics, nodes = parse_screen(text)
+        after_kill = "\n".join(line.rstrip() for line in text.rstrip().splitlines())
         self.assertEqual(sorted(nodes), NODE_NAMES, text)
         for n, (s, _) in nodes.items():
             if n not in ("fcs_ekf_node", "fcs_controller_node"):
@@ -236,7 +243,7 @@ class Screen(TopTest):
         for w in ("main", "vt100", "nocolor"):
             wait_for(f"{w}: fcs_top exit=0", lambda: "fcs_top exit=0" in tmux.capture(w), 10)
         print(f"\nfcs_top showed the EKF LOST {lost_after_s:.2f} s after its SIGKILL (bound {LOST_BOUND_S} s)\n"
-              f"the screen of the running set:\n{snapshot}", flush=True)
+              f"the screen of the running set:\n{snapshot}\nand once the EKF is lost:\n{after_kill}", flush=True)
 
 
 class Plain(TopTest):

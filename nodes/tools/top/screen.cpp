@@ -1,6 +1,7 @@
 #include "screen.hpp"
 
 #include <curses.h>
+#include <term.h>
 
 #include <chrono>
 #include <cstdio>
@@ -80,6 +81,13 @@ std::optional<int> runScreen(const std::function<View()>& take, const ScreenOpti
   SCREEN* screen = newterm(nullptr, stdout, stdin);
   if (!screen) return std::nullopt;
   set_term(screen);
+  // A terminal that cannot place the cursor (TERM=dumb) would show the screen as one run-on line.
+  const char* cup = tigetstr(const_cast<char*>("cup"));
+  if (cup == nullptr || cup == reinterpret_cast<char*>(-1)) {
+    endwin();
+    delscreen(screen);
+    return std::nullopt;
+  }
   cbreak();
   noecho();
   keypad(stdscr, TRUE);

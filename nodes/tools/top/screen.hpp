@@ -18,8 +18,8 @@ struct ScreenOptions {
 };
 
 /// Runs the view until q, a signal (stopFlag) or the duration; returns the exit code (0).
-/// Empty when ncurses cannot drive this terminal (its TERM unknown or without cursor
-/// addressing): the caller prints plain lines instead.
+/// Empty when ncurses cannot drive this terminal (its TERM unknown, or one without cursor
+/// addressing such as dumb): the caller prints plain lines instead.
 std::optional<int> runScreen(const std::function<View()>& refresh, const ScreenOptions& options);
 
 }  // namespace fcs::top

@@ -69,7 +69,7 @@ class Rows {
 
  private:
   std::vector<std::string> names_;
-  std::deque<Snapshot> history_;  ///< oldest first; the first ever is kept for uptime
+  std::deque<Snapshot> history_;  ///< oldest first: the newest one at least a window old, and every one since
   std::int64_t start_ns_ = 0;
 };
 

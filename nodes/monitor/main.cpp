@@ -55,15 +55,6 @@ class Watch {
   std::uint64_t commands_ = 0;
 };
 
-const char* modeName(msg::ControllerMode m) {
-  switch (m) {
-    case msg::MODE_NOMINAL: return "NOMINAL";
-    case msg::MODE_DEGRADED_RAW: return "DEGRADED_RAW";
-    case msg::MODE_HOLD_TRIM: return "HOLD_TRIM";
-  }
-  return "?";
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -104,7 +95,7 @@ int main(int argc, char** argv) {
               states[name] = s.state;
             }
             if (commands > 0 && m != mode) {
-              ctx.log->warn("controller mode {} -> {}", modeName(mode), modeName(m));
+              ctx.log->warn("controller mode {} -> {}", controllerModeName(mode), controllerModeName(m));
               mode = m;
             }
             if (realtime && last_command != 0) {
@@ -123,7 +114,7 @@ int main(int argc, char** argv) {
                 line += fmt::format("{}{} {} {:.0f} Hz", line.empty() ? "" : ", ", name,
                                     s.lost ? "LOST" : nodeStateName(s.state), s.period_mean_s > 0 ? 1.0 / s.period_mean_s : 0.0);
               ctx.log->info("{}; commands {} in the last second, mode {}", line.empty() ? "no node seen" : line,
-                            commands - commands_at_summary, modeName(mode));
+                            commands - commands_at_summary, controllerModeName(mode));
               commands_at_summary = commands;
               next_summary = now + kSummaryNs;
             }

@@ -198,4 +198,13 @@ const char* nodeStateName(msg::NodeState s) {
   return "?";
 }
 
+const char* controllerModeName(msg::ControllerMode m) {
+  switch (m) {
+    case msg::MODE_NOMINAL: return "NOMINAL";
+    case msg::MODE_DEGRADED_RAW: return "DEGRADED_RAW";
+    case msg::MODE_HOLD_TRIM: return "HOLD_TRIM";
+  }
+  return "?";
+}
+
 }  // namespace fcs::runtime

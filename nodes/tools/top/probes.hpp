@@ -33,6 +33,7 @@ class ProbeOf : public Probe {
   void onSample(const Msg& m, const WriterId& w) {
     const std::int64_t now = runtime::monotonicNs();
     // The serialized size, encapsulation included: what the writer put on the wire for it.
+    // (The provider takes a void* of the sample and only reads it.)
     const std::uint32_t bytes = type_.getSerializedSizeProvider(const_cast<Msg*>(&m))();
     seen_.sample(index_, w, m.header().seq(), static_cast<std::int64_t>(m.header().stamp_ns()), bytes, now);
     observe(m, w, now);

@@ -14,15 +14,6 @@ constexpr double kNsToS = 1e-9;
 
 double secondsBetween(std::int64_t from_ns, std::int64_t to_ns) { return static_cast<double>(to_ns - from_ns) * kNsToS; }
 
-const char* modeName(msg::ControllerMode m) {
-  switch (m) {
-    case msg::MODE_NOMINAL: return "NOMINAL";
-    case msg::MODE_DEGRADED_RAW: return "DEGRADED_RAW";
-    case msg::MODE_HOLD_TRIM: return "HOLD_TRIM";
-  }
-  return "?";
-}
-
 /// A writer's publication rate over the window: header seq numbers over header stamps, so
 /// neither delivery jitter nor samples this monitor lost change it (those are the gaps).
 std::optional<double> writerRateHz(const WriterSeen& now, const WriterSeen* then) {
@@ -61,7 +52,7 @@ TopicRow topicRow(const std::string& name, const TopicSeen& now, const TopicSeen
 NodeRow nodeRow(const std::string& name, const NodeSeen& n, std::int64_t now_ns) {
   NodeRow r;
   r.name = name;
-  if (n.mode) r.mode = modeName(*n.mode);
+  if (n.mode) r.mode = runtime::controllerModeName(*n.mode);
   if (n.last_report_ns == 0) {  // (its controller status came first)
     r.state = "-";
     return r;

@@ -48,6 +48,8 @@ msg::SensorFaultMsg toMsg(const SensorFault& f, bool relative);
 
 /// "READY", "RUNNING", ... (idl/health.idl), as fcs_echo and fcs_launch print a node's state.
 const char* nodeStateName(msg::NodeState s);
+/// "NOMINAL", "DEGRADED_RAW", "HOLD_TRIM" (idl/actuators.idl), as fcs_top and fcs_monitor_node print a mode.
+const char* controllerModeName(msg::ControllerMode m);
 
 /// Simulated time as a sample stamp (ns), for lockstep headers.
 inline std::int64_t simStampNs(double t_s) { return static_cast<std::int64_t>(t_s * 1e9 + 0.5); }

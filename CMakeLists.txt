@@ -34,15 +34,13 @@ if(NOT DEFINED CMAKE_INSTALL_RPATH)
 endif()
 
 add_subdirectory(core)
-if(FCS_BUILD_DDS)
-  add_subdirectory(idl)
-endif()
+add_subdirectory(idl)  # the field tables always; the fastddsgen types with FCS_BUILD_DDS
 add_subdirectory(nodes)
 if(FCS_BUILD_DDS)
   add_subdirectory(examples)  # examples/sensor_publisher: a real-sensor publisher
 endif()
 
-# The CMake package: find_package(fcs CONFIG) gives fcs::core, fcs::config and,
+# The CMake package: find_package(fcs CONFIG) gives fcs::core, fcs::config, fcs::fields and,
 # with the DDS node set, fcs::idl and fcs::runtime.
 include(CMakePackageConfigHelpers)
 install(DIRECTORY config/ DESTINATION ${FCS_INSTALL_CONFIGDIR})

@@ -30,10 +30,14 @@ for ekf in in out; do
 done
 "$build/nodes/sim/fcs_sim" metrics --ekf-in "$out/nodeset_in/rec" --ekf-out "$out/nodeset_out/rec" \
   --json "$out/nodeset_metrics.json"
-if cmp -s <(cut -d, -f3-5 "$out/nodeset_in/rec/actuators_command.csv" | tail -n +2) \
-          <(cut -d, -f31-33 "$out/sim/trace_ekf_in.csv" | tail -n +2); then
-  echo "EKF in: the node set's 12000 actuator commands equal fcs_sim's, digit for digit"
-fi
+python3 - "$out/nodeset_in/rec/actuators_command.csv" "$out/sim/trace_ekf_in.csv" <<'PY'
+import csv, sys
+# fcs_record's columns are the IDL field names (docs/recording.md); fcs_sim's trace has its own.
+node_set, sim = (list(csv.DictReader(open(f))) for f in sys.argv[1:3])
+pairs = [(f"delta_cmd_rad[{i}]", f"cmd_d{s}_rad") for i, s in enumerate("aer")]
+if len(node_set) == len(sim) and all(float(n[a]) == float(s[b]) for n, s in zip(node_set, sim) for a, b in pairs):
+    print(f"EKF in: the node set's {len(sim)} actuator commands equal fcs_sim's, bit for bit")
+PY
 
 echo
 echo "== 3. DDS node set, realtime 10 s at 200 Hz"
@@ -51,7 +55,7 @@ for node in sorted({r["node"] for r in rows} - {"fcs_record"}):
     if len(active) < 2:
         continue
     steps = float(active[-1]["steps"]) - float(active[0]["steps"])
-    secs = (int(active[-1]["sample_stamp_ns"]) - int(active[0]["sample_stamp_ns"])) * 1e-9
+    secs = (int(active[-1]["header.sample_stamp_ns"]) - int(active[0]["header.sample_stamp_ns"])) * 1e-9
     print(f"  {node:22s} {steps / secs:7.2f} Hz   overruns {own[-1]['overruns']:>3}   stale inputs {own[-1]['stale_inputs']}")
 plant_log = next(run.glob("fcs_plant_node*.log")).read_text()
 for what in ("chain latency", "wake-up lateness"):

@@ -1,7 +1,7 @@
 # Test suite: GoogleTest executables registered with ctest.
 find_package(GTest REQUIRED)
 include(GoogleTest)
-foreach(dir core config closed_loop cli runtime)
+foreach(dir core config closed_loop cli runtime fields)
   add_subdirectory(${dir})
 endforeach()
 # The allocation tests replace operator new and wrap malloc: under a sanitizer its runtime owns both.

@@ -7,7 +7,7 @@ find_package(yaml-cpp REQUIRED)
 
 add_executable(fcs_sim main.cpp sim_commands.cpp metrics_report.cpp trace_csv.cpp recording.cpp campaign.cpp
                        montecarlo.cpp)
-target_link_libraries(fcs_sim PRIVATE fcs::core fcs::config CLI11::CLI11 nlohmann_json::nlohmann_json yaml-cpp Threads::Threads
+target_link_libraries(fcs_sim PRIVATE fcs::core fcs::config fcs::fields CLI11::CLI11 nlohmann_json::nlohmann_json yaml-cpp Threads::Threads
                       OpenSSL::Crypto)
 # shard.json records the version that flew the shard; merge warns when shards disagree.
 target_compile_definitions(fcs_sim PRIVATE FCS_VERSION="${PROJECT_VERSION}")

@@ -1,39 +1,55 @@
 #include "recording.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <sstream>
 #include <stdexcept>
 #include <string>
-#include <unordered_map>
+#include <vector>
+
+#include "fcs/msg/field_table.hpp"
 
 namespace fcs::sim {
 namespace {
 
-/// One CSV of fcs_record: a header and rows keyed by their first column (step).
+namespace fields = fcs::msg::fields;
+
+/// One CSV of fcs_record, of the topic type whose field table is Fields: its header must be
+/// that table's names in order (then fcs_record's writer column), its rows are keyed by
+/// header.step. Cells are read as doubles (strings and the writer column are not read).
+template <class Fields>
 class Table {
  public:
-  explicit Table(const std::filesystem::path& path) : path_(path) {
+  explicit Table(const std::filesystem::path& path) {
     std::ifstream in(path);
     if (!in) throw std::runtime_error("cannot read " + path.string());
     std::string line;
     std::getline(in, line);
-    std::stringstream hs(line);
-    for (std::string cell; std::getline(hs, cell, ',');) column_[cell] = column_.size();
+    const std::vector<std::string> header = split(line);
+    for (std::size_t c = 0; c < Fields::kSize; ++c)
+      if (c >= header.size() || header[c] != Fields::kFields[c].name)
+        throw std::runtime_error(path.string() + ":1: column " + std::to_string(c + 1) + " should be " +
+                                 Fields::kFields[c].name + " (the fields of " + Fields::kName + ", as fcs_record writes them)" +
+                                 (c < header.size() ? ", found " + header[c] : ""));
     for (int line_no = 2; std::getline(in, line); ++line_no) {
-      std::vector<double> row;
-      std::stringstream ss(line);
-      for (std::string cell; std::getline(ss, cell, ',');) {
-        char* end = nullptr;
-        row.push_back(std::strtod(cell.c_str(), &end));
-        if (end == cell.c_str())
-          throw std::runtime_error(path.string() + ":" + std::to_string(line_no) + ": not a number: '" + cell + "'");
-      }
-      if (row.size() != column_.size())
+      if (line.empty()) continue;
+      const std::vector<std::string> cells = split(line);
+      if (cells.size() != header.size())
         throw std::runtime_error(path.string() + ":" + std::to_string(line_no) + ": expected " +
-                                 std::to_string(column_.size()) + " columns, got " + std::to_string(row.size()));
-      rows_[static_cast<std::int64_t>(row[0])] = std::move(row);
+                                 std::to_string(header.size()) + " columns, got " + std::to_string(cells.size()));
+      std::vector<double> row(Fields::kSize, std::nan(""));
+      for (std::size_t c = 0; c < Fields::kSize; ++c) {
+        if (Fields::kFields[c].kind == fields::Kind::kString) continue;
+        const std::string& cell = cells[c];
+        char* end = nullptr;
+        row[c] = std::strtod(cell.c_str(), &end);
+        if (cell.empty() || *end != '\0')
+          throw std::runtime_error(path.string() + ":" + std::to_string(line_no) + " (" + Fields::kFields[c].name +
+                                   "): not a number: '" + cell + "'");
+      }
+      rows_[static_cast<std::int64_t>(row[Fields::Index::header_step])] = std::move(row);
     }
   }
 
@@ -41,29 +57,34 @@ class Table {
     const auto it = rows_.find(step);
     return it == rows_.end() ? nullptr : &it->second;
   }
-  std::size_t col(const std::string& name) const {
-    const auto it = column_.find(name);
-    if (it == column_.end()) throw std::runtime_error(path_.string() + ": no column " + name);
-    return it->second;
-  }
   const std::map<std::int64_t, std::vector<double>>& rows() const { return rows_; }
 
  private:
-  std::filesystem::path path_;
-  std::unordered_map<std::string, std::size_t> column_;
+  /// The cells of a line (the tables read here hold no quoted cell).
+  static std::vector<std::string> split(const std::string& line) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
+    if (!line.empty() && line.back() == ',') cells.emplace_back();
+    return cells;
+  }
   std::map<std::int64_t, std::vector<double>> rows_;
 };
 
 }  // namespace
 
 std::vector<MetricsSample> readRecording(const std::filesystem::path& dir) {
-  const Table truth(dir / "plant_truth.csv"), status(dir / "controller_status.csv"), ref(dir / "reference.csv"),
-      meas(dir / "sensors_measured.csv"), est(dir / "estimate.csv");
-  const std::size_t t_phi = truth.col("phi"), t_alpha = truth.col("alpha_rad"), t_beta = truth.col("beta_rad"),
-                    t_p = truth.col("p"), t_time = truth.col("t_s"), t_surf = truth.col("surf_a"),
-                    t_rate = truth.col("servo_rate_a");
-  const std::size_t s_yc = status.col("yc_phi"), r_phi = ref.col("phi_rad"), m_alpha = meas.col("alpha_rad"),
-                    e_alpha = est.col("alpha");
+  using Truth = fields::PlantTruth::Index;
+  using Status = fields::ControllerStatus::Index;
+  using Ref = fields::AttitudeReference::Index;
+  using Meas = fields::SensorSample::Index;
+  using Est = fields::StateEstimate::Index;
+  const Table<fields::PlantTruth> truth(dir / "plant_truth.csv");
+  const Table<fields::ControllerStatus> status(dir / "controller_status.csv");
+  const Table<fields::AttitudeReference> ref(dir / "reference.csv");
+  const Table<fields::SensorSample> meas(dir / "sensors_measured.csv");
+  const Table<fields::StateEstimate> est(dir / "estimate.csv");
+  constexpr std::size_t kPhi = 6, kP = 9;  // x = [pn pe pd u v w phi theta psi p q r]
   std::vector<MetricsSample> out;
   for (const auto& [step, t] : truth.rows()) {
     const std::vector<double>* s = status.row(step);
@@ -72,17 +93,17 @@ std::vector<MetricsSample> readRecording(const std::filesystem::path& dir) {
     const std::vector<double>* e = est.row(step);
     if (!s || !r || !m || !e) continue;
     MetricsSample row;
-    row.t_s = t[t_time];
-    row.x1_true = Vec3(t[t_phi], t[t_alpha], t[t_beta]);
-    row.y_r = Vec3((*r)[r_phi], (*r)[r_phi + 1], (*r)[r_phi + 2]);
-    row.y_c = Vec3((*s)[s_yc], (*s)[s_yc + 1], (*s)[s_yc + 2]);
-    row.xF_true << t[t_alpha], t[t_beta], t[t_p], t[t_p + 1], t[t_p + 2];
-    for (int i = 0; i < 5; ++i) {
-      row.xF_meas[i] = (*m)[m_alpha + static_cast<std::size_t>(i)];
-      row.xF_est[i] = (*e)[e_alpha + static_cast<std::size_t>(i)];
-    }
-    row.surface_rad = Vec3(t[t_surf], t[t_surf + 1], t[t_surf + 2]);
-    row.servo_rate_radps = Vec3(t[t_rate], t[t_rate + 1], t[t_rate + 2]);
+    row.t_s = t[Truth::t_s];
+    row.x1_true = Vec3(t[Truth::x + kPhi], t[Truth::alpha_rad], t[Truth::beta_rad]);
+    row.y_r = Vec3((*r)[Ref::phi_rad], (*r)[Ref::alpha_rad], (*r)[Ref::beta_rad]);
+    row.y_c = Vec3((*s)[Status::y_c], (*s)[Status::y_c + 1], (*s)[Status::y_c + 2]);
+    row.xF_true << t[Truth::alpha_rad], t[Truth::beta_rad], t[Truth::x + kP], t[Truth::x + kP + 1], t[Truth::x + kP + 2];
+    row.xF_meas << (*m)[Meas::alpha_rad], (*m)[Meas::beta_rad], (*m)[Meas::p_radps], (*m)[Meas::q_radps],
+        (*m)[Meas::r_radps];
+    for (int i = 0; i < 5; ++i) row.xF_est[i] = (*e)[Est::x_hat + static_cast<std::size_t>(i)];
+    row.surface_rad = Vec3(t[Truth::surface_rad], t[Truth::surface_rad + 1], t[Truth::surface_rad + 2]);
+    row.servo_rate_radps =
+        Vec3(t[Truth::servo_rate_radps], t[Truth::servo_rate_radps + 1], t[Truth::servo_rate_radps + 2]);
     row.finite = row.x1_true.allFinite() && row.y_c.allFinite() && row.xF_est.allFinite() && row.surface_rad.allFinite();
     out.push_back(row);
   }

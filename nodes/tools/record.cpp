@@ -1,7 +1,11 @@
-// fcs_record --out DIR: every fcs topic to one CSV each (doubles at %.17g, lossless).
-// actuators_command.csv also has the rest of the command's header (seq, stamp_ns, version),
-// so that it holds every field of the sample (tests/dds/test_cyclone_interop.py matches
-// another vendor's decoding against it by seq).
+// fcs_record --out DIR: every fcs topic to one CSV each, TOPIC.csv with the topic's '/' as '_'
+// and no "fcs/" (fcs/plant/truth -> plant_truth.csv). The columns are the fields of the
+// topic's IDL struct, named and ordered by the generated table (fcs/msg/fields.hpp:
+// header.step, x[6]; docs/recording.md), then `writer`, the GUID of the DDS writer the
+// sample came from (a second controller or a standby's rows name theirs). Values lossless:
+// doubles as the shortest text that reads back to the same bits.
+// fcs/clock (its step and time are in every sample's header) and fcs/noise/faults (an
+// operator's commands, which the node-set files do not grant the recorder) are not recorded.
 // Stops on SIGINT/SIGTERM, or once every topic that has a writer has --count N
 // samples (each topic has its own listener, so counting one of them would cut
 // others short). In lockstep it reads TRANSIENT_LOCAL, so it also gets what was
@@ -15,11 +19,12 @@
 #include <cstdlib>
 #include <fstream>
 #include <filesystem>
-#include <functional>
-#include <mutex>
+#include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "fcs/runtime/field_csv.hpp"
 #include "fcs/runtime/node.hpp"
 #include "fcs/runtime/topics.hpp"
 
@@ -28,41 +33,97 @@ using namespace fcs::runtime;
 
 namespace {
 
-/// One CSV file written from a listener thread.
+/// One CSV file written from a listener thread: a header line, then whole rows.
 class Csv {
  public:
-  Csv(const std::filesystem::path& path, const char* header)
-      : name_(path.filename().string()), file_(std::fopen(path.c_str(), "w")) {
+  Csv(const std::filesystem::path& path, const std::string& header, std::size_t step_column)
+      : name_(path.filename().string()), step_column_(step_column), file_(std::fopen(path.c_str(), "w")) {
     if (!file_) throw std::runtime_error("cannot write " + path.string());
-    std::fprintf(file_, "step,sample_stamp_ns,%s\n", header);
+    std::fputs((header + '\n').c_str(), file_);
   }
   ~Csv() { std::fclose(file_); }
-  template <class Header>
-  void begin(const Header& h) {
-    std::fprintf(file_, "%lld,%llu", static_cast<long long>(h.step()), static_cast<unsigned long long>(h.sample_stamp_ns()));
-  }
-  void value(double v) { std::fprintf(file_, ",%.17g", v); }
-  void text(const std::string& s) { std::fprintf(file_, ",%s", s.c_str()); }
-  void whole(unsigned long long v) { std::fprintf(file_, ",%llu", v); }
-  template <class Array>
-  void values(const Array& a) {
-    for (double v : a) value(v);
-  }
-  void end() {
-    std::fputc('\n', file_);
+  Csv(const Csv&) = delete;
+  Csv& operator=(const Csv&) = delete;
+  /// One row, its line break included.
+  void write(const std::string& row) {
+    std::fwrite(row.data(), 1, row.size(), file_);
     rows_.fetch_add(1, std::memory_order_relaxed);
   }
   long long rows() const { return rows_.load(std::memory_order_relaxed); }
   const std::string& name() const { return name_; }
+  std::size_t stepColumn() const { return step_column_; }
 
  private:
   std::string name_;
+  std::size_t step_column_;  // header.step's
   std::FILE* file_;
   std::atomic<long long> rows_{0};
 };
 
-/// The step (first column) of the last complete row of a CSV file, or -1 (none, or no file).
-long long lastStep(const std::filesystem::path& csv) {
+/// The file of a topic: fcs/plant/truth -> plant_truth.csv.
+std::string csvName(std::string topic) {
+  const std::string prefix = "fcs/";
+  if (topic.rfind(prefix, 0) == 0) topic.erase(0, prefix.size());
+  std::replace(topic.begin(), topic.end(), '/', '_');
+  return topic + ".csv";
+}
+
+/// The recording of one topic: its reader and its file.
+class TopicRecorder {
+ public:
+  explicit TopicRecorder(const TopicInfo& topic) : topic_(topic) {}
+  virtual ~TopicRecorder() = default;
+  virtual int matchedWriters() const = 0;
+  virtual const Csv& csv() const = 0;
+  const TopicInfo& topic() const { return topic_; }
+
+ private:
+  const TopicInfo& topic_;
+};
+
+template <class Msg, class PubSubType>
+class TopicRecorderOf final : public TopicRecorder {
+ public:
+  TopicRecorderOf(Participant& p, const TopicInfo& topic, const std::filesystem::path& dir)
+      : TopicRecorder(topic),
+        csv_(dir / csvName(topic.name), csvHeader<Msg>() + ",writer", stepColumn()),
+        // Every writer's samples, each row naming its writer (a second controller or a standby too).
+        reader_(p, topic.name, SampleSink<Msg>{[this](const Msg& m, const WriterId& w) { record(m, w); }, {}}) {}
+  int matchedWriters() const override { return reader_.matchedWriters(); }
+  const Csv& csv() const override { return csv_; }
+
+ private:
+  static std::size_t stepColumn() {
+    const msg::fields::Table table = msg::fieldTable<Msg>();
+    const std::size_t column = table.find("header.step");
+    if (column == table.size) throw std::logic_error(std::string(table.name) + " has no header: not a topic type");
+    return column;
+  }
+  void record(const Msg& m, const WriterId& w) {  // on the listener thread
+    row_.clear();
+    appendCsvRow(row_, m);
+    row_ += ',';
+    row_ += writerText(w);
+    row_ += '\n';
+    csv_.write(row_);
+  }
+  Csv csv_;
+  std::string row_;
+  Reader<Msg, PubSubType> reader_;  // last: its listener may run as soon as it exists
+};
+
+std::unique_ptr<TopicRecorder> recorderOf(Participant& p, const TopicInfo& topic, const std::filesystem::path& dir) {
+  std::unique_ptr<TopicRecorder> r;
+  const bool known = msg::visitType(topic.type, [&](auto type) {
+    using Info = decltype(type);
+    r = std::make_unique<TopicRecorderOf<typename Info::Type, typename Info::PubSubType>>(p, topic, dir);
+  });
+  if (!known) throw std::logic_error(std::string("kTopicTable: no IDL struct ") + topic.type);
+  return r;
+}
+
+/// The step (header.step, in column step_column) of the last complete row of a CSV file, or -1 (none, or no file).
+long long lastStep(const std::filesystem::path& csv, std::size_t step_column) {
   std::ifstream in(csv, std::ios::binary | std::ios::ate);
   if (!in) return -1;
   const std::streamoff size = in.tellg();
@@ -74,11 +135,10 @@ long long lastStep(const std::filesystem::path& csv) {
   if (end == std::string::npos || end == 0) return -1;
   const std::size_t begin = tail.rfind('\n', end - 1);
   const std::string row = tail.substr(begin == std::string::npos ? 0 : begin + 1, end - begin - 1);
-  try {
-    return std::stoll(row);
-  } catch (const std::exception&) {
-    return -1;  // the header: no rows
-  }
+  const std::vector<std::string> cells = splitCsvLine(row);
+  long long step = -1;
+  if (cells.size() <= step_column || !parseValue(cells[step_column], step).empty()) return -1;  // the header: no rows
+  return step;
 }
 
 /// The part a recorder writes, DIR or, restarted (FCS_RESTART=N), DIR/restart-N; 0 when it was not restarted.
@@ -97,7 +157,7 @@ void writeGap(const std::filesystem::path& out_dir, int restart, const std::vect
   gap << "fcs_record restart " << restart << ": the recorder before this one stopped; this part continues "
       << before.string() << " after a gap.\nthe last complete row of each file there (step; -1: none), "
       << "and this part's files begin at their first row:\n";
-  for (const Csv* f : files) gap << "  " << f->name() << " " << lastStep(before / f->name()) << "\n";
+  for (const Csv* f : files) gap << "  " << f->name() << " " << lastStep(before / f->name(), f->stepColumn()) << "\n";
 }
 
 }  // namespace
@@ -117,116 +177,26 @@ int main(int argc, char** argv) {
       ctx.log->info("restarted (FCS_RESTART={}): recording to {} (gap.txt: where the gap is)", restart, out_dir.string());
     std::filesystem::create_directories(out_dir);
 
-    Csv truth_csv(out_dir / "plant_truth.csv",
-                  "t_s,pn,pe,pd,u,v,w,phi,theta,psi,p,q,r,servo_a,servo_e,servo_r,servo_rate_a,servo_rate_e,"
-                  "servo_rate_r,surf_a,surf_e,surf_r,V_mps,alpha_rad,beta_rad,thrust_N,cmd_a,cmd_e,cmd_r,cmd_stamp_ns");
-    Csv cmd_csv(out_dir / "actuators_command.csv", "cmd_da_rad,cmd_de_rad,cmd_dr_rad,mode,seq,stamp_ns,version,strength,writer");
-    Csv est_csv(out_dir / "estimate.csv", "t_s,alpha,beta,p,q,r,P_alpha,P_beta,P_p,P_q,P_r,nu_alpha,nu_beta,nu_p,nu_q,nu_r,nis,valid,updated,outliers,stamp_ns,strength,writer");
-    const char* sensor_cols = "t_s,alpha_rad,beta_rad,p_radps,q_radps,r_radps,phi_rad,theta_rad,psi_rad,V_mps,h_m,servo_a,servo_e,servo_r,thrust_N";
-    Csv clean_csv(out_dir / "sensors_clean.csv", sensor_cols);
-    Csv meas_csv(out_dir / "sensors_measured.csv", sensor_cols);
-    Csv ref_csv(out_dir / "reference.csv", "t_s,phi_rad,alpha_rad,beta_rad");
-    Csv health_csv(out_dir / "health.csv",
-                   "node,state,steps,overruns,stale_inputs,rejected_samples,period_mean_s,lateness_max_s,foreign_samples");
-    Csv status_csv(out_dir / "controller_status.csv",
-                   "t_s,yc_phi,yc_alpha,yc_beta,ydotc_phi,ydotc_alpha,ydotc_beta,x2c_p,x2c_q,x2c_r,z1_phi,z1_alpha,"
-                   "z1_beta,z2_p,z2_q,z2_r,zeta1_phi,zeta1_alpha,zeta1_beta,zeta2_p,zeta2_q,zeta2_r,saturated,mode");
-
-    if (restart > 0)
-      writeGap(record_dir, restart,
-               {&truth_csv, &cmd_csv, &est_csv, &clean_csv, &meas_csv, &ref_csv, &health_csv, &status_csv});
-
-    const auto sensorRow = [](Csv& c, const msg::SensorSample& m) {
-      c.begin(m.header());
-      for (double v : {m.t_s(), m.alpha_rad(), m.beta_rad(), m.p_radps(), m.q_radps(), m.r_radps(), m.phi_rad(),
-                       m.theta_rad(), m.psi_rad(), m.V_mps(), m.h_m()})
-        c.value(v);
-      c.values(m.servo_rad());
-      c.value(m.thrust_N());
-      c.end();
-    };
-    Participant& participant = ctx.participant;
-    Reader<msg::PlantTruth, msg::PlantTruthPubSubType> truth(participant, kTopicTruth, [&](const msg::PlantTruth& m) {
-      truth_csv.begin(m.header());
-      truth_csv.value(m.t_s());
-      truth_csv.values(m.x());
-      truth_csv.values(m.servo_rad());
-      truth_csv.values(m.servo_rate_radps());
-      truth_csv.values(m.surface_rad());
-      for (double v : {m.V_mps(), m.alpha_rad(), m.beta_rad(), m.thrust_N()}) truth_csv.value(v);
-      truth_csv.values(m.delta_cmd_rad());
-      truth_csv.whole(m.delta_cmd_stamp_ns());
-      truth_csv.end();
-    });
-    // Every writer's commands, each row naming its writer (a second controller or a standby too).
-    CommandReader command(participant, kTopicCommand,
-                          SampleSink<msg::ActuatorCommand>{[&](const msg::ActuatorCommand& m, const WriterId& w) {
-                                                             cmd_csv.begin(m.header());
-                                                             cmd_csv.values(m.delta_cmd_rad());
-                                                             cmd_csv.value(static_cast<double>(m.mode()));
-                                                             cmd_csv.whole(m.header().seq());
-                                                             cmd_csv.whole(m.header().stamp_ns());
-                                                             cmd_csv.whole(m.header().version());
-                                                             cmd_csv.whole(m.header().strength());
-                                                             cmd_csv.text(writerText(w));
-                                                             cmd_csv.end();
-                                                           },
-                                                           {}});
-    EstimateReader estimate(participant, kTopicEstimate, SampleSink<msg::StateEstimate>{[&](const msg::StateEstimate& m, const WriterId& w) {
-      est_csv.begin(m.header());
-      est_csv.value(m.t_s());
-      est_csv.values(m.x_hat());
-      est_csv.values(m.P_diag());
-      est_csv.values(m.innovation());
-      est_csv.value(m.nis());
-      est_csv.value(m.valid() ? 1.0 : 0.0);
-      est_csv.value(m.updated() ? 1.0 : 0.0);
-      est_csv.value(static_cast<double>(m.outliers()));
-      est_csv.whole(m.header().stamp_ns());
-      est_csv.whole(m.header().strength());
-      est_csv.text(writerText(w));
-      est_csv.end();
-    }, {}});
-    SensorReader clean(participant, kTopicSensorsClean, [&](const msg::SensorSample& m) { sensorRow(clean_csv, m); });
-    SensorReader measured(participant, kTopicSensorsMeasured, [&](const msg::SensorSample& m) { sensorRow(meas_csv, m); });
-    ReferenceReader reference(participant, kTopicReference, [&](const msg::AttitudeReference& m) {
-      ref_csv.begin(m.header());
-      for (double v : {m.t_s(), m.phi_rad(), m.alpha_rad(), m.beta_rad()}) ref_csv.value(v);
-      ref_csv.end();
-    });
-    Reader<msg::ControllerStatus, msg::ControllerStatusPubSubType> status(
-        participant, kTopicControllerStatus, [&](const msg::ControllerStatus& m) {
-          status_csv.begin(m.header());
-          status_csv.value(m.t_s());
-          for (const auto* a : {&m.y_c(), &m.ydot_c(), &m.x2c(), &m.z1(), &m.z2(), &m.zeta1(), &m.zeta2()})
-            status_csv.values(*a);
-          status_csv.value(m.saturated());
-          status_csv.value(static_cast<double>(m.mode()));
-          status_csv.end();
-        });
-    HealthReader health(participant, kTopicHealth, [&](const msg::NodeHealth& m) {
-      health_csv.begin(m.header());
-      health_csv.text(m.node().to_string());
-      for (double v : {static_cast<double>(m.state()), static_cast<double>(m.steps()), static_cast<double>(m.overruns()),
-                       static_cast<double>(m.stale_inputs()), static_cast<double>(m.rejected_samples()),
-                       m.period_mean_s(), m.lateness_max_s(), static_cast<double>(m.foreign_samples())})
-        health_csv.value(v);
-      health_csv.end();
-    });
     // Reports READY on fcs/health once every topic of the estimator and controller
     // side has a writer, so a time source started with --expect fcs_record waits for
     // the recording to begin. fcs/plant/truth is left out: a replay or an external
-    // sensor set has no plant (the plant waits for its truth reader itself).
-    struct Topic {
-      const Csv& csv;
-      std::function<int()> writers;
+    // sensor set has no plant (the plant waits for its truth reader itself). fcs/health
+    // is recorded but neither awaited nor counted (every node and tool writes it).
+    struct Recorded {
+      std::unique_ptr<TopicRecorder> recorder;
+      bool counted, awaited;
     };
-    const std::vector<Topic> topics{
-        {truth_csv, [&] { return truth.matchedWriters(); }},     {cmd_csv, [&] { return command.matchedWriters(); }},
-        {est_csv, [&] { return estimate.matchedWriters(); }},    {clean_csv, [&] { return clean.matchedWriters(); }},
-        {meas_csv, [&] { return measured.matchedWriters(); }},   {ref_csv, [&] { return reference.matchedWriters(); }},
-        {status_csv, [&] { return status.matchedWriters(); }},
-    };
+    std::vector<Recorded> topics;
+    std::vector<const Csv*> files;
+    for (const TopicInfo& t : kTopicTable) {
+      const std::string name = t.name;
+      if (name == kTopicClock || name == kTopicNoiseFaults) continue;
+      const bool counted = name != kTopicHealth;
+      topics.push_back({recorderOf(ctx.participant, t, out_dir), counted, counted && name != kTopicTruth});
+      files.push_back(&topics.back().recorder->csv());
+    }
+    if (restart > 0) writeGap(record_dir, restart, files);
+
     bool was_ready = false;
     LoopOptions loop;
     loop.lockstep_wait_s = 0.05;
@@ -237,10 +207,11 @@ int main(int argc, char** argv) {
         [&](Event) {
           bool ready = true;
           long long most = 0, fewest_written = -1;
-          for (std::size_t i = 0; i < topics.size(); ++i) {
-            const bool has_writer = topics[i].writers() > 0;
-            if (i > 0 && !has_writer) ready = false;
-            const long long rows = topics[i].csv.rows();
+          for (const Recorded& t : topics) {
+            if (!t.counted) continue;
+            const bool has_writer = t.recorder->matchedWriters() > 0;
+            if (t.awaited && !has_writer) ready = false;
+            const long long rows = t.recorder->csv().rows();
             most = std::max(most, rows);
             if (has_writer || rows > 0) fewest_written = fewest_written < 0 ? rows : std::min(fewest_written, rows);
           }

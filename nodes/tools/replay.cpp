@@ -6,16 +6,18 @@
 //    fcs/sensors/clean k, wait for fcs/actuators/command of step k, then k+1.
 // Each sample goes out with the recorded step, sample stamp and values (bit
 // for bit), and fcs/clock carries the recorded t_s, so the node set computes
-// exactly what it computed in the recorded run.
+// exactly what it computed in the recorded run. The file is read by the generated
+// field table (fcs/msg/fields.hpp): every field of fcs::msg::SensorSample, by the names
+// fcs_record gives its columns; the header's version, stamp_ns, seq and strength are this
+// publisher's own (restamped as it publishes).
 #include <algorithm>
-#include <array>
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
-#include <sstream>
+#include <stdexcept>
+#include <type_traits>
 
 #include "fcs/config/load.hpp"
+#include "fcs/runtime/field_csv.hpp"
 #include "fcs/runtime/node.hpp"
 #include "fcs/runtime/start_gate.hpp"
 #include "fcs/runtime/topics.hpp"
@@ -25,90 +27,55 @@ using namespace fcs::runtime;
 
 namespace {
 
-// The columns of fcs_record's sensors_clean.csv, in order.
-constexpr std::array<const char*, 17> kColumns{
-    "step",    "sample_stamp_ns", "t_s",   "alpha_rad", "beta_rad", "p_radps", "q_radps", "r_radps", "phi_rad",
-    "theta_rad", "psi_rad",       "V_mps", "h_m",       "servo_a",  "servo_e", "servo_r", "thrust_N"};
+using Fields = msg::fields::SensorSample;  // the columns of fcs_record's sensors_clean.csv, in order
 
 /// A file error that names file, line and column ("FILE:LINE:COL (name): why", as compilers do).
 struct FileError : std::runtime_error {
   FileError(const std::string& file, std::size_t line, std::size_t col, const std::string& why)
       : std::runtime_error(file + ":" + std::to_string(line) + ":" + std::to_string(col) + " (" +
-                           (col >= 1 && col <= kColumns.size() ? kColumns[col - 1] : "?") + "): " + why) {}
+                           (col >= 1 && col <= Fields::kSize ? Fields::kFields[col - 1].name : "?") + "): " + why) {}
 };
 
-std::vector<std::string> splitCsv(const std::string& line) {
-  std::vector<std::string> cells;
-  std::stringstream ss(line);
-  for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
-  if (!line.empty() && line.back() == ',') cells.emplace_back();
-  return cells;
-}
-
-/// One cell as a finite double / an integer; the whole cell must be the number.
-double parseReal(const std::string& cell, const std::string& file, std::size_t line, std::size_t col) {
-  char* end = nullptr;
-  const double v = std::strtod(cell.c_str(), &end);
-  if (cell.empty() || *end != '\0') throw FileError(file, line, col, "not a number: '" + cell + "'");
-  if (!std::isfinite(v)) throw FileError(file, line, col, "not a finite number: '" + cell + "'");
-  return v;
-}
-long long parseInt(const std::string& cell, const std::string& file, std::size_t line, std::size_t col,
-                   bool non_negative) {
-  char* end = nullptr;
-  errno = 0;
-  const long long v = std::strtoll(cell.c_str(), &end, 10);
-  if (cell.empty() || *end != '\0' || errno == ERANGE)
-    throw FileError(file, line, col, "not an integer: '" + cell + "'");
-  if (non_negative && v < 0) throw FileError(file, line, col, "negative: '" + cell + "'");
-  return v;
-}
-
-/// Reads and checks the whole file: the header must be exactly fcs_record's,
-/// every cell a finite number, and the steps consecutive. Throws FileError.
+/// Reads and checks the whole file: the header must be fcs_record's (the fields of
+/// fcs::msg::SensorSample, then optionally its writer column), every cell a number of its
+/// field's type (doubles finite), and the steps consecutive. Throws FileError.
 std::vector<msg::SensorSample> loadSensorCsv(const std::string& file) {
   std::ifstream in(file);
   if (!in) throw std::runtime_error(file + ": cannot open (missing or unreadable)");
   std::vector<msg::SensorSample> rows;
   std::string text;
-  std::size_t line = 0;
+  std::size_t line = 0, columns = Fields::kSize;
   while (std::getline(in, text)) {
     ++line;
     if (!text.empty() && text.back() == '\r') text.pop_back();
-    const std::vector<std::string> cells = splitCsv(text);
+    const std::vector<std::string> cells = splitCsvLine(text);
     if (line == 1) {
-      for (std::size_t c = 0; c < kColumns.size(); ++c)
-        if (c >= cells.size() || cells[c] != kColumns[c])
+      for (std::size_t c = 0; c < Fields::kSize; ++c)
+        if (c >= cells.size() || cells[c] != Fields::kFields[c].name)
           throw FileError(file, line, c + 1,
-                          "bad header: expected '" + std::string(kColumns[c]) + "' (the columns of fcs_record's sensors_clean.csv)");
-      if (cells.size() != kColumns.size())
-        throw FileError(file, line, kColumns.size() + 1, "bad header: unexpected extra column '" + cells[kColumns.size()] + "'");
+                          "bad header: expected '" + std::string(Fields::kFields[c].name) +
+                              "' (the columns of fcs_record's sensors_clean.csv: the fields of fcs::msg::SensorSample)");
+      if (cells.size() > Fields::kSize && cells[Fields::kSize] == "writer") columns = Fields::kSize + 1;
+      if (cells.size() != columns)
+        throw FileError(file, line, columns + 1, "bad header: unexpected extra column '" + cells[columns] + "'");
       continue;
     }
     if (text.empty()) continue;  // a trailing blank line
-    if (cells.size() != kColumns.size())
-      throw FileError(file, line, std::min(cells.size(), kColumns.size()) + 1,
-                      "expected " + std::to_string(kColumns.size()) + " columns, found " + std::to_string(cells.size()));
-    const auto real = [&](std::size_t c) { return parseReal(cells[c], file, line, c + 1); };
+    if (cells.size() != columns)
+      throw FileError(file, line, std::min(cells.size(), columns) + 1,
+                      "expected " + std::to_string(columns) + " columns, found " + std::to_string(cells.size()));
     msg::SensorSample m;
-    m.header().step(parseInt(cells[0], file, line, 1, false));
-    m.header().sample_stamp_ns(static_cast<unsigned long long>(parseInt(cells[1], file, line, 2, true)));
+    if (const CellError e = parseCsvRow(cells, m)) throw FileError(file, line, e.index + 1, e.why);
+    std::size_t col = 0;
+    msg::visitFields(m, [&](const msg::fields::Field&, const auto& value) {
+      ++col;
+      if constexpr (std::is_floating_point_v<std::decay_t<decltype(value)>>)
+        if (!std::isfinite(value)) throw FileError(file, line, col, "not a finite number: '" + cells[col - 1] + "'");
+    });
     if (!rows.empty() && m.header().step() != rows.back().header().step() + 1)
-      throw FileError(file, line, 1, "step " + cells[0] + " does not follow step " +
-                                         std::to_string(rows.back().header().step()));
-    m.t_s(real(2));
-    m.alpha_rad(real(3));
-    m.beta_rad(real(4));
-    m.p_radps(real(5));
-    m.q_radps(real(6));
-    m.r_radps(real(7));
-    m.phi_rad(real(8));
-    m.theta_rad(real(9));
-    m.psi_rad(real(10));
-    m.V_mps(real(11));
-    m.h_m(real(12));
-    m.servo_rad({real(13), real(14), real(15)});
-    m.thrust_N(real(16));
+      throw FileError(file, line, Fields::Index::header_step + 1,
+                      "step " + std::to_string(m.header().step()) + " does not follow step " +
+                          std::to_string(rows.back().header().step()));
     rows.push_back(m);
   }
   if (line == 0) throw FileError(file, 1, 1, "empty file: no header");

@@ -18,6 +18,12 @@ set_tests_properties(dds_launch_scripts PROPERTIES LABELS "dds" TIMEOUT 600 RUN_
 add_test(NAME dds_tools
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_tools.py --bin-dir ${CMAKE_BINARY_DIR}/nodes)
 set_tests_properties(dds_tools PROPERTIES LABELS "dds" TIMEOUT 600 RUN_SERIAL TRUE)
+# The field table against the tools (docs/recording.md): fcs_record's files and fcs_echo --csv/--json
+# on every topic of a short lockstep set have exactly the IDL's fields, one name each; fcs_replay
+# publishes every field it reads.
+add_test(NAME dds_field_table
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_field_table.py --bin-dir ${CMAKE_BINARY_DIR}/nodes)
+set_tests_properties(dds_field_table PROPERTIES LABELS "dds" TIMEOUT 600 RUN_SERIAL TRUE)
 add_test(NAME dds_lockstep_start
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_lockstep_start.py --bin-dir ${CMAKE_BINARY_DIR}/nodes)
 set_tests_properties(dds_lockstep_start PROPERTIES LABELS "dds" TIMEOUT 900 RUN_SERIAL TRUE)

@@ -56,7 +56,7 @@ IFACE, IFACE_ADDR, PEER = "fcsside0", "10.200.0.1/24", "fcsside1"
 SPDP_GROUP = "239.255.0.1"
 SET_NAMES = {f"fcs_{n}_node" for n in NODES} | {"fcs_plant_node", "fcs_record"}
 MIN_PARTICIPANTS, MIN_SAMPLES = 5, 100
-DOUBLE_FIELDS = ("cmd_da_rad", "cmd_de_rad", "cmd_dr_rad")  # the rest are whole numbers (mode: an enum)
+DOUBLE_FIELDS = ("delta_cmd_rad[0]", "delta_cmd_rad[1]", "delta_cmd_rad[2]")  # the rest are whole numbers (mode: an enum)
 
 CYCLONE_XML = """<?xml version="1.0" encoding="UTF-8" ?>
 <CycloneDDS xmlns="https://cdds.io/config">
@@ -204,22 +204,23 @@ class CycloneSeesTheSet(unittest.TestCase):
         self.assertEqual(self.reported.get("samples decoded"), len(self.cyclone))
         by_seq = {}
         for r in self.recorded:
-            self.assertNotIn(r["seq"], by_seq, f"fcs_record has seq {r['seq']} twice")
-            by_seq[r["seq"]] = r
-        missing = [c["seq"] for c in self.cyclone if c["seq"] not in by_seq]
+            self.assertNotIn(r["header.seq"], by_seq, f"fcs_record has seq {r['header.seq']} twice")
+            by_seq[r["header.seq"]] = r
+        missing = [c["header.seq"] for c in self.cyclone if c["header.seq"] not in by_seq]
         self.assertEqual(missing, [], "samples Cyclone decoded that fcs_record did not record")
         fields = list(self.cyclone[0])
         self.assertEqual([f for f in fields if f not in self.recorded[0]], [], "columns fcs_record does not have")
         for c in self.cyclone:
-            r = by_seq[c["seq"]]
+            r = by_seq[c["header.seq"]]
             for f in fields:
                 if f in DOUBLE_FIELDS:
                     self.assertTrue(exact(c[f], r[f]),
-                                    f"seq {c['seq']}: {f} {c[f]} (Cyclone) vs {r[f]} (fcs_record)")
-                else:  # whole numbers, both sides (fcs_record's %.17g of the mode prints "2")
-                    self.assertEqual(int(c[f]), int(r[f]), f"seq {c['seq']}: {f}")
+                                    f"seq {c['header.seq']}: {f} {c[f]} (Cyclone) vs {r[f]} (fcs_record)")
+                else:  # whole numbers, both sides (the mode: its number)
+                    self.assertEqual(int(c[f]), int(r[f]), f"seq {c['header.seq']}: {f}")
         print(f"\n{len(self.cyclone)} samples decoded by Cyclone equal fcs_record's rows of the same seq "
-              f"(seq {self.cyclone[0]['seq']}..{self.cyclone[-1]['seq']}; {', '.join(fields)}; doubles bit for bit)")
+              f"(seq {self.cyclone[0]['header.seq']}..{self.cyclone[-1]['header.seq']}; {', '.join(fields)}; "
+              "doubles bit for bit)")
 
     def test_c_nothing_left_by_the_second_interface(self):
         self.assertEqual(self.res["tx_after"], self.res["tx_before"], f"packets sent on {IFACE} during the run")

@@ -202,11 +202,11 @@ class FleetTest(unittest.TestCase):
         cmd = read_csv(rec / "actuators_command.csv")
         self.assertEqual((len(sim), len(truth), len(cmd)), (STEPS, STEPS, STEPS), vehicle)
         for k, (s, t, c) in enumerate(zip(sim, truth, cmd)):
-            self.assertEqual((int(t["step"]), int(c["step"])), (k, k), vehicle)
+            self.assertEqual((int(t["header.step"]), int(c["header.step"])), (k, k), vehicle)
             for a, b in TRUTH_PAIRS:
                 self.assertTrue(exact(s[a], t[b]), f"{vehicle}: truth {a} differs at step {k}: {s[a]} vs {t[b]}")
-            for col in CMD_COLUMNS:
-                self.assertTrue(exact(s[col], c[col]), f"{vehicle}: {col} differs at step {k}: {s[col]} vs {c[col]}")
+            for a, b in CMD_COLUMNS:
+                self.assertTrue(exact(s[a], c[b]), f"{vehicle}: {a} differs at step {k}: {s[a]} vs {c[b]}")
         return {c["writer"] for c in cmd}
 
     def stop(self, p):

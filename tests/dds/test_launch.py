@@ -45,7 +45,7 @@ REPO = HERE.parent.parent
 sys.path.insert(0, str(HERE))
 sys.path.insert(0, str(REPO / "launch_scripts"))
 from fcs_harness.netns import LoopbackNamespace  # noqa: E402
-from fcs_harness.traces import exact, read_csv  # noqa: E402
+from fcs_harness.traces import exact, read_csv, read_csv_text  # noqa: E402
 from nodeset import remove_leaked_shm, shm_files, shm_holders  # noqa: E402
 from test_lockstep_matches_sim import CMD_COLUMNS, STEPS, TRUTH_PAIRS  # noqa: E402
 
@@ -225,13 +225,13 @@ class LockstepMatchesSim(LaunchTest):
         sim = read_csv(self.tmp / "sim" / "trace_ekf_in.csv")
         truth = read_csv(self.tmp / "rec" / "plant_truth.csv")
         recorded = read_csv(self.tmp / "rec" / "actuators_command.csv")
-        cmd = [c for c in recorded if c["strength"] == "2"]  # the primary's (a standby's are strength 1)
+        cmd = [c for c in recorded if c["header.strength"] == "2"]  # the primary's (a standby's are strength 1)
         self.assertEqual((len(sim), len(truth), len(cmd)), (STEPS, STEPS, STEPS))
         for k, (s, t, c) in enumerate(zip(sim, truth, cmd)):
             for a, b in TRUTH_PAIRS:
                 self.assertTrue(exact(s[a], t[b]), f"truth {a} differs at step {k}")
-            for col in CMD_COLUMNS:
-                self.assertTrue(exact(s[col], c[col]), f"{col} differs at step {k}")
+            for a, b in CMD_COLUMNS:
+                self.assertTrue(exact(s[a], c[b]), f"{a} differs at step {k}")
         return recorded
 
     def test_the_length_of_a_lockstep_run_is_the_launchers_option(self):
@@ -254,12 +254,13 @@ class LockstepMatchesSim(LaunchTest):
             self.assertEqual(p.wait(timeout=120), 0, self.output(run))
         self.assertIn("--param controller.c1=0.9", (self.tmp / "mine" / "commands.txt").read_text())
         self.assertEqual((self.tmp / "mine" / "commands.txt").read_text().count("--param"), 1, "the controller's alone")
-        cmd = {run: [c["cmd_da_rad"] for c in read_csv(self.tmp / f"rec_{run}" / "actuators_command.csv")]
+        cmd = {run: [c["delta_cmd_rad[0]"] for c in read_csv(self.tmp / f"rec_{run}" / "actuators_command.csv")]
                for run in ("shipped", "mine")}
         self.assertEqual(len(cmd["shipped"]), 400)
         self.assertNotEqual(cmd["shipped"], cmd["mine"], "c1 changed the commands")
-        clean = {run: (self.tmp / f"rec_{run}" / "sensors_clean.csv").read_text().splitlines()[:2]
-                 for run in ("shipped", "mine")}
+        # (its publication time and its writer's GUID aside, which differ from run to run)
+        clean = {run: {c: v for c, v in read_csv(self.tmp / f"rec_{run}" / "sensors_clean.csv")[0].items()
+                       if c not in ("header.stamp_ns", "writer")} for run in ("shipped", "mine")}
         self.assertEqual(clean["shipped"], clean["mine"], "the same first sample")
 
     def test_a_secure_lockstep_run_is_bit_identical_and_the_launcher_reads_health_securely(self):
@@ -310,9 +311,9 @@ class Supervision(LaunchTest):
         # The new recorder wrote a part of its own, and gap.txt says where the first one ends.
         gap = (rec / "restart-1" / "gap.txt").read_text()
         last = int(re.search(r"plant_truth\.csv (-?\d+)", gap).group(1))
-        first = int(read_csv(rec / "restart-1" / "plant_truth.csv")[0]["step"])
-        complete = (rec / "plant_truth.csv").read_text().split("\n")[1:-1]  # (a row cut by the kill has no newline)
-        self.assertEqual(last, int(complete[-1].split(",")[0]), gap)
+        first = int(read_csv(rec / "restart-1" / "plant_truth.csv")[0]["header.step"])
+        complete = (rec / "plant_truth.csv").read_text().split("\n")[:-1]  # (a row cut by the kill has no newline)
+        self.assertEqual(last, int(read_csv_text(complete)[-1]["header.step"]), gap)
         self.assertGreater(first, last, "the new part begins after the old one")
         # The flight went on through the gap: the plant's steps on a stale command (its
         # fcs/health stale_inputs, recorded by the new recorder at the end) stay within the

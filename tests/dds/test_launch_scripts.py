@@ -141,7 +141,7 @@ def start_args(domain, run_dir, *args):
 
 def csv_steps(path):
     with open(path) as f:
-        return [int(row["step"]) for row in csv.DictReader(f)]
+        return [int(row["header.step"]) for row in csv.DictReader(f)]
 
 
 def wait_running(script, run_dir, n_nodes, timeout=30):

@@ -27,11 +27,12 @@ from nodeset import NODES, NodeSet  # noqa: E402
 ARGS = None
 STEPS = 12000
 
-TRUTH_PAIRS = [("true_phi_rad", "phi"), ("true_theta_rad", "theta"), ("true_psi_rad", "psi"),
-               ("true_alpha_rad", "alpha_rad"), ("true_beta_rad", "beta_rad"), ("true_p_radps", "p"),
-               ("true_q_radps", "q"), ("true_r_radps", "r"), ("true_V_mps", "V_mps"),
-               ("surf_da_rad", "surf_a"), ("surf_de_rad", "surf_e"), ("surf_dr_rad", "surf_r")]
-CMD_COLUMNS = ["cmd_da_rad", "cmd_de_rad", "cmd_dr_rad"]
+# (fcs_sim's trace column, fcs_record's: the IDL field names, docs/recording.md)
+TRUTH_PAIRS = [("true_phi_rad", "x[6]"), ("true_theta_rad", "x[7]"), ("true_psi_rad", "x[8]"),
+               ("true_alpha_rad", "alpha_rad"), ("true_beta_rad", "beta_rad"), ("true_p_radps", "x[9]"),
+               ("true_q_radps", "x[10]"), ("true_r_radps", "x[11]"), ("true_V_mps", "V_mps"),
+               ("surf_da_rad", "surface_rad[0]"), ("surf_de_rad", "surface_rad[1]"), ("surf_dr_rad", "surface_rad[2]")]
+CMD_COLUMNS = [("cmd_da_rad", "delta_cmd_rad[0]"), ("cmd_de_rad", "delta_cmd_rad[1]"), ("cmd_dr_rad", "delta_cmd_rad[2]")]
 
 
 # Faults for the fault run (noise.yaml): short dropout bursts, a 0.5 s loss of every
@@ -99,22 +100,22 @@ class LockstepMatchesSim(unittest.TestCase):
         sim = read_csv(self.tmp / ("sim_faults" if faults else "sim") / f"trace_ekf_{ekf}.csv")
         truth = read_csv(run_dir / "rec" / "plant_truth.csv")
         every_cmd = read_csv(run_dir / "rec" / "actuators_command.csv")
-        cmd = [c for c in every_cmd if c["strength"] == "2"]  # the primary's (the recorder keeps every writer's)
+        cmd = [c for c in every_cmd if c["header.strength"] == "2"]  # the primary's (the recorder keeps every writer's)
         self.assertEqual(len({c["writer"] for c in cmd}), 1, "one primary command writer")
         self.assertEqual((len(sim), len(truth), len(cmd)), (STEPS, STEPS, STEPS))
         for k, (s, t, c) in enumerate(zip(sim, truth, cmd)):
-            self.assertEqual((int(t["step"]), int(c["step"])), (k, k))
+            self.assertEqual((int(t["header.step"]), int(c["header.step"])), (k, k))
             for a, b in TRUTH_PAIRS:
                 self.assertTrue(exact(s[a], t[b]), f"truth {a} differs at step {k}: {s[a]} vs {t[b]}")
-            for col in CMD_COLUMNS:
-                self.assertTrue(exact(s[col], c[col]), f"{col} differs at step {k}: {s[col]} vs {c[col]}")
+            for a, b in CMD_COLUMNS:
+                self.assertTrue(exact(s[a], c[b]), f"{a} differs at step {k}: {s[a]} vs {c[b]}")
         # The plant flew step k on the primary's command k-1, never on another writer's.
         for k in range(1, STEPS):
-            flown = [truth[k][f"cmd_{x}"] for x in "aer"]
-            self.assertEqual([float(v).hex() for v in flown], [float(cmd[k - 1][c]).hex() for c in CMD_COLUMNS],
+            flown = [truth[k][f"delta_cmd_rad[{i}]"] for i in range(3)]
+            self.assertEqual([float(v).hex() for v in flown], [float(cmd[k - 1][c]).hex() for _, c in CMD_COLUMNS],
                              f"the plant's command at step {k}")
         if standby:
-            standby_rows = [c for c in every_cmd if c["strength"] == "1"]
+            standby_rows = [c for c in every_cmd if c["header.strength"] == "1"]
             self.assertGreater(len(standby_rows), STEPS // 2, "the standby controller commanded along")
             health = read_csv(run_dir / "rec" / "health.csv")
             for node in ("fcs_plant_node", "fcs_controller_node"):  # they saw the standbys' samples, used none

@@ -63,7 +63,7 @@ def inner_race(work, domain, seed):
                     assert rc == 0, f"round {i} (order {[n for n, _ in starts]}): {name} exited {rc}:\n{ns.log(name)}"
             for topic in RECORDED:
                 with open(run_dir / "rec" / f"{topic}.csv") as f:
-                    steps = [int(r["step"]) for r in csv.DictReader(f)]
+                    steps = [int(r["header.step"]) for r in csv.DictReader(f)]
                 assert steps == list(range(STEPS)), \
                     f"round {i}: {topic} recorded {len(steps)} rows, first {steps[:3]}, not steps 0..{STEPS - 1}"
             print(f"round {i}: order {' '.join(n for n, _ in starts)}: {STEPS} steps, all topics complete",

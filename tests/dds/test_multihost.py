@@ -201,11 +201,11 @@ class MultiHost(unittest.TestCase):
         cmd = read_csv(rec / "actuators_command.csv")
         self.assertEqual((len(sim), len(truth), len(cmd)), (STEPS, STEPS, STEPS))
         for k, (s, t, c) in enumerate(zip(sim, truth, cmd)):
-            self.assertEqual((int(t["step"]), int(c["step"])), (k, k))
+            self.assertEqual((int(t["header.step"]), int(c["header.step"])), (k, k))
             for a, b in TRUTH_PAIRS:
                 self.assertTrue(exact(s[a], t[b]), f"truth {a} differs at step {k}: {s[a]} vs {t[b]}")
-            for col in CMD_COLUMNS:
-                self.assertTrue(exact(s[col], c[col]), f"{col} differs at step {k}: {s[col]} vs {c[col]}")
+            for a, b in CMD_COLUMNS:
+                self.assertTrue(exact(s[a], c[b]), f"{a} differs at step {k}: {s[a]} vs {c[b]}")
 
     def fly_two_hosts(self, ekf, run):
         run_dir = self.tmp / f"veth_{ekf}_{run}"

@@ -103,10 +103,10 @@ def case_faults(work, domain):
     if (rec / "plant_truth.csv").exists():
         with open(rec / "plant_truth.csv") as f:
             for row in csv.DictReader(f):
-                truth[int(row["step"])] = row
+                truth[int(row["header.step"])] = row
         with open(rec / "reference.csv") as f:
             for row in csv.DictReader(f):
-                ref[int(row["step"])] = row
+                ref[int(row["header.step"])] = row
         with open(rec / "health.csv") as f:
             for row in csv.DictReader(f):
                 health[row["node"]] = row  # the last report of each node
@@ -114,8 +114,8 @@ def case_faults(work, domain):
     steps = sorted(truth)
     r["truth_steps"] = [steps[0], steps[-1], len(steps)] if steps else None
     r["max_surface_deg"] = max((abs(float(t[k])) * 180 / math.pi for t in truth.values()
-                                for k in ("servo_a", "servo_e", "servo_r")), default=None)
-    r["finite"] = all(math.isfinite(float(v)) for t in truth.values() for k, v in t.items() if k not in ("step",))
+                                for k in ("servo_rad[0]", "servo_rad[1]", "servo_rad[2]")), default=None)
+    r["finite"] = all(math.isfinite(float(v)) for t in truth.values() for k, v in t.items() if k != "writer")
     # Attitude error against the reference, except in the 2 s after a step of the
     # reference (where it is the step, not the fault: the paper's 20 deg roll step).
     settling, last = set(), None
@@ -127,12 +127,12 @@ def case_faults(work, domain):
     errors = {}
     for k, t in truth.items():
         if k in ref and k not in settling:
-            e = max(abs(float(t["phi"]) - float(ref[k]["phi_rad"])), abs(float(t["alpha_rad"]) - float(ref[k]["alpha_rad"])),
+            e = max(abs(float(t["x[6]"]) - float(ref[k]["phi_rad"])), abs(float(t["alpha_rad"]) - float(ref[k]["alpha_rad"])),
                     abs(float(t["beta_rad"]) - float(ref[k]["beta_rad"])))
             errors[k] = e * 180 / math.pi
     r["errors"] = errors
     # attitude error against the plant's own time: plant health maps wall time to its step
-    plant = [(int(h["sample_stamp_ns"]), float(h["steps"])) for h in health_rows.get("fcs_plant_node", [])]
+    plant = [(int(h["header.sample_stamp_ns"]), float(h["steps"])) for h in health_rows.get("fcs_plant_node", [])]
     offset = time.monotonic_ns() - time.time_ns()
     r["errors_by_time"] = []
     if len(plant) > 2:
@@ -195,8 +195,8 @@ class ProcessFaults(unittest.TestCase):
             rejoin = None
             if node:
                 # the restarted node rejoins (steps: its health report shows steps) within 1 s of its start
-                seen = [int(h["sample_stamp_ns"]) for h in r["health_rows"].get(node, [])
-                        if int(h["sample_stamp_ns"]) > f["new_seen_ns"] and float(h["steps"]) > 0]
+                seen = [int(h["header.sample_stamp_ns"]) for h in r["health_rows"].get(node, [])
+                        if int(h["header.sample_stamp_ns"]) > f["new_seen_ns"] and float(h["steps"]) > 0]
                 self.assertTrue(seen, f"{f['fault']}: the new process never reported steps")
                 rejoin = (seen[0] - f["new_seen_ns"]) * 1e-9
                 self.assertLess(rejoin, 1.0, f"{f['fault']}: rejoined {rejoin:.3f} s after its start")

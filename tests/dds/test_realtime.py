@@ -69,15 +69,15 @@ def plant_span(health):
     it stops the controller goes on in hold trim on its watchdog (the failsafe), at 1.5 periods."""
     rows = reports(health, "fcs_plant_node")
     moving = [b for a, b in zip(rows, rows[1:]) if b["steps"] != a["steps"]][1:-1]
-    return int(moving[0]["sample_stamp_ns"]), int(moving[-1]["sample_stamp_ns"])
+    return int(moving[0]["header.sample_stamp_ns"]), int(moving[-1]["header.sample_stamp_ns"])
 
 
 def node_rate(health, node, t0, t1):
     """(steps per second, seconds) from the health reports whose step count moved within [t0, t1]."""
-    in_span = [r for r in reports(health, node) if t0 <= int(r["sample_stamp_ns"]) <= t1]
+    in_span = [r for r in reports(health, node) if t0 <= int(r["header.sample_stamp_ns"]) <= t1]
     rows = [b for a, b in zip(in_span, in_span[1:]) if b["steps"] != a["steps"]][1:-1]
     steps = float(rows[-1]["steps"]) - float(rows[0]["steps"])
-    seconds = (int(rows[-1]["sample_stamp_ns"]) - int(rows[0]["sample_stamp_ns"])) * 1e-9
+    seconds = (int(rows[-1]["header.sample_stamp_ns"]) - int(rows[0]["header.sample_stamp_ns"])) * 1e-9
     return steps / seconds, seconds
 
 
@@ -101,7 +101,7 @@ class Flight:
         self.span = plant_span(self.health)
         self.rates = {n: node_rate(self.health, n, *self.span) for n in NODE_NAMES}
         ctl = reports(self.health, "fcs_controller_node")
-        during = [r for r in ctl if int(r["sample_stamp_ns"]) <= self.span[1]][-1]
+        during = [r for r in ctl if int(r["header.sample_stamp_ns"]) <= self.span[1]][-1]
         self.stale, self.ctl_steps = float(during["stale_inputs"]), float(during["steps"])
         self.stale_at_end = float(ctl[-1]["stale_inputs"])
         subprocess.run([ARGS.fcs_sim, "metrics", "--ekf-in", str(self.dir / "rec"), "--json",

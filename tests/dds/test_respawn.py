@@ -103,10 +103,10 @@ def case_respawn_ekf(work, domain):
     r["new_log"] = (run_dir / "fcs_ekf_node.log").read_text()[-3000:]
     if up and r["new"]:
         rows = health_rows(rec / "health.csv", "fcs_ekf_node")
-        after = [x for x in rows if int(x["sample_stamp_ns"]) > new_seen_ns]
+        after = [x for x in rows if int(x["header.sample_stamp_ns"]) > new_seen_ns]
         r["health_after"] = len(after)
         r["running_after"] = sum(float(x["state"]) == NODE_RUNNING and float(x["steps"]) > 0 for x in after)
-        r["max_steps_before"] = max((float(x["steps"]) for x in rows if int(x["sample_stamp_ns"]) < new_seen_ns),
+        r["max_steps_before"] = max((float(x["steps"]) for x in rows if int(x["header.sample_stamp_ns"]) < new_seen_ns),
                                     default=0)
         r["first_steps_after"] = float(after[0]["steps"]) if after else None
     r["leftovers"] = leftovers(run_dir)

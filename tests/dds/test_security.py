@@ -187,11 +187,11 @@ class Security(unittest.TestCase):
         cmd = read_csv(run_dir / "rec" / "actuators_command.csv")
         self.assertEqual((len(sim), len(truth), len(cmd)), (STEPS, STEPS, STEPS))
         for k, (s, t, c) in enumerate(zip(sim, truth, cmd)):
-            self.assertEqual((int(t["step"]), int(c["step"])), (k, k))
+            self.assertEqual((int(t["header.step"]), int(c["header.step"])), (k, k))
             for a, b in TRUTH_PAIRS:
                 self.assertTrue(exact(s[a], t[b]), f"truth {a} differs at step {k}: {s[a]} vs {t[b]}")
-            for col in CMD_COLUMNS:
-                self.assertTrue(exact(s[col], c[col]), f"{col} differs at step {k}: {s[col]} vs {c[col]}")
+            for a, b in CMD_COLUMNS:
+                self.assertTrue(exact(s[a], c[b]), f"{a} differs at step {k}: {s[a]} vs {c[b]}")
         reports = {name: intruder_report(run_dir, name) for name in INTRUDERS}
         for name, r in reports.items():
             with self.subTest(intruder=name):
@@ -224,9 +224,9 @@ class Security(unittest.TestCase):
         sim = read_csv(self.tmp / "sim" / "trace_ekf_in.csv")
         truth = read_csv(run_dir / "rec" / "plant_truth.csv")
         every_cmd = read_csv(run_dir / "rec" / "actuators_command.csv")
-        cmd = [c for c in every_cmd if c["strength"] == "2"]
+        cmd = [c for c in every_cmd if c["header.strength"] == "2"]
         self.assertEqual(len({c["writer"] for c in every_cmd}), 2, "a third command writer was recorded")
-        self.assertGreater(sum(1 for c in every_cmd if c["strength"] == "1"), STEPS // 2, "the standby commanded")
+        self.assertGreater(sum(1 for c in every_cmd if c["header.strength"] == "1"), STEPS // 2, "the standby commanded")
         self.assertIn("after 0 steps", (run_dir / "third_controller.log").read_text(),
                       "the unenrolled controller received inputs")
         self.assertIn("standby writer", (run_dir / "fcs_plant_node.log").read_text())
@@ -234,8 +234,8 @@ class Security(unittest.TestCase):
         for k, (s, t, c) in enumerate(zip(sim, truth, cmd)):  # the standby's commands were never flown
             for a, b in TRUTH_PAIRS:
                 self.assertTrue(exact(s[a], t[b]), f"truth {a} differs at step {k}: {s[a]} vs {t[b]}")
-            for col in CMD_COLUMNS:
-                self.assertTrue(exact(s[col], c[col]), f"{col} differs at step {k}: {s[col]} vs {c[col]}")
+            for a, b in CMD_COLUMNS:
+                self.assertTrue(exact(s[a], c[b]), f"{a} differs at step {k}: {s[a]} vs {c[b]}")
 
     def test_positive_control_intruder_matches_a_non_secure_set(self):
         run_dir = self.tmp / "control"

@@ -42,8 +42,8 @@ NODES_DURATION_S = 16.0  # the nodes' --duration: start-up plus the 6 s file, wi
 COLUMNS = [("t_s", "t_s", False), ("alpha_deg", "alpha_rad", True), ("beta_deg", "beta_rad", True),
            ("p_dps", "p_radps", True), ("q_dps", "q_radps", True), ("r_dps", "r_radps", True),
            ("phi_deg", "phi_rad", True), ("theta_deg", "theta_rad", True), ("psi_deg", "psi_rad", True),
-           ("airspeed_mps", "V_mps", False), ("altitude_m", "h_m", False), ("servo_a_deg", "servo_a", True),
-           ("servo_e_deg", "servo_e", True), ("servo_r_deg", "servo_r", True), ("thrust_N", "thrust_N", False)]
+           ("airspeed_mps", "V_mps", False), ("altitude_m", "h_m", False), ("servo_a_deg", "servo_rad[0]", True),
+           ("servo_e_deg", "servo_rad[1]", True), ("servo_r_deg", "servo_rad[2]", True), ("thrust_N", "thrust_N", False)]
 HEADER = ",".join(c[0] for c in COLUMNS)
 RAD_PER_DEG = math.pi / 180.0
 
@@ -87,7 +87,7 @@ def inner_flight(run_dir, domain):
                  "--out", str(run_dir / "rec"))
         for node in NODES:
             ns.start_node(node, "--duration", str(NODES_DURATION_S), *(["--ekf", "in"] if node == "controller" else []))
-        # fcs_echo --csv prints the headers too (version, stamp_ns, sample_stamp_ns, seq, step).
+        # fcs_echo --csv prints the headers too (header.version, .stamp_ns, .sample_stamp_ns, .seq, .step).
         for topic, key in (("fcs/sensors/clean", "echo_clean"), ("fcs/clock", "echo_clock")):
             ns.start_capture(key, "fcs_echo", run_dir / f"{key}.csv", topic, "--mode", "realtime", "--csv",
                              "--count", str(n))
@@ -163,9 +163,9 @@ class SensorPublisher(unittest.TestCase):
         clean = read_csv(run_dir / "rec" / "sensors_clean.csv")
         self.assertEqual(len(clean), n, "fcs_record's sensors_clean.csv: one row per file row")
         for k, (src, rec) in enumerate(zip(source, clean)):
-            self.assertEqual(int(rec["step"]), k, f"step of row {k}")
+            self.assertEqual(int(rec["header.step"]), k, f"step of row {k}")
             t = float(src["t_s"])
-            self.assertEqual(int(rec["sample_stamp_ns"]), int(t * 1e9 + 0.5), f"sample_stamp_ns of row {k}")
+            self.assertEqual(int(rec["header.sample_stamp_ns"]), int(t * 1e9 + 0.5), f"sample_stamp_ns of row {k}")
             for file_col, rec_col, degrees in COLUMNS:
                 want = float(src[file_col]) * RAD_PER_DEG if degrees else float(src[file_col])
                 self.assertTrue(exact(rec[rec_col], want),
@@ -179,13 +179,13 @@ class SensorPublisher(unittest.TestCase):
             echo = read_csv(run_dir / f"{key}.csv")
             self.assertGreaterEqual(len(echo), 0.95 * n, f"{key}: {len(echo)} samples for {n} rows")
             for e in echo:
-                k = int(e["step"])
-                self.assertEqual((int(e["version"]), int(e["seq"])), (version, k + 1), f"{key} step {k}")
+                k = int(e["header.step"])
+                self.assertEqual((int(e["header.version"]), int(e["header.seq"])), (version, k + 1), f"{key} step {k}")
                 self.assertTrue(exact(e["t_s"], source[k]["t_s"]), f"{key} step {k}: t_s {e['t_s']}")
-                self.assertEqual(int(e["sample_stamp_ns"]), int(float(source[k]["t_s"]) * 1e9 + 0.5), f"{key} step {k}")
-            steps = [int(e["step"]) for e in echo]
+                self.assertEqual(int(e["header.sample_stamp_ns"]), int(float(source[k]["t_s"]) * 1e9 + 0.5), f"{key} step {k}")
+            steps = [int(e["header.step"]) for e in echo]
             self.assertEqual(steps, sorted(steps), f"{key}: steps out of order")
-            stamps = [int(e["stamp_ns"]) for e in echo]
+            stamps = [int(e["header.stamp_ns"]) for e in echo]
             period_ms = (stamps[-1] - stamps[0]) / (steps[-1] - steps[0]) * 1e-6
             self.assertTrue(4.5 < period_ms < 5.5, f"{key}: stamp_ns {period_ms:.3f} ms apart on average")
             print(f"{key}: {len(echo)} headers as promised, stamp_ns {period_ms:.4f} ms apart on average")
@@ -194,10 +194,10 @@ class SensorPublisher(unittest.TestCase):
         measured = read_csv(run_dir / "rec" / "sensors_measured.csv")
         self.assertGreaterEqual(len(measured), 0.95 * n, "fcs/sensors/measured: too few samples")
         for m in measured:
-            k = int(m["step"])
+            k = int(m["header.step"])
             self.assertIn(m["t_s"], by_t, f"measured step {k}: t_s {m['t_s']} is no clean sample's")
             src = by_t[m["t_s"]]
-            self.assertLess(int(src["step"]), max(k, 1), f"measured step {k} is not delayed")
+            self.assertLess(int(src["header.step"]), max(k, 1), f"measured step {k} is not delayed")
             for _, col, _ in COLUMNS:
                 self.assertTrue(exact(m[col], src[col]), f"measured step {k} {col}: {m[col]} vs clean {src[col]}")
         print(f"fcs/sensors/measured: {len(measured)} samples, each an earlier clean sample (delay, no noise before 12 s)")
@@ -206,23 +206,23 @@ class SensorPublisher(unittest.TestCase):
         cmd = read_csv(run_dir / "rec" / "actuators_command.csv")
         # After the file's last row the set keeps flying on its failsafes: the EKF predicts (updated 0),
         # the controller holds trim once the last measurement is 50 ms old (10 steps).
-        est_after = [r for r in est if int(r["step"]) >= n]
-        cmd_after = [r for r in cmd if int(r["step"]) >= n]
+        est_after = [r for r in est if int(r["header.step"]) >= n]
+        cmd_after = [r for r in cmd if int(r["header.step"]) >= n]
         self.assertTrue(all(r["updated"] == "0" for r in est_after), "an estimate after the end used a measurement")
-        self.assertTrue(all(int(r["step"]) < n + 11 or float(r["mode"]) != 0 for r in cmd_after),
+        self.assertTrue(all(int(r["header.step"]) < n + 11 or float(r["mode"]) != 0 for r in cmd_after),
                         "a nominal command long after the measurements stopped")
-        est = [r for r in est if int(r["step"]) < n]
-        cmd = [r for r in cmd if int(r["step"]) < n]
-        for name, got, cols in (("estimate", est, ["alpha", "beta", "p", "q", "r", "P_alpha", "nis"]),
-                                ("actuators_command", cmd, ["cmd_da_rad", "cmd_de_rad", "cmd_dr_rad"])):
+        est = [r for r in est if int(r["header.step"]) < n]
+        cmd = [r for r in cmd if int(r["header.step"]) < n]
+        for name, got, cols in (("estimate", est, [*(f"x_hat[{i}]" for i in range(5)), "P_diag[0]", "nis"]),
+                                ("actuators_command", cmd, [f"delta_cmd_rad[{i}]" for i in range(3)])):
             self.assertGreaterEqual(len(got), 0.95 * n, f"{name}: {len(got)} samples for {n} rows")
             for r in got:
-                self.assertTrue(0 <= int(r["step"]) < n, f"{name}: step {r['step']} is no row of the file")
+                self.assertTrue(0 <= int(r["header.step"]) < n, f"{name}: step {r['header.step']} is no row of the file")
                 for c in cols:
-                    self.assertTrue(math.isfinite(float(r[c])), f"{name} step {r['step']} {c} = {r[c]}")
+                    self.assertTrue(math.isfinite(float(r[c])), f"{name} step {r['header.step']} {c} = {r[c]}")
         self.assertTrue(all(r["valid"] == "1" for r in est), "an estimate is not valid")
-        worst_alpha = max(abs(float(e["alpha"]) - float(clean[int(e["step"])]["alpha_rad"])) for e in est)
-        worst_cmd = max(abs(float(r[c])) for r in cmd for c in ("cmd_da_rad", "cmd_de_rad", "cmd_dr_rad"))
+        worst_alpha = max(abs(float(e["x_hat[0]"]) - float(clean[int(e["header.step"])]["alpha_rad"])) for e in est)
+        worst_cmd = max(abs(float(r[f"delta_cmd_rad[{i}]"])) for r in cmd for i in range(3))
         self.assertLess(worst_cmd, math.radians(30), "a surface command beyond 30 deg")
         print(f"estimates: {len(est)}, |alpha_hat - alpha| <= {math.degrees(worst_alpha):.3f} deg; "
               f"commands: {len(cmd)}, |cmd| <= {math.degrees(worst_cmd):.2f} deg, all finite")

@@ -116,19 +116,19 @@ class Flown:
         self.dir = run_dir
         self.cmd = read_csv(run_dir / "rec" / "actuators_command.csv")
         self.truth = read_csv(run_dir / "rec" / "plant_truth.csv")
-        self.ref = {int(r["step"]): r for r in read_csv(run_dir / "rec" / "reference.csv")}
+        self.ref = {int(r["header.step"]): r for r in read_csv(run_dir / "rec" / "reference.csv")}
         self.est = read_csv(run_dir / "rec" / "estimate.csv")
         self.fault_ns = int((run_dir / "fault_ns").read_text())
-        self.writer_of = {int(c["stamp_ns"]): c["writer"] for c in self.cmd}  # a command's stamp -> its writer
-        self.values = {c["cmd_da_rad"] for c in self.cmd}
-        self.writers = {c["writer"]: c["strength"] for c in self.cmd}
+        self.writer_of = {int(c["header.stamp_ns"]): c["writer"] for c in self.cmd}  # a command's stamp -> its writer
+        self.values = {c["delta_cmd_rad[0]"] for c in self.cmd}
+        self.writers = {c["writer"]: c["header.strength"] for c in self.cmd}
 
     def flown(self):
         """[(truth row, writer or None, command stamp)] for every step after the first: the command the
         plant flew on, by its header stamp (fcs/plant/truth delta_cmd_stamp_ns)."""
         out = []
         for t in self.truth[1:]:
-            s = int(t["cmd_stamp_ns"])
+            s = int(t["delta_cmd_stamp_ns"])
             if s:  # (0: no command had come yet)
                 out.append((t, self.writer_of.get(s), s))
         return out
@@ -144,27 +144,27 @@ class Flown:
                                  f"{len(after)} steps flown after it, {after.count(primary)} of them the primary's, "
                                  f"{after.count(None)} of commands the recorder did not see; the standby published "
                                  f"{sum(1 for c in self.cmd if c['writer'] == standby)} commands")
-        last = max(int(c["stamp_ns"]) for c in self.cmd if c["writer"] == primary and int(c["stamp_ns"]) < first)
-        step = {int(c["stamp_ns"]): int(c["step"]) for c in self.cmd}
+        last = max(int(c["header.stamp_ns"]) for c in self.cmd if c["writer"] == primary and int(c["header.stamp_ns"]) < first)
+        step = {int(c["header.stamp_ns"]): int(c["header.step"]) for c in self.cmd}
         return step[first] - step[last], (first - last) * 1e-9
 
     def attitude_error_deg(self, t_from_fault):
         """Max |phi, alpha, beta - reference| (deg) over the steps whose truth was sent in the window."""
         worst = 0.0
         for t in self.truth:
-            k = int(t["step"])
+            k = int(t["header.step"])
             if k not in self.ref:
                 continue
             # (the truth's sample stamp is sim time; the command stamps are wall clock: use the step time
             # relative to the fault's step, found from the commands)
             worst = max(worst, *(abs(float(t[a]) - float(self.ref[k][b])) for a, b in
-                                 (("phi", "phi_rad"), ("alpha_rad", "alpha_rad"), ("beta_rad", "beta_rad")))) \
+                                 (("x[6]", "phi_rad"), ("alpha_rad", "alpha_rad"), ("beta_rad", "beta_rad")))) \
                 if t_from_fault(k) else worst
         return math.degrees(worst)
 
     def fault_step(self):
         """The plant step whose command was published last before the fault."""
-        before = [int(c["step"]) for c in self.cmd if int(c["stamp_ns"]) <= self.fault_ns]
+        before = [int(c["header.step"]) for c in self.cmd if int(c["header.stamp_ns"]) <= self.fault_ns]
         return max(before)
 
 
@@ -173,7 +173,7 @@ def window(step0):
     return lambda k: lo <= k <= hi
 
 
-def primary_and_standby(f, strength_key="strength", rows=None):
+def primary_and_standby(f, strength_key="header.strength", rows=None):
     rows = rows if rows is not None else f.cmd
     p = {r["writer"] for r in rows if r[strength_key] == "2"}
     s = {r["writer"] for r in rows if r[strength_key] == "1"}
@@ -203,7 +203,7 @@ class SecondControllerJoins(unittest.TestCase):
             self.assertIn(first, line)
             import datetime
             at = datetime.datetime.strptime(line[1:24], "%Y-%m-%d %H:%M:%S.%f").timestamp()
-            first_sample = min(int(c["stamp_ns"]) for c in second_rows) * 1e-9
+            first_sample = min(int(c["header.stamp_ns"]) for c in second_rows) * 1e-9
             print(f"\nsecond writer reported {(at - first_sample) * 1e3:.0f} ms after its first sample "
                   f"({(at - intruder_ns * 1e-9) * 1e3:.0f} ms after its start); {len(second_rows)} of its samples "
                   f"recorded, none flown", flush=True)
@@ -242,7 +242,7 @@ class StandbyController(unittest.TestCase):
             self.assertLessEqual(err - ref, TRANSIENT_TOL_DEG, f"run {i}: attitude error {err:.3f} vs {ref:.3f} deg")
             unknown = sum(1 for _, w, _ in f.flown() if w is None)
             self.assertEqual(unknown, 0, f"run {i}: steps flown on a command the recorder did not see")
-            ramped = sum(1 for t, _, _ in f.flown() if t["cmd_a"] not in f.values)
+            ramped = sum(1 for t, _, _ in f.flown() if t["delta_cmd_rad[0]"] not in f.values)
             self.assertEqual(ramped, 0, f"run {i}: steps flown on the plant's failsafe (ramp to trim)")
             if fault == "stop":
                 # non-revertive: the standby keeps command after SIGCONT; the primary is the standby now
@@ -250,7 +250,7 @@ class StandbyController(unittest.TestCase):
                 after = [w for _, w, s in f.flown() if s > cont_ns]
                 self.assertGreater(len(after), 100, f"run {i}")
                 self.assertEqual(set(after), {standby}, f"run {i}: command moved after SIGCONT")
-                last = max(int(c["stamp_ns"]) for c in f.cmd if c["writer"] == primary)
+                last = max(int(c["header.stamp_ns"]) for c in f.cmd if c["writer"] == primary)
                 self.assertGreater(last, cont_ns, f"run {i}: the resumed primary published again")
         print(f"\n{fault}: failover {max(steps)} periods at most ({steps}); p50 {statistics.median(failovers) * 1e3:.1f} ms, "
               f"max {max(failovers) * 1e3:.1f} ms over {RUNS} runs; attitude error around the switch minus the unfaulted run's: "
@@ -281,9 +281,9 @@ class StandbyEkf(unittest.TestCase):
                 primary, standby = primary_and_standby(f, rows=f.est)
                 # (stamp, step) of the primary's last estimate and of the standby's first after the primary's
                 # lease (1.5 periods): the first the controller takes
-                last = max((int(e["stamp_ns"]), int(e["step"])) for e in f.est if e["writer"] == primary)
-                first = min((int(e["stamp_ns"]), int(e["step"])) for e in f.est if e["writer"] == standby and
-                            int(e["stamp_ns"]) > last[0] + int(1.5 * PERIOD_S * 1e9))
+                last = max((int(e["header.stamp_ns"]), int(e["header.step"])) for e in f.est if e["writer"] == primary)
+                first = min((int(e["header.stamp_ns"]), int(e["header.step"])) for e in f.est if e["writer"] == standby and
+                            int(e["header.stamp_ns"]) > last[0] + int(1.5 * PERIOD_S * 1e9))
                 failovers.append((first[0] - last[0]) * 1e-9)
                 steps.append(first[1] - last[1])
                 step0 = f.fault_step()
@@ -291,9 +291,9 @@ class StandbyEkf(unittest.TestCase):
                 # The controller's commands from the kill to 0.5 s before the plant's last recorded step: at the
                 # end of the flight its inputs stop and it holds trim on its watchdog, here about 10 steps after
                 # the last recorded truth; once in CI a hold-trim command came before it ("not nominal again")
-                last_step = max(int(t["step"]) for t in f.truth)
-                after = [c for c in f.cmd if int(c["stamp_ns"]) > f.fault_ns and
-                         int(c["step"]) <= last_step - int(END_MARGIN_S / PERIOD_S)]
+                last_step = max(int(t["header.step"]) for t in f.truth)
+                after = [c for c in f.cmd if int(c["header.stamp_ns"]) > f.fault_ns and
+                         int(c["header.step"]) <= last_step - int(END_MARGIN_S / PERIOD_S)]
                 degraded.append(sum(1 for c in after if c["mode"] != "0"))  # the failsafe on raw measurements
                 self.assertIn("fcs/estimate: writer", (f.dir / "fcs_controller_node.log").read_text())
                 self.assertLessEqual(steps[-1], FAILOVER_MAX_STEPS,
@@ -325,7 +325,7 @@ class LauncherStartsStandbys(unittest.TestCase):
             for name in ("fcs_controller_node_standby", "fcs_ekf_node_standby"):
                 self.assertIn("stopping after", (tmp / "run" / f"{name}.log").read_text(), name)
                 self.assertIn("--standby", (tmp / "run" / "commands.txt").read_text())
-            strengths = {c["strength"] for c in read_csv(tmp / "rec" / "actuators_command.csv")}
+            strengths = {c["header.strength"] for c in read_csv(tmp / "rec" / "actuators_command.csv")}
             self.assertEqual(strengths, {"1", "2"})
             self.assertIn("standby writer", (tmp / "run" / "fcs_plant_node.log").read_text())
             self.assertIn("standby writer", (tmp / "run" / "fcs_controller_node.log").read_text())  # fcs/estimate

@@ -28,8 +28,8 @@ from nodeset import NODES, NodeSet  # noqa: E402
 ARGS = None
 STEPS = 12000  # the paper scenario: 60 s at 200 Hz
 NODE_NAMES = [f"fcs_{n}_node" for n in NODES]
-X_HAT = ["alpha", "beta", "p", "q", "r"]  # estimate.csv columns of x_hat
-CMD = ["cmd_da_rad", "cmd_de_rad", "cmd_dr_rad"]
+X_HAT = [f"x_hat[{i}]" for i in range(5)]  # estimate.csv columns of x_hat
+CMD = [f"delta_cmd_rad[{i}]" for i in range(3)]
 ECHO_COUNT = 5
 
 
@@ -111,12 +111,14 @@ def inner_replay_run(run_dir, domain, recording):
 def inner_bad_input(run_dir, domain):
     """Usage errors; each must exit 2 before any DDS entity exists (the processes run in the namespace anyway)."""
     run_dir.mkdir(parents=True, exist_ok=True)
-    good = "step,sample_stamp_ns,t_s,alpha_rad,beta_rad,p_radps,q_radps,r_radps,phi_rad,theta_rad,psi_rad,V_mps,h_m," \
-           "servo_a,servo_e,servo_r,thrust_N"
-    row = ",".join(["0", "0"] + ["0.5"] * 15)
+    good = "header.version,header.stamp_ns,header.sample_stamp_ns,header.seq,header.step,header.strength,t_s," \
+           "alpha_rad,beta_rad,p_radps,q_radps,r_radps,phi_rad,theta_rad,psi_rad,V_mps,h_m," \
+           "servo_rad[0],servo_rad[1],servo_rad[2],thrust_N"
+    row = ",".join(["1", "0", "0", "1", "0", "2"] + ["0.5"] * 15)
     files = {"bad_header.csv": good.replace("p_radps", "p") + "\n" + row + "\n",
-             "nan_cell.csv": good + "\n" + row + "\n" + row.replace("0,0,0.5,0.5", "1,5000000,0.5,nan", 1) + "\n",
-             "text_cell.csv": good + "\n" + row.replace("0.5", "x", 1) + "\n"}
+             "nan_cell.csv": good + "\n" + row + "\n" + row.replace("0,1,0,2,0.5,0.5", "5000000,2,1,2,0.5,nan", 1) + "\n",
+             "text_cell.csv": good + "\n" + row.replace("0.5", "x", 1) + "\n",
+             "big_version.csv": good + "\n" + row.replace("1", "70000", 1) + "\n"}
     for name, text in files.items():
         (run_dir / name).write_text(text)
     cases = {"unknown_topic": ["fcs_echo", "fcs/nope"],
@@ -153,15 +155,18 @@ class Tools(unittest.TestCase):
                          "the run ended before fcs_echo started: not a late join")
         echo = read_csv(self.recorded / "echo.csv")
         self.assertEqual(len(echo), ECHO_COUNT)
-        steps = [int(r["step"]) for r in echo]
+        steps = [int(r["header.step"]) for r in echo]
         self.assertGreater(steps[0], 0, "fcs_echo should have joined a run already going")
         self.assertEqual(steps, list(range(steps[0], steps[0] + ECHO_COUNT)), "fcs_echo lost samples")
-        truth = {int(r["step"]): r for r in read_csv(self.recorded / "rec" / "plant_truth.csv")}
+        truth = {int(r["header.step"]): r for r in read_csv(self.recorded / "rec" / "plant_truth.csv")}
         for r in echo:
-            self.assertIn(int(r["step"]), truth, "fcs_record lost the truth sample fcs_echo printed")
-            t = truth[int(r["step"])]
-            for col in ("t_s", "pn", "pd", "u", "phi", "theta", "p", "q", "r", "V_mps", "alpha_rad", "thrust_N"):
-                self.assertTrue(exact(r[col], t[col]), f"echo {col} at step {r['step']}: {r[col]} vs {t[col]}")
+            k = int(r["header.step"])
+            self.assertIn(k, truth, "fcs_record lost the truth sample fcs_echo printed")
+            t = truth[k]
+            # The same columns, and in each the very text fcs_record wrote (fcs_record adds its writer column).
+            self.assertEqual(list(r), [c for c in t if c != "writer"], "fcs_echo --csv and fcs_record: other columns")
+            for col in r:
+                self.assertEqual(r[col], t[col], f"echo {col} at step {k}: {r[col]} vs {t[col]}")
 
     def test_b_topics_sees_clean_sensors(self):
         report = json.loads((self.recorded / "topics.json").read_text())
@@ -183,8 +188,9 @@ class Tools(unittest.TestCase):
             # A recorder that falls behind loses samples (KEEP_LAST history): nothing to compare then.
             self.assertEqual((len(a), len(b)), (STEPS, STEPS), f"{name}: rows recorded (recorded run, replay run)")
             for k, (x, y) in enumerate(zip(a, b)):
-                self.assertEqual((int(x["step"]), int(y["step"])), (k, k), f"{name} row {k}")
-                for col in cols or [c for c in x if c != "step"]:
+                self.assertEqual((int(x["header.step"]), int(y["header.step"])), (k, k), f"{name} row {k}")
+                # sensors_clean.csv: every field as recorded but the publication time and the writer.
+                for col in cols or [c for c in x if c not in ("header.stamp_ns", "writer")]:
                     self.assertTrue(exact(x[col], y[col]), f"{name} {col} differs at step {k}: {x[col]} vs {y[col]}")
         print(f"\nreplay: {STEPS} estimates and commands bit-identical to the recorded run")
 
@@ -197,9 +203,10 @@ class Tools(unittest.TestCase):
             self.assertEqual(r["rc"], 2, f"{case}: exit {r['rc']}:\n{r['stderr']}")
         self.assertIn("fcs/plant/truth", results["unknown_topic"]["stderr"])  # lists the known topics
         self.assertIn("missing.csv", results["missing_file"]["stderr"])
-        self.assertIn("bad_header.csv:1:6 (p_radps)", results["bad_header.csv"]["stderr"])
-        self.assertIn("nan_cell.csv:3:4 (alpha_rad)", results["nan_cell.csv"]["stderr"])
-        self.assertIn("text_cell.csv:2:3 (t_s)", results["text_cell.csv"]["stderr"])
+        self.assertIn("bad_header.csv:1:10 (p_radps)", results["bad_header.csv"]["stderr"])
+        self.assertIn("nan_cell.csv:3:8 (alpha_rad)", results["nan_cell.csv"]["stderr"])
+        self.assertIn("text_cell.csv:2:7 (t_s)", results["text_cell.csv"]["stderr"])
+        self.assertIn("big_version.csv:2:1 (header.version): out of range: '70000'", results["big_version.csv"]["stderr"])
 
 
 if __name__ == "__main__":

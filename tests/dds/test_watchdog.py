@@ -103,7 +103,7 @@ class CutFlight:
         self.host = read_probe(tmp / f"probe{index}.json")
         killed_ns = int((self.dir / "killed_ns").read_text())
         with open(self.dir / "rec" / "actuators_command.csv") as f:
-            rows = [(int(r["stamp_ns"]), int(r["mode"])) for r in csv.DictReader(f)]
+            rows = [(int(r["header.stamp_ns"]), int(r["mode"])) for r in csv.DictReader(f)]
         self.before = [r for r in rows if r[0] < killed_ns]
         self.after = [r for r in rows if r[0] >= killed_ns]
         self.flown_s = (self.before[-1][0] - self.before[0][0]) * 1e-9 if self.before else 0.0

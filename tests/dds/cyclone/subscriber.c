@@ -6,9 +6,11 @@
  *
  * It subscribes fcs/actuators/command (type "fcs::msg::ActuatorCommand", RELIABLE,
  * VOLATILE) and writes every sample it decodes to CSV, one row a sample, every field:
- *   seq,version,stamp_ns,sample_stamp_ns,step,strength,cmd_da_rad,cmd_de_rad,cmd_dr_rad,mode
- * (the column names of fcs_record's actuators_command.csv; a field added to the IDL needs
- * its column here too)
+ *   header.seq,header.version,header.stamp_ns,header.sample_stamp_ns,header.step,header.strength,
+ *   delta_cmd_rad[0],delta_cmd_rad[1],delta_cmd_rad[2],mode
+ * (the column names of fcs_record's actuators_command.csv, the IDL field names of
+ * docs/recording.md; a field added to the IDL needs its column here too: this decoder is
+ * deliberately not ours)
  * (doubles at %.17g: lossless). It reads the DCPSParticipant built-in topic too and
  * prints a line "participant NAME GUID at T s" for each other participant it discovers
  * (T: seconds since its own participant was created), and "first sample at T s".
@@ -98,7 +100,9 @@ int main(int argc, char** argv) {
     fprintf(stderr, "fcs_cyclone_subscriber: cannot write %s\n", out_path);
     return 1;
   }
-  fprintf(out, "seq,version,stamp_ns,sample_stamp_ns,step,strength,cmd_da_rad,cmd_de_rad,cmd_dr_rad,mode\n");
+  fprintf(out,
+          "header.seq,header.version,header.stamp_ns,header.sample_stamp_ns,header.step,header.strength,"
+          "delta_cmd_rad[0],delta_cmd_rad[1],delta_cmd_rad[2],mode\n");
   signal(SIGINT, on_signal);
   signal(SIGTERM, on_signal);
 

@@ -15,6 +15,7 @@ reached: Header and SensorFaultMsg through the topics that hold them)."""
 import argparse
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -125,6 +126,11 @@ class FieldTable(unittest.TestCase):
         cls.structs, _ = read_idl(REPO / "idl")
         cls.flight = cls.tmp / "flight"
         cls.flight_rc = cls.inner("flight", cls.flight, 60 + os.getpid() % 30)
+
+    @classmethod
+    def tearDownClass(cls):
+        if not os.environ.get("FCS_KEEP_TEST_DIRS"):
+            shutil.rmtree(cls.tmp, ignore_errors=True)
 
     @staticmethod
     def inner(kind, run_dir, domain):

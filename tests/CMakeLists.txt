@@ -1,7 +1,7 @@
 # Test suite: GoogleTest executables registered with ctest.
 find_package(GTest REQUIRED)
 include(GoogleTest)
-foreach(dir core config closed_loop cli runtime mcap)
+foreach(dir core config closed_loop cli runtime fields mcap)
   add_subdirectory(${dir})
 endforeach()
 # The allocation tests replace operator new and wrap malloc: under a sanitizer its runtime owns both.
@@ -13,6 +13,7 @@ if(FCS_FUZZ)
 endif()
 if(FCS_BUILD_DDS)
   add_subdirectory(dds)
+  add_subdirectory(tools)
 endif()
 add_subdirectory(package)
 add_subdirectory(slurm)  # launch_scripts/montecarlo_slurm.sh on a one-node Slurm (label slurm)

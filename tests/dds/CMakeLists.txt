@@ -18,6 +18,12 @@ set_tests_properties(dds_launch_scripts PROPERTIES LABELS "dds" TIMEOUT 600 RUN_
 add_test(NAME dds_tools
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_tools.py --bin-dir ${CMAKE_BINARY_DIR}/nodes)
 set_tests_properties(dds_tools PROPERTIES LABELS "dds" TIMEOUT 600 RUN_SERIAL TRUE)
+# The field table against the tools (docs/recording.md): fcs_record's files and fcs_echo --csv/--json
+# on every topic of a short lockstep set have exactly the IDL's fields, one name each; fcs_replay
+# publishes every field it reads.
+add_test(NAME dds_field_table
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_field_table.py --bin-dir ${CMAKE_BINARY_DIR}/nodes)
+set_tests_properties(dds_field_table PROPERTIES LABELS "dds" TIMEOUT 600 RUN_SERIAL TRUE)
 add_test(NAME dds_lockstep_start
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_lockstep_start.py --bin-dir ${CMAKE_BINARY_DIR}/nodes)
 set_tests_properties(dds_lockstep_start PROPERTIES LABELS "dds" TIMEOUT 900 RUN_SERIAL TRUE)
@@ -129,4 +135,12 @@ foreach(_case SecondControllerJoins StandbyController StandbyEkf LauncherStartsS
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_standby.py
                    --bin-dir ${CMAKE_BINARY_DIR}/nodes --repo ${PROJECT_SOURCE_DIR} ${_case})
   set_tests_properties(dds_standby_${_case} PROPERTIES LABELS "dds" TIMEOUT 900 RUN_SERIAL TRUE)
+endforeach()
+# fcs_top (issue 13 part 4) on a realtime set: its screen in tmux (rates, RUNNING, sort keys, the
+# EKF killed shown LOST within 1 s and its estimate stale, q quits, no colour on vt100 / NO_COLOR)
+# and its plain lines off a terminal (--once, periodic); bad options exit 2.
+foreach(_case Screen Plain Usage)
+  add_test(NAME dds_top_${_case}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_top.py --bin-dir ${CMAKE_BINARY_DIR}/nodes ${_case})
+  set_tests_properties(dds_top_${_case} PROPERTIES LABELS "dds" TIMEOUT 300 RUN_SERIAL TRUE)
 endforeach()

@@ -6,7 +6,7 @@
 # The fcs DDS node set sim (6-DOF plant simulator, noise injector, EKF, controller,
 # reference; the recorder with --record), one container per node (see docker/README.md):
 #   docker compose -p fcs -f docker/compose.yaml build
-#   docker compose -p fcs -f docker/compose.yaml up                      # realtime, FCS_DURATION s
+#   docker compose -p fcs -f docker/compose.yaml up                      # realtime, until stopped (FCS_DURATION=S: S s)
 #   FCS_MODE=lockstep docker compose -p fcs -f docker/compose.yaml up    # lockstep: the scenario, ends by itself
 # Compose v1 (docker-compose 1.29, Debian 12) takes the same file: docker-compose -p fcs
 # -f docker/compose.yaml up. There is no top-level name: v1 refuses it ("'name' does not
@@ -14,7 +14,7 @@
 # COMPOSE_PROJECT_NAME=fcs); without either it is the directory's, docker.
 # Environment (all optional):
 #   FCS_MODE          realtime (default) or lockstep
-#   FCS_DURATION      realtime run length in s (default 20; 0: until stopped); lockstep ignores it
+#   FCS_DURATION      run length in s (default 0: realtime until stopped, lockstep the scenario's)
 #   FCS_DOMAIN        DDS domain id 0..232 (default 0)
 #   FCS_EKF           in (default) or out: the ${ekf} of fcs_controller_node
 #   FCS_EXPECT_EXTRA  more nodes fcs_plant_node waits for before step 0 (fcs_record with
@@ -47,6 +47,7 @@
 x-fcs-build: &fcs-build
   context: ..
   dockerfile: docker/Dockerfile
+  target: runtime
 
 # SCHED_FIFO and mlockall for the realtime executor threads; without them a
 # node logs that it runs SCHED_OTHER and carries on.
@@ -62,8 +63,8 @@ services:
     ipc: shareable
     shm_size: 256m
     cap_add: *fcs-caps
-    command: ["/fcs/build/nodes/fcs_reference_node", "--mode", "${FCS_MODE:-realtime}",
-              "--domain", "${FCS_DOMAIN:-0}", "--duration", "${FCS_DURATION:-20}"]
+    command: ["/opt/fcs/bin/fcs_reference_node", "--mode", "${FCS_MODE:-realtime}",
+              "--domain", "${FCS_DOMAIN:-0}", "--duration", "${FCS_DURATION:-0}"]
 
   fcs_noise_node:
     build: *fcs-build
@@ -72,8 +73,8 @@ services:
     ipc: "service:fcs_reference_node"
     cap_add: *fcs-caps
     depends_on: [fcs_reference_node]
-    command: ["/fcs/build/nodes/fcs_noise_node", "--mode", "${FCS_MODE:-realtime}",
-              "--domain", "${FCS_DOMAIN:-0}", "--duration", "${FCS_DURATION:-20}"]
+    command: ["/opt/fcs/bin/fcs_noise_node", "--mode", "${FCS_MODE:-realtime}",
+              "--domain", "${FCS_DOMAIN:-0}", "--duration", "${FCS_DURATION:-0}"]
 
   fcs_ekf_node:
     build: *fcs-build
@@ -82,8 +83,8 @@ services:
     ipc: "service:fcs_reference_node"
     cap_add: *fcs-caps
     depends_on: [fcs_reference_node]
-    command: ["/fcs/build/nodes/fcs_ekf_node", "--mode", "${FCS_MODE:-realtime}",
-              "--domain", "${FCS_DOMAIN:-0}", "--duration", "${FCS_DURATION:-20}"]
+    command: ["/opt/fcs/bin/fcs_ekf_node", "--mode", "${FCS_MODE:-realtime}",
+              "--domain", "${FCS_DOMAIN:-0}", "--duration", "${FCS_DURATION:-0}"]
 
   fcs_controller_node:
     build: *fcs-build
@@ -92,8 +93,8 @@ services:
     ipc: "service:fcs_reference_node"
     cap_add: *fcs-caps
     depends_on: [fcs_reference_node]
-    command: ["/fcs/build/nodes/fcs_controller_node", "--mode", "${FCS_MODE:-realtime}",
-              "--domain", "${FCS_DOMAIN:-0}", "--duration", "${FCS_DURATION:-20}",
+    command: ["/opt/fcs/bin/fcs_controller_node", "--mode", "${FCS_MODE:-realtime}",
+              "--domain", "${FCS_DOMAIN:-0}", "--duration", "${FCS_DURATION:-0}",
               "--ekf", "${FCS_EKF:-in}"]
 
   # Profile "record" (when: record): started only with --profile record. ${record} is
@@ -111,8 +112,8 @@ services:
     depends_on: [fcs_reference_node]
     volumes:
       - fcs_records:/records
-    command: ["/fcs/build/nodes/fcs_record", "--mode", "${FCS_MODE:-realtime}",
-              "--domain", "${FCS_DOMAIN:-0}", "--duration", "${FCS_DURATION:-20}",
+    command: ["/opt/fcs/bin/fcs_record", "--mode", "${FCS_MODE:-realtime}",
+              "--domain", "${FCS_DOMAIN:-0}", "--duration", "${FCS_DURATION:-0}",
               "--out", "/records/${FCS_RECORD_NAME:-latest}"]
 
   # The sensor source (source: true): started last, after every node that always starts;
@@ -126,8 +127,8 @@ services:
     cap_add: *fcs-caps
     depends_on: [fcs_reference_node, fcs_noise_node, fcs_ekf_node, fcs_controller_node]
     command: >-
-      /fcs/build/nodes/fcs_plant_node --mode ${FCS_MODE:-realtime}
-      --domain ${FCS_DOMAIN:-0} --duration ${FCS_DURATION:-20}
+      /opt/fcs/bin/fcs_plant_node --mode ${FCS_MODE:-realtime}
+      --domain ${FCS_DOMAIN:-0} --duration ${FCS_DURATION:-0}
       --expect fcs_reference_node fcs_noise_node fcs_ekf_node fcs_controller_node ${FCS_EXPECT_EXTRA:-}
 
   # ------------------------------------------------------------ profile multihost
@@ -142,9 +143,10 @@ services:
     image: ${FCS_IMAGE:-fcs:latest}
     network_mode: host
     cap_add: *fcs-caps
-    command: ["/fcs/build/nodes/fcs_reference_node", "--mode", "${FCS_MODE:-realtime}",
-              "--domain", "${FCS_DOMAIN:-0}", "--duration", "${FCS_DURATION:-20}",
-              "--profiles-file", "/fcs/config/dds/profiles_multihost.xml", "--profile", "fcs_multihost"]
+    command: ["/opt/fcs/bin/fcs_reference_node", "--mode", "${FCS_MODE:-realtime}",
+              "--domain", "${FCS_DOMAIN:-0}", "--duration", "${FCS_DURATION:-0}",
+              "--profiles-file", "/opt/fcs/share/fcs/config/dds/profiles_multihost.xml", "--profile",
+              "fcs_multihost"]
 
   fcs_noise_node_multihost:
     profiles: [multihost]
@@ -152,9 +154,10 @@ services:
     image: ${FCS_IMAGE:-fcs:latest}
     network_mode: host
     cap_add: *fcs-caps
-    command: ["/fcs/build/nodes/fcs_noise_node", "--mode", "${FCS_MODE:-realtime}",
-              "--domain", "${FCS_DOMAIN:-0}", "--duration", "${FCS_DURATION:-20}",
-              "--profiles-file", "/fcs/config/dds/profiles_multihost.xml", "--profile", "fcs_multihost"]
+    command: ["/opt/fcs/bin/fcs_noise_node", "--mode", "${FCS_MODE:-realtime}",
+              "--domain", "${FCS_DOMAIN:-0}", "--duration", "${FCS_DURATION:-0}",
+              "--profiles-file", "/opt/fcs/share/fcs/config/dds/profiles_multihost.xml", "--profile",
+              "fcs_multihost"]
 
   fcs_ekf_node_multihost:
     profiles: [multihost]
@@ -162,9 +165,10 @@ services:
     image: ${FCS_IMAGE:-fcs:latest}
     network_mode: host
     cap_add: *fcs-caps
-    command: ["/fcs/build/nodes/fcs_ekf_node", "--mode", "${FCS_MODE:-realtime}",
-              "--domain", "${FCS_DOMAIN:-0}", "--duration", "${FCS_DURATION:-20}",
-              "--profiles-file", "/fcs/config/dds/profiles_multihost.xml", "--profile", "fcs_multihost"]
+    command: ["/opt/fcs/bin/fcs_ekf_node", "--mode", "${FCS_MODE:-realtime}",
+              "--domain", "${FCS_DOMAIN:-0}", "--duration", "${FCS_DURATION:-0}",
+              "--profiles-file", "/opt/fcs/share/fcs/config/dds/profiles_multihost.xml", "--profile",
+              "fcs_multihost"]
 
   fcs_controller_node_multihost:
     profiles: [multihost]
@@ -172,9 +176,10 @@ services:
     image: ${FCS_IMAGE:-fcs:latest}
     network_mode: host
     cap_add: *fcs-caps
-    command: ["/fcs/build/nodes/fcs_controller_node", "--mode", "${FCS_MODE:-realtime}",
-              "--domain", "${FCS_DOMAIN:-0}", "--duration", "${FCS_DURATION:-20}",
-              "--profiles-file", "/fcs/config/dds/profiles_multihost.xml", "--profile", "fcs_multihost",
+    command: ["/opt/fcs/bin/fcs_controller_node", "--mode", "${FCS_MODE:-realtime}",
+              "--domain", "${FCS_DOMAIN:-0}", "--duration", "${FCS_DURATION:-0}",
+              "--profiles-file", "/opt/fcs/share/fcs/config/dds/profiles_multihost.xml", "--profile",
+              "fcs_multihost",
               "--ekf", "${FCS_EKF:-in}"]
 
   fcs_plant_node_multihost:
@@ -184,9 +189,9 @@ services:
     network_mode: host
     cap_add: *fcs-caps
     command: >-
-      /fcs/build/nodes/fcs_plant_node --mode ${FCS_MODE:-realtime}
-      --domain ${FCS_DOMAIN:-0} --duration ${FCS_DURATION:-20}
-      --profiles-file /fcs/config/dds/profiles_multihost.xml --profile fcs_multihost
+      /opt/fcs/bin/fcs_plant_node --mode ${FCS_MODE:-realtime}
+      --domain ${FCS_DOMAIN:-0} --duration ${FCS_DURATION:-0}
+      --profiles-file /opt/fcs/share/fcs/config/dds/profiles_multihost.xml --profile fcs_multihost
       --expect fcs_reference_node fcs_noise_node fcs_ekf_node fcs_controller_node ${FCS_EXPECT_EXTRA:-}
 
 volumes:

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package fcs needs to build, test and run.
 # Idempotent: packages already present are skipped, so a second call is quick.
-# Usage: launch_scripts/install_deps.sh
+# Usage: launch_scripts/install_deps.sh [--no-engine]
+#   --no-engine  leave out the Docker engine packages (the dev image of docker/Dockerfile)
 set -euo pipefail
 
 packages=(
@@ -13,10 +14,14 @@ packages=(
   cyclonedds-dev cyclonedds-tools  # another vendor's DDS (C library + idlc): tests/dds/test_cyclone_interop.py
   slurm-wlm munge  # a one-node Slurm (slurmctld, slurmd, sbatch, sacct) + its auth: tests/slurm/test_montecarlo_slurm.py
 )
-if (($#)); then
-  echo "install_deps.sh: takes no arguments (got: $*)" >&2
-  exit 2
-fi
+# Debian's Docker engine, Compose v1 and debootstrap (which makes the base image offline):
+# tests/docker/test_docker_engine.py
+engine_packages=(docker.io docker-compose debootstrap)
+case "$*" in
+  "") packages+=("${engine_packages[@]}") ;;
+  --no-engine) ;;
+  *) echo "install_deps.sh: the only option is --no-engine (got: $*)" >&2; exit 2 ;;
+esac
 
 missing=()
 for p in "${packages[@]}"; do

@@ -16,20 +16,30 @@ namespace fs = std::filesystem;
 
 // What the generator owns: the same for every set (docker/Dockerfile, docker/README.md).
 const std::string kImage = "${FCS_IMAGE:-fcs:latest}";
-const std::string kBinDir = "/fcs/build/nodes";          // the build in the image (docker/Dockerfile)
-const std::string kSetDirInImage = "/fcs/config/nodesets";  // ${set_dir}: the shipped sets in the image
+// The install tree in the image (docker/Dockerfile, docker/stage.sh): /opt/fcs/bin and the
+// config the executables find next to it, /opt/fcs/share/fcs/config.
+const std::string kBinDir = "/opt/fcs/bin";
+const std::string kConfigInImage = "/opt/fcs/share/fcs/config";
+const std::string kSetDirInImage = kConfigInImage + "/nodesets";  // ${set_dir}: the shipped sets
 const std::string kMode = "${FCS_MODE:-realtime}";
 const std::string kDomain = "${FCS_DOMAIN:-0}";
-const std::string kDuration = "${FCS_DURATION:-20}";
+// 0 as fcs_launch run without --duration: realtime until stopped, lockstep the scenario's
+// duration_s (a lockstep node takes --duration S > 0 as the run's length in sim seconds).
+const std::string kDuration = "${FCS_DURATION:-0}";
 const std::string kEkf = "${FCS_EKF:-in}";
 const std::string kExpectExtra = "${FCS_EXPECT_EXTRA:-}";
 const std::string kRecordsVolume = "fcs_records";
 const std::string kRecordsMount = "/records";
 const std::string kRecord = kRecordsMount + "/${FCS_RECORD_NAME:-latest}";
 const std::string kShmSize = "256m";
-const std::string kMultihostXml = "/fcs/config/dds/profiles_multihost.xml";
+const std::string kMultihostXml = kConfigInImage + "/dds/profiles_multihost.xml";
 const std::string kMultihostProfile = "fcs_multihost";
 const std::string kMultihostSuffix = "_multihost";
+// The secure override (--secure): the host's make_security.sh directory, required, and where
+// each container sees its part of it.
+const std::string kSecurityDir =
+    "${FCS_SECURITY_DIR:?set it to a launch_scripts/make_security.sh directory}";
+const std::string kSecurityMount = "/etc/fcs/security";
 constexpr std::size_t kWidth = 110;    // command lines wrap here
 constexpr std::size_t kComment = 88;   // comments wrap here
 
@@ -152,9 +162,10 @@ class Generator {
   }
 
   std::string text() {
+    if (o_.secure) return secureText();
     std::ostringstream out;
     header(out);
-    out << "x-fcs-build: &fcs-build\n  context: ..\n  dockerfile: docker/Dockerfile\n\n";
+    out << "x-fcs-build: &fcs-build\n  context: ..\n  dockerfile: docker/Dockerfile\n  target: runtime\n\n";
     out << "# SCHED_FIFO and mlockall for the realtime executor threads; without them a\n"
            "# node logs that it runs SCHED_OTHER and carries on.\n"
            "x-fcs-caps: &fcs-caps [SYS_NICE, IPC_LOCK]\n\n";
@@ -182,6 +193,47 @@ class Generator {
     return out.str();
   }
 
+  /// --secure: the override file of the same services, each with --secure and, read-only, the
+  /// parts of FCS_SECURITY_DIR that its node loads (docs/security.md): the CA certificate, the
+  /// signed governance and its own identity directory; never the CA's key or another's.
+  std::string secureText() {
+    std::ostringstream out;
+    generatedLines(out);
+    comment(out,
+            "DDS-Security for the set " + set_.name + " of docker/compose.yaml (docs/security.md, docker/README.md): "
+            "an override file, given after it. Each service gets --secure " + kSecurityMount +
+                " and, read-only at " + kSecurityMount +
+                ", the parts of FCS_SECURITY_DIR its node loads: ca_cert.pem, governance.smime and its own "
+                "identity directory (NODE/: cert.pem, key.pem, permissions.smime). The CA's key (private/) and "
+                "the other nodes' keys stay out of the containers.",
+            "# ", "# ");
+    out << "#   FCS_SECURITY_DIR=DIR docker compose -p fcs -f docker/compose.yaml -f docker/compose.secure.yaml up\n";
+    comment(out,
+            "FCS_SECURITY_DIR (required: Compose stops naming it when unset) is the directory made by "
+            "launch_scripts/make_security.sh DIR, an absolute path on the host. The other variables are those "
+            "of docker/compose.yaml. A command here replaces the service's whole command, so each is the one "
+            "of docker/compose.yaml with --secure added.",
+            "# ", "# ");
+    bool plain = false;
+    for (const NodeDecl& d : set_.nodes) plain = plain || !d.fcs_options;
+    if (plain)
+      comment(out, "Not here: the nodes that are not fcs nodes (fcs_options: false), whose options are their own.",
+              "# ", "# ");
+    out << "\nservices:\n";
+    bool first = true;
+    const auto service = [&](const NodeDecl& d, const std::string& name, const std::vector<Line>& cmd) {
+      if (!d.fcs_options) return;
+      out << (first ? "" : "\n");
+      first = false;
+      secureService(out, d, name, cmd);
+    };
+    for (std::size_t i = 0; i < set_.nodes.size(); ++i) service(set_.nodes[i], set_.nodes[i].name, local_[i]);
+    std::size_t m = 0;
+    for (const NodeDecl& d : set_.nodes)
+      if (!d.needs_record) service(d, d.name + kMultihostSuffix, multihost_[m++]);
+    return out.str();
+  }
+
  private:
   const NodeDecl* source() const {
     for (const NodeDecl& d : set_.nodes)
@@ -196,23 +248,29 @@ class Generator {
     return set_.file.filename().string();
   }
 
-  void header(std::ostringstream& out) const {
+  /// The first lines of both files: generated, and the command that regenerates it.
+  void generatedLines(std::ostringstream& out) const {
     std::string arg = o_.set_arg.empty() ? set_.name : o_.set_arg;
     for (const auto& [k, v] : o_.vars) arg += " --var " + k + "=" + v;
-    const std::string dc = "docker compose -p fcs -f docker/compose.yaml";
+    if (o_.secure) arg += " --secure";
     out << "# GENERATED by `fcs_launch compose --set " << arg << "` from " << setFile()
         << ": do not edit by hand.\n"
            "# Change the set file (or nodes/launch/compose.cpp) and regenerate:\n"
            "#   build/nodes/fcs_launch compose --set "
-        << arg
-        << " --out docker/compose.yaml\n"
+        << arg << " --out docker/" << (o_.secure ? "compose.secure.yaml" : "compose.yaml")
+        << "\n"
            "# ctest docker_compose_generated fails while this file and the generated one differ.\n"
            "#\n";
+  }
+
+  void header(std::ostringstream& out) const {
+    const std::string dc = "docker compose -p fcs -f docker/compose.yaml";
+    generatedLines(out);
     comment(out, "The fcs DDS node set " + set_.name + (set_.description.empty() ? "" : " (" + set_.description + ")") +
                      ", one container per node (see docker/README.md):",
             "# ", "# ");
     out << "#   " << dc << " build\n"
-        << "#   " << dc << " up                      # realtime, FCS_DURATION s\n"
+        << "#   " << dc << " up                      # realtime, until stopped (FCS_DURATION=S: S s)\n"
         << "#   FCS_MODE=lockstep " << dc << " up    # lockstep: the scenario, ends by itself\n";
     comment(out,
             "Compose v1 (docker-compose 1.29, Debian 12) takes the same file: docker-compose -p fcs -f "
@@ -222,7 +280,7 @@ class Generator {
             "# ", "# ");
     out << "# Environment (all optional):\n"
         << "#   FCS_MODE          realtime (default) or lockstep\n"
-        << "#   FCS_DURATION      realtime run length in s (default 20; 0: until stopped); lockstep ignores it\n"
+        << "#   FCS_DURATION      run length in s (default 0: realtime until stopped, lockstep the scenario's)\n"
         << "#   FCS_DOMAIN        DDS domain id 0..232 (default 0)\n";
     if (!ekf_nodes_.empty())
       comment(out, "in (default) or out: the ${ekf} of " + joined(ekf_nodes_, ", "),
@@ -318,6 +376,14 @@ class Generator {
     out << render(cmd);
   }
 
+  void secureService(std::ostringstream& out, const NodeDecl& d, const std::string& service,
+                     const std::vector<Line>& cmd) const {
+    out << "  " << service << ":\n    volumes:\n";
+    for (const std::string& part : {std::string("ca_cert.pem"), std::string("governance.smime"), d.name})
+      out << "      - " << quoted(kSecurityDir + "/" + part + ":" + kSecurityMount + "/" + part + ":ro") << "\n";
+    out << render(cmd);
+  }
+
   void multihostService(std::ostringstream& out, const NodeDecl& d, const std::vector<Line>& cmd) const {
     out << "  " << d.name << kMultihostSuffix << ":\n    profiles: [multihost]\n    build: *fcs-build\n    image: "
         << kImage << "\n    network_mode: host\n    cap_add: *fcs-caps\n";
@@ -356,6 +422,7 @@ class Generator {
       cmd[0].insert(cmd[0].end(), {{"--mode"}, {kMode}});
       cmd.push_back({{"--domain"}, {kDomain}, {"--duration"}, {kDuration}});
       if (multihost) cmd.push_back({{"--profiles-file"}, {kMultihostXml}, {"--profile"}, {kMultihostProfile}});
+      if (o_.secure) cmd.push_back({{"--secure"}, {kSecurityMount}});
       for (const std::string& param : d.params) {
         std::string escaped;  // (a $ in a value is Compose's: escaped)
         for (const char c : param) escaped += c == '$' ? std::string("$$") : std::string(1, c);
@@ -446,9 +513,10 @@ std::string composeFile(const NodeSet& set, const ComposeOptions& options) {
 }
 
 int writeComposeFile(const NodeSet& set, const std::string& set_arg, const std::vector<std::string>& vars,
-                     const fs::path& out) {
+                     bool secure, const fs::path& out) {
   ComposeOptions o;
   o.set_arg = set_arg;
+  o.secure = secure;
   if (!parseVars(vars, o.vars)) return 2;
   const std::string text = composeFile(set, o);
   if (out.empty()) {

@@ -20,6 +20,9 @@ struct ComposeOptions {
   std::string set_arg;
   /// --var NAME=VALUE: the set's ${NAME}, over its vars: defaults (as fcs_launch run's)
   std::map<std::string, std::string> vars;
+  /// --secure: the override file that runs the same services with DDS-Security (--secure and
+  /// the security files mounted read-only; docker/compose.secure.yaml is sim's)
+  bool secure = false;
 };
 
 /// The compose file of the set, as text: stable (the same set gives the same bytes) and
@@ -28,10 +31,10 @@ struct ComposeOptions {
 /// service name, an argument naming ${vehicle} or a ${NAME} with no default).
 std::string composeFile(const NodeSet& set, const ComposeOptions& options = {});
 
-/// fcs_launch compose: the compose file of SET written to OUT (empty: stdout), the header
-/// naming SET_ARG; VARS as NAME=VALUE. The exit code: 0, 2 for a bad --var, 1 when OUT cannot
-/// be written (naming it).
+/// fcs_launch compose: the compose file of SET (with SECURE its secure override) written to OUT
+/// (empty: stdout), the header naming SET_ARG; VARS as NAME=VALUE. The exit code: 0, 2 for a
+/// bad --var, 1 when OUT cannot be written (naming it).
 int writeComposeFile(const NodeSet& set, const std::string& set_arg, const std::vector<std::string>& vars,
-                     const std::filesystem::path& out);
+                     bool secure, const std::filesystem::path& out);
 
 }  // namespace fcs::launch

@@ -6,7 +6,8 @@
 //                    [--record DIR] [--domain N] [--vehicle NAME] [--config DIR] [--build DIR]
 //                    [--run-dir DIR] [--var NAME=VALUE ...] [--standby NODE,...] [--secure DIR] [--respawn]
 //                    [--health-timeout S] [--respawn-max-attempts N] [--stop-grace S]
-//   fcs_launch compose --set FILE|NAME [--out FILE] [--var NAME=VALUE ...]   (docker/compose.yaml is sim's)
+//   fcs_launch compose --set FILE|NAME [--secure] [--out FILE] [--var NAME=VALUE ...]
+//                                        (docker/compose.yaml is sim's, docker/compose.secure.yaml sim's --secure)
 //   fcs_launch security DIR --set FILE|NAME [--set ...] [--not-before T] [--not-after T] [--overwrite]
 //
 // NAME is a shipped set (sim, replay, external, sensor_publisher); FILE any node-set file.
@@ -107,6 +108,9 @@ int main(int argc, char** argv) {
   compose->add_option("--out", compose_out, "write it to this file (default: stdout)");
   std::vector<std::string> compose_vars;
   compose->add_option("--var", compose_vars, "NAME=VALUE: the set's ${NAME}, a value in the image");
+  bool compose_secure = false;
+  compose->add_flag("--secure", compose_secure,
+                    "the override file that runs the set with DDS-Security (FCS_SECURITY_DIR mounted read-only)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -119,7 +123,7 @@ int main(int argc, char** argv) {
     }
     const fs::path file = findNodeSet(set_name, config_dir.empty() ? fcs::config::defaultConfigDir() : config_dir);
     const NodeSet set = loadNodeSet(file);
-    if (compose->parsed()) return writeComposeFile(set, set_name, compose_vars, compose_out);
+    if (compose->parsed()) return writeComposeFile(set, set_name, compose_vars, compose_secure, compose_out);
     o.bin_dir = binDir(build);
     if (set.identities_only && !check->parsed())
       throw SetError(file, 0, "identities only (identities_only: true), for fcs_launch security: nothing to run");

@@ -1,15 +1,16 @@
 // compose_check: static checks of docker/compose.yaml, no Docker engine needed.
-//   compose_check --repo DIR [--compose FILE]
-// FILE defaults to DIR/docker/compose.yaml; DIR is used for the files the
-// compose file refers to (the DDS profiles, the Dockerfile and its ignore file).
+//   compose_check --repo DIR [--compose FILE] [--secure-compose FILE]
+// FILE defaults to DIR/docker/compose.yaml (and DIR/docker/compose.secure.yaml); DIR is
+// used for the files the compose file refers to (the DDS profiles, the Dockerfile and its
+// ignore file).
 // Prints one FAIL line per failed check; exits 0 when all pass, 1 when one
 // fails (or the file does not parse), 2 on a bad command line.
 // What it checks is the design documented in docker/compose.yaml and
 // docker/README.md:
 //  - the five node services, fcs_record under the "record" profile and the five
 //    node services again under "multihost", nothing else;
-//  - one image and one build (context .., docker/Dockerfile) for all of them;
-//  - each command runs /fcs/build/nodes/<its binary> with --mode ${FCS_MODE:-realtime},
+//  - one image and one build (context .., docker/Dockerfile, target runtime) for all of them;
+//  - each command runs /opt/fcs/bin/<its binary> with --mode ${FCS_MODE:-realtime},
 //    --domain ${FCS_DOMAIN:-0} and --duration ${FCS_DURATION:-N};
 //  - the local set shares the network and IPC namespaces of fcs_reference_node
 //    (network_mode none, ipc shareable, shm_size there; service:fcs_reference_node
@@ -18,12 +19,17 @@
 //    exactly the four others (plus ${FCS_EXPECT_EXTRA:-});
 //  - fcs_record writes into a declared volume;
 //  - the multihost services use the host network and
-//    --profiles-file /fcs/config/dds/profiles_multihost.xml --profile fcs_multihost;
+//    --profiles-file /opt/fcs/share/fcs/config/dds/profiles_multihost.xml --profile fcs_multihost;
 //  - Compose v1 (docker-compose 1.29, Debian 12) accepts it too: the top level holds only
 //    services, volumes and x-* extensions (no name:, which v1 refuses; no version:, which
 //    v2 calls obsolete);
 //  - no restart policy (a restarted lockstep node cannot rejoin; a restarted
-//    fcs_reference_node would leave the others in its old namespaces).
+//    fcs_reference_node would leave the others in its old namespaces);
+//  - the secure override (docker/compose.secure.yaml) holds every service of the compose
+//    file and nothing else, each with only volumes and command: the command is the
+//    compose file's with --secure /etc/fcs/security once (before --expect), the volumes
+//    exactly FCS_SECURITY_DIR's ca_cert.pem, governance.smime and the node's own identity
+//    directory, read-only at /etc/fcs/security (never the CA's key or another's identity).
 // The file is generated (fcs_launch compose --set sim); ctest docker_compose_generated keeps
 // it equal to the generator's output, this checks that output against the design.
 #include <yaml-cpp/yaml.h>
@@ -49,9 +55,13 @@ const std::string kOwner = "fcs_reference_node";
 const std::string kPlant = "fcs_plant_node";
 const std::string kRecord = "fcs_record";
 const std::string kMultihostSuffix = "_multihost";
-const std::string kBinDir = "/fcs/build/nodes/";
-const std::string kMultihostFile = "/fcs/config/dds/profiles_multihost.xml";  // in the image
-const std::string kImageRoot = "/fcs/";                                      // the repository in the image
+// The install tree in the image (docker/Dockerfile): the executables, and the repository's
+// config/ where they find it.
+const std::string kBinDir = "/opt/fcs/bin/";
+const std::string kImageConfig = "/opt/fcs/share/fcs/config/";
+const std::string kMultihostFile = kImageConfig + "dds/profiles_multihost.xml";
+const std::string kSecurityMount = "/etc/fcs/security";
+const std::string kSecurityDirPrefix = "${FCS_SECURITY_DIR:?";
 const std::string kExpectExtra = "${FCS_EXPECT_EXTRA:-}";
 
 class Checker {
@@ -172,8 +182,9 @@ void checkService(Checker& c, const YAML::Node& top, const YAML::Node& svc, cons
   // one build and one image for every service
   const YAML::Node build = svc["build"];
   c.expect(build && build.IsMap() && scalar(build["context"]) == ".." &&
-               scalar(build["dockerfile"]) == "docker/Dockerfile",
-           n + ": build is {context: .., dockerfile: docker/Dockerfile} (the repository root as context)");
+               scalar(build["dockerfile"]) == "docker/Dockerfile" && scalar(build["target"]) == "runtime",
+           n + ": build is {context: .., dockerfile: docker/Dockerfile, target: runtime} (the repository root as "
+               "context, the runtime image)");
   c.expect(scalar(svc["image"]) == image, n + ": image is '" + image + "' like the other services, got '" +
                                               scalar(svc["image"]) + "'");
 
@@ -290,31 +301,93 @@ void checkService(Checker& c, const YAML::Node& top, const YAML::Node& svc, cons
   }
 }
 
+/// The secure override SEC against the compose file TOP (see the header).
+void checkSecure(Checker& c, const YAML::Node& top, const YAML::Node& sec, const std::vector<Service>& wanted,
+                 const std::string& file) {
+  if (!c.expect(sec.IsMap() && sec["services"] && sec["services"].IsMap(), file + ": has a 'services' map")) return;
+  for (const auto& kv : sec) {
+    const std::string key = kv.first.as<std::string>();
+    c.expect(key == "services" || key.rfind("x-", 0) == 0, file + ": top-level key '" + key + "' is services or x-*");
+  }
+  for (const auto& kv : sec["services"]) {
+    const std::string name = kv.first.as<std::string>();
+    c.expect(top["services"][name].IsDefined(), file + ": service " + name + " is one of docker/compose.yaml's");
+  }
+  for (const Service& s : wanted) {
+    const std::string n = file + ": " + s.name;
+    const YAML::Node svc = sec["services"][s.name];
+    if (!c.expect(svc.IsDefined() && svc.IsMap(), n + " is overridden (every service runs secure)")) continue;
+    if (!top["services"][s.name].IsDefined()) continue;  // (the compose file's check names it)
+    for (const auto& kv : svc) {
+      const std::string key = kv.first.as<std::string>();
+      c.expect(key == "volumes" || key == "command", n + ": sets only volumes and command, got '" + key + "'");
+    }
+    // the command: the compose file's, with --secure MOUNT once
+    std::vector<std::string> cmd = words(svc["command"]);
+    const auto at = std::find(cmd.begin(), cmd.end(), "--secure");
+    const bool once = std::count(cmd.begin(), cmd.end(), "--secure") == 1 && at + 1 < cmd.end() &&
+                      *(at + 1) == kSecurityMount;
+    c.expect(once, n + ": --secure " + kSecurityMount + " (once)");
+    if (once) cmd.erase(at, at + 2);
+    c.expect(cmd == words(top["services"][s.name]["command"]),
+             n + ": the command is docker/compose.yaml's with --secure added, got '" + join(cmd) + "'");
+    int count = 0;
+    const std::vector<std::string> expect = valuesOf(words(svc["command"]), "--expect", count);
+    if (count > 0) {
+      const std::vector<std::string> full = words(svc["command"]);
+      c.expect(std::equal(expect.rbegin(), expect.rend(), full.rbegin()), n + ": --expect comes last");
+    }
+    // the volumes: exactly the node's part of FCS_SECURITY_DIR, read-only
+    std::multiset<std::string> parts;
+    bool sources_ok = true;
+    for (const std::string& v : strings(svc["volumes"])) {
+      const auto close = v.find('}');
+      const bool ours = v.rfind(kSecurityDirPrefix, 0) == 0 && close != std::string::npos;
+      sources_ok = sources_ok && ours;
+      if (!ours) continue;
+      const std::string rest = v.substr(close + 1);  // "/PART:MOUNT/PART:ro"
+      const std::string part = rest.substr(1, rest.find(':') - 1);
+      c.expect(rest == "/" + part + ":" + kSecurityMount + "/" + part + ":ro",
+               n + ": volume '" + v + "' mounts FCS_SECURITY_DIR/" + part + " read-only at " + kSecurityMount + "/" +
+                   part);
+      parts.insert(part);
+    }
+    c.expect(sources_ok, n + ": every volume comes from " + kSecurityDirPrefix + "...} (FCS_SECURITY_DIR, required)");
+    c.expect(parts == std::multiset<std::string>{"ca_cert.pem", "governance.smime", s.binary},
+             n + ": mounts exactly ca_cert.pem, governance.smime and " + s.binary +
+                 "/ (its own identity; never private/ or another node's)");
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  fs::path repo, compose;
+  const char* usage = "usage: compose_check --repo DIR [--compose FILE] [--secure-compose FILE]\n";
+  fs::path repo, compose, secure;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if ((a == "--repo" || a == "--compose") && i + 1 < argc) {
-      (a == "--repo" ? repo : compose) = argv[++i];
+    if ((a == "--repo" || a == "--compose" || a == "--secure-compose") && i + 1 < argc) {
+      (a == "--repo" ? repo : a == "--compose" ? compose : secure) = argv[++i];
     } else {
-      std::cerr << "usage: compose_check --repo DIR [--compose FILE]\n";
+      std::cerr << usage;
       return 2;
     }
   }
   if (repo.empty()) {
-    std::cerr << "usage: compose_check --repo DIR [--compose FILE]\n";
+    std::cerr << usage;
     return 2;
   }
   if (compose.empty()) compose = repo / "docker" / "compose.yaml";
+  if (secure.empty()) secure = repo / "docker" / "compose.secure.yaml";
 
-  YAML::Node top;
-  try {
-    top = YAML::LoadFile(compose.string());
-  } catch (const YAML::Exception& e) {
-    std::cerr << "FAIL: " << compose.string() << " does not parse as YAML: " << e.what() << "\n";
-    return 1;
+  YAML::Node top, sec;
+  for (const fs::path& file : {compose, secure}) {
+    try {
+      (file == compose ? top : sec) = YAML::LoadFile(file.string());
+    } catch (const YAML::Exception& e) {
+      std::cerr << "FAIL: " << file.string() << " does not parse as YAML: " << e.what() << "\n";
+      return 1;
+    }
   }
   Checker c;
   if (!c.expect(top.IsMap() && top["services"] && top["services"].IsMap(),
@@ -351,11 +424,13 @@ int main(int argc, char** argv) {
   c.expect(!image.empty(), kOwner + ": has an image name (the one every service uses)");
   for (const auto& s : wanted)
     if (present.count(s.name)) checkService(c, top, services[s.name], s, image);
+  checkSecure(c, top, sec, wanted, secure.string());
 
   // the files the compose file relies on
-  const std::string multihost_xml = readFile(repo / kMultihostFile.substr(kImageRoot.size()));
+  const std::string multihost_in_repo = "config/" + kMultihostFile.substr(kImageConfig.size());
+  const std::string multihost_xml = readFile(repo / multihost_in_repo);
   c.expect(multihost_xml.find("profile_name=\"fcs_multihost\"") != std::string::npos,
-           kMultihostFile + " (in the repository: " + kMultihostFile.substr(kImageRoot.size()) +
+           kMultihostFile + " (in the repository: " + multihost_in_repo +
                ") defines the participant profile fcs_multihost");
   const std::string local_xml = readFile(repo / "config/dds/profiles.xml");
   c.expect(local_xml.find("profile_name=\"fcs_local\" is_default_profile=\"true\"") != std::string::npos,

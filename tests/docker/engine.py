@@ -2,7 +2,7 @@
 image it builds on, made offline.
 
 Engine: Debian's dockerd with its own data root, exec root, socket, pidfile and config
-file under one work directory, its own cgroup parent, no bridge, no iptables, NAT or ip_forward changes, started
+file under one work directory, its own cgroup parent and containerd namespaces, no bridge, no iptables, NAT or ip_forward changes, started
 and stopped by this process and removed with its work directory. It never talks to another
 dockerd: every client call names its socket. No packet leaves the machine through it:
   - its registry client goes through an HTTP proxy on a closed loopback port, so a pull (of
@@ -75,7 +75,10 @@ class Engine:
         argv = [dockerd, "--config-file", str(self.work / "daemon.json"), "--data-root", str(self.work / "data"),
                 "--exec-root", str(self.work / "exec"), "--pidfile", str(self.work / "docker.pid"),
                 "-H", f"unix://{self.sock}", "--bridge=none", "--iptables=false", "--ip-masq=false",
-                "--ip-forward=false", "--cgroup-parent", f"/{self.cgroup}"]
+                "--ip-forward=false", "--cgroup-parent", f"/{self.cgroup}",
+                # its own containerd namespaces, should it find a system containerd to use
+                # (without one it starts its own, under the exec root)
+                "--containerd-namespace", self.cgroup, "--containerd-plugins-namespace", f"{self.cgroup}_plugins"]
         env = {k: v for k, v in os.environ.items() if "proxy" not in k.lower()}
         env.update(HTTP_PROXY=DEAD_PROXY, HTTPS_PROXY=DEAD_PROXY, http_proxy=DEAD_PROXY, https_proxy=DEAD_PROXY)
         self.log = open(self.log_path, "w")

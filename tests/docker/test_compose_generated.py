@@ -95,6 +95,11 @@ class Generated(unittest.TestCase):
         block = block[:block.index("\n\n")]
         self.assertNotIn("--mode", block)
         self.assertIn("fcs_reference_node,fcs_noise_node,fcs_ekf_node,fcs_controller_node", block)
+        # ... and is left out of the secure override, which says so; the fcs nodes are in it
+        sps = self.generated("--set", "sensor_publisher", "--secure").decode()
+        self.assertNotIn("\n  fcs_sensor_publisher:\n", sps)
+        self.assertIn("Not here: the nodes that are not fcs nodes", sps)
+        self.assertIn("\n  fcs_ekf_node:\n", sps)
         for name, text in texts.items():
             with self.subTest(set=name):
                 self.assertNotIn(b"\nname:", text, "no top-level name: (Compose v1 refuses it)")

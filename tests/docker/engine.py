@@ -41,6 +41,18 @@ path-exclude /usr/share/man/*
 """
 
 
+# cgroup v1 with RT group scheduling: a cgroup's SCHED_FIFO threads share its
+# cpu.rt_runtime_us, 0 for a new cgroup, so a container gets SCHED_FIFO only with a budget of
+# its own out of the engine's (docker/README.md, "Realtime"). Out of the root's 950000 us a
+# second: the engine's, and each container's (six containers fit, the root keeps the rest).
+RT_RUNTIME_FILE = Path("/sys/fs/cgroup/cpu/cpu.rt_runtime_us")
+ENGINE_RT_US, CONTAINER_RT_US = 600000, 95000
+
+
+def rt_group_scheduling():
+    return RT_RUNTIME_FILE.exists()
+
+
 class EngineUnavailable(Exception):
     """dockerd cannot start here (the reason says why): the test is skipped, saying so."""
 
@@ -79,6 +91,8 @@ class Engine:
                 # its own containerd namespaces, should it find a system containerd to use
                 # (without one it starts its own, under the exec root)
                 "--containerd-namespace", self.cgroup, "--containerd-plugins-namespace", f"{self.cgroup}_plugins"]
+        if rt_group_scheduling():
+            argv.append(f"--cpu-rt-runtime={ENGINE_RT_US}")
         env = {k: v for k, v in os.environ.items() if "proxy" not in k.lower()}
         env.update(HTTP_PROXY=DEAD_PROXY, HTTPS_PROXY=DEAD_PROXY, http_proxy=DEAD_PROXY, https_proxy=DEAD_PROXY)
         self.log = open(self.log_path, "w")

@@ -15,6 +15,8 @@ a debootstrap rootfs (cached), and the runtime image built from BUILD's install 
   without any security files (fcs_echo) receives the commands: the control for the secure run;
 - realtime 10 s: every node steps at 200 Hz within 1 % and every container exits 0 (judged
   as tests/dds/test_realtime.py does: a flight whose control loop was late is flown again);
+  on a host with cgroup v1 RT group scheduling the engine and each container get an RT
+  budget (an override file of the test's), so that the nodes get SCHED_FIFO;
 - secure (docker/compose.secure.yaml, the files of launch_scripts/make_security.sh): 20 s of
   the lockstep run (FCS_DURATION=20) are bit-identical to fcs_sim's first 4000 steps; a container without the security files gets nothing
   from the set, and a node given --secure without them refuses to start, naming the file.
@@ -43,7 +45,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 sys.path.insert(0, str(HERE.parent / "dds"))
 sys.path.insert(0, str(HERE.parents[1] / "launch_scripts"))
-from engine import Engine, EngineUnavailable, import_base  # noqa: E402
+from engine import CONTAINER_RT_US, Engine, EngineUnavailable, import_base, rt_group_scheduling  # noqa: E402
 from fcs_harness.machine import describe_probe, read_probe, start_probe  # noqa: E402
 from fcs_harness.netns import LoopbackNamespace  # noqa: E402
 from fcs_harness.traces import exact, read_csv  # noqa: E402
@@ -273,11 +275,23 @@ class EngineTest(unittest.TestCase):
                            stderr=subprocess.STDOUT, timeout=300)
             return time.monotonic() - t0
 
+    def rt_override(self):
+        """On a host with cgroup v1 RT group scheduling: the compose override that gives every
+        local service an RT budget (cpu_rt_runtime), without which it runs SCHED_OTHER; none
+        elsewhere (cgroup v2 has no such budget, and Docker refuses one there)."""
+        if not rt_group_scheduling():
+            return []
+        f = self.tmp / "compose.rt.yaml"
+        f.write_text("services:\n" + "".join(f"  {s}:\n    cpu_rt_runtime: {CONTAINER_RT_US}\n"
+                                             for s in [*NODES, "fcs_record"]))
+        return [f]
+
     def test_realtime_10_s_holds_200_hz_at_every_node(self):
         for attempt in range(ATTEMPTS):
             name = f"fcsrt{attempt}"
             p = Project(self.engine, name, {"FCS_MODE": "realtime", "FCS_DURATION": str(REALTIME_S),
-                                            "FCS_EXPECT_EXTRA": "fcs_record", "FCS_RECORD_NAME": "run"})
+                                            "FCS_EXPECT_EXTRA": "fcs_record", "FCS_RECORD_NAME": "run"},
+                        self.rt_override())
             probe_file = self.tmp / f"probe{attempt}.json"
             try:
                 probe = start_probe(REALTIME_S + 15, probe_file)

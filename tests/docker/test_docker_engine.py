@@ -59,7 +59,7 @@ NODES = ["fcs_reference_node", "fcs_noise_node", "fcs_ekf_node", "fcs_controller
 REALTIME_S = 10
 ATTEMPTS = 3
 SECURITY_MOUNT = "/etc/fcs/security"
-ECHO_FIELD = "delta_cmd_rad_a="   # in each line fcs_echo prints of fcs/actuators/command
+ECHO_FIELD = "delta_cmd_rad[0]="   # in each line fcs_echo prints of fcs/actuators/command
 # The secure run flies the first 20 s of the scenario (FCS_DURATION=20: a lockstep node's
 # run length), a prefix of fcs_sim's trace: DDS-Security makes it about 3 times slower.
 SECURE_S, SECURE_STEPS = 20, 4000
@@ -209,8 +209,8 @@ class EngineTest(unittest.TestCase):
         for k, (s, t, c) in enumerate(zip(self.sim[:steps], truth, cmd)):
             for a, b in TRUTH_PAIRS:
                 self.assertTrue(exact(s[a], t[b]), f"truth {a} differs at step {k}: {s[a]} vs {t[b]}")
-            for col in CMD_COLUMNS:
-                self.assertTrue(exact(s[col], c[col]), f"{col} differs at step {k}: {s[col]} vs {c[col]}")
+            for a, b in CMD_COLUMNS:
+                self.assertTrue(exact(s[a], c[b]), f"command {a} differs at step {k}: {s[a]} vs {c[b]}")
 
     # ------------------------------------------------------------ tests
     def test_the_runtime_image_is_slim_and_holds_what_stage_found(self):

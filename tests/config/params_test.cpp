@@ -2,9 +2,10 @@
 // read from the core's config struct, the shipped config/*.yaml is generated from them
 // (test parameters_generated keeps the committed files equal), and here: a shipped file
 // holds exactly the declared keys (and lists) with the declared defaults, each default in its
-// range (ShippedConfigEqualsSpecDefaults in load_test.cpp loads the shipped files back into
-// the core's defaults, bit for bit). The other scenarios differ by design: each holds the
-// declared keys within range.
+// range (ShippedConfigEqualsSpecDefaults in load_test.cpp loads the shipped files back and
+// compares them with the core's defaults: exactly, or within 1e-12 relative for values the
+// loader converts from degrees). The other scenarios differ by design: each holds the declared
+// keys within range.
 #include "fcs/config/params.hpp"
 
 #include <gtest/gtest.h>

@@ -6,7 +6,6 @@ namespace fcs::config {
 FileDecl controllerParams(const ClosedLoopConfig& d) {
   const DtibsConfig& c = d.controller;
   const Range kLimit = leftOpen(0, kNoLimit);  // .inf: no limit
-  const auto limit = [](const Vec3& rad, const Vec3& unlimited) { return degrees(rad, unlimited); };
   const CommandFilterConfig none;  // the core's "no limit" values
   return {"controller",
           "DTIBS attitude controller; its period is plant sample_period_s",
@@ -18,19 +17,19 @@ FileDecl controllerParams(const ClosedLoopConfig& d) {
                    "nonzero (the controller inverts it)"),
               number("filter1.wn_radps", "rad/s", leftOpen(0, 1000), c.filter1.wn_radps, "natural frequency"),
               number("filter1.zeta", "", leftOpen(0, 10), c.filter1.zeta, "damping ratio"),
-              vec3("filter1.magnitude_limit_deg", "deg", kLimit, limit(c.filter1.magnitude_limit, none.magnitude_limit),
+              vec3("filter1.magnitude_limit_deg", "deg", kLimit, degrees(c.filter1.magnitude_limit, none.magnitude_limit),
                    "|y_c| limit [phi alpha beta]"),
-              vec3("filter1.rate_limit_degps", "deg/s", kLimit, limit(c.filter1.rate_limit, none.rate_limit),
+              vec3("filter1.rate_limit_degps", "deg/s", kLimit, degrees(c.filter1.rate_limit, none.rate_limit),
                    "|y_c rate| limit [phi alpha beta]"),
-              vec3("filter1.accel_limit_degps2", "deg/s^2", kLimit, limit(c.filter1.accel_limit, none.accel_limit),
+              vec3("filter1.accel_limit_degps2", "deg/s^2", kLimit, degrees(c.filter1.accel_limit, none.accel_limit),
                    "|y_c acceleration| limit [phi alpha beta]: ours, not the paper's (see above)"),
               number("filter2.wn_radps", "rad/s", leftOpen(0, 1000), c.filter2.wn_radps, "natural frequency"),
               number("filter2.zeta", "", leftOpen(0, 10), c.filter2.zeta, "damping ratio"),
               vec3("filter2.magnitude_limit_degps", "deg/s", kLimit,
-                   limit(c.filter2.magnitude_limit, none.magnitude_limit), "|x2c| limit [p q r]"),
-              vec3("filter2.rate_limit_degps2", "deg/s^2", kLimit, limit(c.filter2.rate_limit, none.rate_limit),
+                   degrees(c.filter2.magnitude_limit, none.magnitude_limit), "|x2c| limit [p q r]"),
+              vec3("filter2.rate_limit_degps2", "deg/s^2", kLimit, degrees(c.filter2.rate_limit, none.rate_limit),
                    "|x2c rate| limit [p q r]"),
-              vec3("filter2.accel_limit_degps3", "deg/s^3", kLimit, limit(c.filter2.accel_limit, none.accel_limit),
+              vec3("filter2.accel_limit_degps3", "deg/s^3", kLimit, degrees(c.filter2.accel_limit, none.accel_limit),
                    "|x2c acceleration| limit [p q r]"),
               vec3("robust.lambda1_per_sample", "1/sample", closed(0, 2), c.lambda1,
                    "robust term zeta1 gain lambda1 per sample: 0.005 I"),

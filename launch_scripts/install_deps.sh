@@ -10,6 +10,7 @@ packages=(
   libeigen3-dev libyaml-cpp-dev libcli11-dev libspdlog-dev
   libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev
   python3 python3-matplotlib
+  libboost-dev libjs-dygraphs  # fcs_bridge: Boost.Beast/Asio (HTTP, WebSocket); the dashboard's charts (served from /usr/share/javascript)
   libncurses-dev tmux  # fcs_top's screen (ncurses); its test drives it in tmux (tests/dds/test_top.py)
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools libssl-dev openssl iproute2
   cyclonedds-dev cyclonedds-tools  # another vendor's DDS (C library + idlc): tests/dds/test_cyclone_interop.py

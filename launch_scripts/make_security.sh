@@ -22,7 +22,7 @@ usage: launch_scripts/make_security.sh [--build DIR] [--set FILE|NAME ...] DIR
                 (default build, relative to the repository)
   --set SET     the node sets whose nodes get identities and grants (repeat it);
                 default every file of config/nodesets/ (tools.yaml declares the
-                tools: fcs_echo, fcs_topics, fcs_fault, fcs_intruder)
+                tools: fcs_echo, fcs_topics, fcs_top, fcs_bridge, fcs_fault, fcs_intruder)
 
 Creates DIR (which must not exist, or be empty) holding:
 
@@ -36,7 +36,7 @@ Creates DIR (which must not exist, or be empty) holding:
      (every fcs node reports there; the sensor source reads it), and NODE_standby for the
      controller and the EKF (hot standbys). By default: every node of the shipped sets
      (config/nodesets/*.yaml), their standbys, and the tools of config/nodesets/tools.yaml:
-     fcs_echo fcs_topics fcs_fault, fcs_launch (the launcher reads fcs/health), and
+     fcs_echo fcs_topics fcs_top fcs_bridge fcs_fault, fcs_launch (the launcher reads fcs/health), and
      fcs_intruder (a valid identity that may only subscribe to fcs/health: for the tests)
   other_ca/                   a second, unrelated CA with its own governance and an
                               identity other_ca/fcs_intruder allowed everything

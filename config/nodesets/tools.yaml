@@ -19,6 +19,10 @@ nodes:
     role: monitor
     subscribes: [fcs/clock, fcs/plant/truth, fcs/sensors/clean, fcs/sensors/measured, fcs/estimate,
                  fcs/reference, fcs/actuators/command, fcs/controller/status, fcs/health, fcs/noise/faults]
+  - name: fcs_bridge        # the live view (Foxglove WebSocket protocol, dashboard): reads every topic, writes none
+    role: monitor
+    subscribes: [fcs/clock, fcs/plant/truth, fcs/sensors/clean, fcs/sensors/measured, fcs/estimate,
+                 fcs/reference, fcs/actuators/command, fcs/controller/status, fcs/health, fcs/noise/faults]
   - name: fcs_fault         # switches the noise injector's faults: the only writer of fcs/noise/faults
     role: monitor
     fcs_options: false      # writes once and exits: no executor, no fcs/health report, so no grant for it

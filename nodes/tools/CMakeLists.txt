@@ -9,6 +9,7 @@ foreach(tool record echo topics replay fault)
 endforeach()
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(fcs_topics PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(fcs_echo PRIVATE nlohmann_json::nlohmann_json)  # --json: fcs/runtime/field_json.hpp
 # fcs_top's rows (what the listeners saw, rates, verdicts, text) are a library of their own: tests/tools.
 find_package(Curses REQUIRED)
 add_library(fcs_top_rows STATIC top/seen.cpp top/view.cpp)

@@ -8,8 +8,6 @@
 // The DDS listener only queues samples; printing happens on the executor
 // thread, so a slow terminal never stalls the listener (and with it the
 // RELIABLE writer's acknowledgements).
-#include <array>
-#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <deque>
@@ -21,6 +19,7 @@
 #include <vector>
 
 #include "fcs/runtime/field_csv.hpp"
+#include "fcs/runtime/field_json.hpp"
 #include "fcs/runtime/node.hpp"
 #include "fcs/runtime/topics.hpp"
 
@@ -33,46 +32,25 @@ namespace {
 
 enum class Format { kText, kCsv, kJson };
 
-std::string jsonString(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      std::array<char, 8> buf{};
-      std::snprintf(buf.data(), buf.size(), "\\u%04x", static_cast<unsigned>(c));
-      out += buf.data();
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
-
-/// A value for people (text) or JSON: booleans true/false, enums by their IDL enumerator name,
-/// doubles shortest round trip (JSON: null for NaN and infinities, which it cannot spell).
+/// A value for people: booleans true/false, enums by their IDL enumerator name, doubles
+/// shortest round trip.
 template <class T>
-std::string readable(const T& v, Format format) {
+std::string readable(const T& v) {
   if constexpr (std::is_same_v<T, bool>) {
     return v ? "true" : "false";
   } else if constexpr (std::is_enum_v<T>) {
     const char* name = msg::enumeratorName(v);
-    const std::string text = name ? name : valueText(v);
-    return format == Format::kJson ? jsonString(text) : text;
-  } else if constexpr (std::is_floating_point_v<T>) {
-    if (format == Format::kJson && !std::isfinite(v)) return "null";
-    return valueText(v);
-  } else if constexpr (std::is_arithmetic_v<T>) {
-    return valueText(v);
+    return name ? name : valueText(v);
   } else {
-    return format == Format::kJson ? jsonString(valueText(v)) : valueText(v);
+    return valueText(v);
   }
 }
 
-/// One sample as one line: CSV as fcs_record writes it; text "name=value unit, ..."; JSON {"name":value,...}.
+/// One sample as one line: CSV as fcs_record writes it; text "name=value unit, ..."; JSON
+/// {"name":value,...} (field_json.hpp, as fcs_bridge's JSON channels send it).
 template <class Msg>
 std::string formatLine(const Msg& m, Format format) {
+  if (format == Format::kJson) return toJsonText(m) + '\n';
   std::string line;
   if (format == Format::kCsv) {
     appendCsvRow(line, m);
@@ -80,17 +58,11 @@ std::string formatLine(const Msg& m, Format format) {
   }
   bool first = true;
   msg::visitFields(m, [&](const msg::fields::Field& f, const auto& value) {
-    if (format == Format::kJson) {
-      line += first ? "{" : ",";
-      line += jsonString(f.name) + ":" + readable(value, format);
-    } else {
-      if (!first) line += ", ";
-      line += std::string(f.name) + "=" + readable(value, format);
-      if (*f.unit) line += std::string(" ") + f.unit;
-    }
+    if (!first) line += ", ";
+    line += std::string(f.name) + "=" + readable(value);
+    if (*f.unit) line += std::string(" ") + f.unit;
     first = false;
   });
-  if (format == Format::kJson) line += '}';
   return line + '\n';
 }
 

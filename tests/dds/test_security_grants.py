@@ -113,7 +113,7 @@ class Grants(unittest.TestCase):
         self.assertEqual(sorted(got), sorted([
             "fcs_plant_node", "fcs_noise_node", "fcs_ekf_node", "fcs_controller_node", "fcs_reference_node",
             "fcs_controller_node_standby", "fcs_ekf_node_standby", "fcs_record", "fcs_echo", "fcs_topics",
-            "fcs_top", "fcs_replay", "fcs_sensor_publisher", "fcs_fault", "fcs_intruder", "fcs_launch"]))
+            "fcs_top", "fcs_bridge", "fcs_replay", "fcs_sensor_publisher", "fcs_fault", "fcs_intruder", "fcs_launch"]))
         union = {}
         for f in files:  # a name in several sets gets the union of its declarations
             for name, (pub, sub) in declared(f).items():
@@ -124,6 +124,7 @@ class Grants(unittest.TestCase):
         self.assertEqual(got["fcs_intruder"], (set(), {HEALTH}))
         self.assertEqual(got["fcs_launch"], (set(), {HEALTH}), "the launcher only reads its nodes' health")
         self.assertEqual(got["fcs_fault"], ({"fcs/noise/faults"}, set()))
+        self.assertEqual(got["fcs_bridge"][0], {HEALTH}, "the bridge is subscribe-only (its own health aside)")
         writers = {t: sorted(n for n, (pub, _) in got.items() if t in pub) for t in ("fcs/actuators/command",
                                                                                    "fcs/sensors/clean")}
         self.assertEqual(writers["fcs/actuators/command"], ["fcs_controller_node", "fcs_controller_node_standby"])

@@ -60,7 +60,12 @@ void HttpSession::onRead(beast::error_code ec) {
     r.version(11);
     return respondText(r, http::status::request_header_fields_too_large, "request too large\n", true);
   }
-  if (ec) return;  // timeout, reset, or not HTTP: nothing to answer
+  if (ec.category() == beast::http::make_error_code(http::error::bad_method).category()) {
+    Request r;
+    r.version(11);
+    return respondText(r, http::status::bad_request, "not an HTTP request (" + ec.message() + ")\n", true);
+  }
+  if (ec) return;  // timeout or reset: nothing to answer
   Request request = parser_->release();
   if (beast::websocket::is_upgrade(request)) return upgrade(std::move(request));
   serveFile(request);

@@ -99,7 +99,10 @@ void Hub::reportDrops() {
                              std::to_string(s->queue().droppedTotal()) + " since it connected",
                          "client-dropping:" + std::to_string(id));
   }
-  for (const auto& [message, id] : reports) status(StatusLevel::kWarning, message, id);
+  for (const auto& [message, id] : reports) {
+    log_.warn("{}", message);
+    status(StatusLevel::kWarning, message, id);
+  }
 }
 
 void Hub::closeAll() {

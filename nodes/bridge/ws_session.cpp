@@ -34,6 +34,7 @@ void WsSession::start(http::request<http::string_body> request) {
     res.set(http::field::server, "fcs_bridge");
   }));
   ws_.read_message_max(kMaxClientFrameBytes);
+  ws_.auto_fragment(false);  // one frame per message (Beast would cut them at 4 KiB)
   ws_.async_accept(request, [self = shared_from_this()](beast::error_code ec) { self->onAccept(ec); });
 }
 

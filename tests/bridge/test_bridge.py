@@ -161,7 +161,7 @@ def inner_bad_input(run_dir, domain):
             r.next_json("advertise")
             for f in payload_frames:
                 s.sendall(f)
-            out = r.next_json("status")
+            out = r.next_client_error()
             s.close()
             return out
 
@@ -235,7 +235,7 @@ def inner_bad_input(run_dir, domain):
         time.sleep(1.0)  # the last closes reach the bridge
         report["after"] = proc_status(pid)
         keeper.sendall(text({"op": "unsubscribe", "subscriptionIds": [77]}))
-        report["keeper"] = keeper_reader.next_json("status")
+        report["keeper"] = keeper_reader.next_client_error()
         keeper.close()
     for arg in (["--bind", "0.0.0.0"], ["--topics", "fcs/nope"], ["--max-rate-hz", "fcs/estimate=0"]):
         p = subprocess.run([str(Path(ARGS.bin_dir) / "fcs_bridge"), "--domain", str(domain), *arg], capture_output=True,
@@ -353,6 +353,7 @@ class Bridge(unittest.TestCase):
         self.assertEqual(r["get_dygraph"]["status"], 200)
         self.assertEqual(r["get_dygraph"]["size"], Path("/usr/share/javascript/dygraphs/dygraph.min.js").stat().st_size)
         self.assertEqual((r["get_escape"]["status"], r["get_escape_encoded"]["status"]), (404, 404))
+        self.assertTrue(r["garbage"].startswith("HTTP/1.1 400"), r["garbage"])
         self.assertEqual(r["keeper"]["level"], 1)
         self.assertIn("no subscription with id 77", r["keeper"]["message"])
         (fd0, rss0), (fd1, rss1) = r["before"], r["after"]

@@ -95,10 +95,12 @@ class Reader:
             self.buf += chunk
 
     def next(self):
-        """(opcode, payload) of the next data frame; pings are answered; Closed on a close frame."""
+        """(opcode, payload) of the next data message (fragments joined); pings are answered; Closed on
+        a close frame."""
+        message_opcode, parts = None, []
         while True:
             self._need(2)
-            opcode, n = self.buf[0] & 0x0F, self.buf[1] & 0x7F
+            opcode, n, self.buf_fin = self.buf[0] & 0x0F, self.buf[1] & 0x7F, bool(self.buf[0] & 0x80)
             at = 2
             if n == 126:
                 self._need(4)
@@ -114,8 +116,11 @@ class Reader:
             if opcode == 0x9:
                 self.s.sendall(frame(payload, 0xA))
                 continue
-            if opcode in (0x1, 0x2):
-                return opcode, payload
+            if opcode in (0x0, 0x1, 0x2):
+                message_opcode = message_opcode if opcode == 0x0 else opcode
+                parts.append(payload)
+                if self.buf_fin:
+                    return message_opcode, b"".join(parts)
 
     def next_json(self, op=None):
         """The next text frame's JSON (of that op, when given; binary frames skipped)."""
@@ -125,3 +130,10 @@ class Reader:
                 doc = json.loads(payload)
                 if op is None or doc.get("op") == op:
                     return doc
+
+    def next_client_error(self):
+        """The next status about this client's own input (events of the set skipped)."""
+        while True:
+            doc = self.next_json("status")
+            if doc.get("id") == "client-error":
+                return doc

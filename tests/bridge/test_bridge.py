@@ -24,6 +24,7 @@ import fcntl
 import json
 import os
 import shutil
+import signal
 import socket
 import subprocess
 import sys
@@ -84,10 +85,18 @@ def start_set(ns, flight_s, *expect):
 
 
 def end_set(ns, flight_s):
-    for name in ["fcs_plant_node", *[f"fcs_{n}_node" for n in NODES], "fcs_record", "fcs_bridge"]:
-        if name in ns.procs:
-            rc = ns.wait(name, timeout=flight_s + 40)
-            assert rc == 0, f"{name} exited {rc}:\n{ns.log(name)[-3000:]}"
+    """Once the plant has flown: the others are stopped (SIGTERM ends a realtime node's run with
+    exit 0), the nodes first, then the recorder (their last reports recorded), then the bridge."""
+    rc = ns.wait("fcs_plant_node", timeout=flight_s + 40)
+    assert rc == 0, f"fcs_plant_node exited {rc}:\n{ns.log('fcs_plant_node')[-3000:]}"
+    for group in ([f"fcs_{n}_node" for n in NODES], ["fcs_record"], ["fcs_bridge"]):
+        for name in group:
+            if name in ns.procs:
+                ns.procs[name].send_signal(signal.SIGTERM)
+        for name in group:
+            if name in ns.procs:
+                rc = ns.wait(name, timeout=30)
+                assert rc == 0, f"{name} exited {rc}:\n{ns.log(name)[-3000:]}"
 
 
 def proc_status(pid):

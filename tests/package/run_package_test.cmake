@@ -57,7 +57,7 @@ set(expected
   share/fcs/config/plant.yaml share/fcs/config/dds/profiles.xml share/fcs/config/dds/profiles_multihost.xml
   share/fcs/config/scenarios/paper.yaml share/fcs/idl/sensors.idl
   bin/fcs_sim bin/fcs_plant_node bin/fcs_noise_node bin/fcs_ekf_node bin/fcs_controller_node bin/fcs_reference_node
-  bin/fcs_record bin/fcs_echo bin/fcs_topics bin/fcs_replay bin/fcs_top)
+  bin/fcs_record bin/fcs_echo bin/fcs_topics bin/fcs_replay bin/fcs_top bin/fcs_bridge share/fcs/web/index.html)
 foreach(f ${expected})
   if(NOT EXISTS ${prefix}/${f})
     fail("not installed: ${f}")

@@ -2,7 +2,8 @@
 """fcs_bridge against clients (label dds; each case in a network namespace of its own, on its
 own domain, so that the timing-free ones run in parallel):
   Live      a realtime set (plant, noise, EKF, controller, reference) with fcs_record (CSV) and
-            the bridge: @foxglove/ws-protocol's FoxgloveClient over `ws` (live_client.mjs,
+            the bridge, every one a DDS-Security participant (make_security.sh: the bridge's
+            identity and its subscribe-only grants from config/nodesets/tools.yaml): @foxglove/ws-protocol's FoxgloveClient over `ws` (live_client.mjs,
             installed by `npm ci` from the committed package-lock.json) lists the channels,
             subscribes to all and decodes every message with @foxglove/omgidl-serialization
             from the advertised schemas; 3 s of fcs/actuators/command arrive without a gap
@@ -68,6 +69,17 @@ def clients_dir():
     return d
 
 
+class SecureProcesses(NodeProcesses):
+    """Every process started with --secure DIR."""
+
+    def __init__(self, *args, secure, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.secure = secure
+
+    def start(self, name, *args, **kwargs):
+        return super().start(name, *args, "--secure", str(self.secure), **kwargs)
+
+
 def start_bridge(ns, *args):
     ns.start("fcs_bridge", "--mode", "realtime", "--sched", "other", "--port", str(PORT), *args)
     wait_for_log(ns, "fcs_bridge", "serving http://", timeout=30)
@@ -109,7 +121,10 @@ def proc_status(pid):
 
 def inner_live(run_dir, domain):
     flight_s = 6
-    with NodeProcesses(ARGS.bin_dir, run_dir, domain, mode="realtime") as ns:
+    secure = run_dir / "sec"
+    subprocess.run([str(HERE.parents[1] / "launch_scripts" / "make_security.sh"), "--build",
+                    str(Path(ARGS.bin_dir).parent), str(secure)], check=True, stdout=subprocess.DEVNULL, timeout=120)
+    with SecureProcesses(ARGS.bin_dir, run_dir, domain, mode="realtime", secure=secure) as ns:
         start_bridge(ns, "--duration", str(flight_s + 10))
         start_set(ns, flight_s, "fcs_bridge")
         p = subprocess.run(["node", str(clients_dir() / "live_client.mjs"), f"ws://127.0.0.1:{PORT}/", "3",

@@ -5,9 +5,10 @@
 //   fcs_fault clear --slot 0        fcs_fault clear-all
 // Times count from the first sample after the command arrives (--absolute: sample
 // time of the run). Magnitudes are in the channels' units as in noise.yaml: deg,
-// deg/s, m/s, m. It waits for the noise node to subscribe (--wait), writes once,
-// waits for the acknowledgement, and exits 0; 1 when no noise node listened;
-// 2 on bad arguments (nothing sent).
+// deg/s, m/s, m. It waits for the noise node to subscribe (--wait; --readers N when
+// monitors such as fcs_echo must hear the command too: the first reader to match is
+// often not the last), writes once, waits for the acknowledgement, and exits 0; 1 when
+// fewer readers listened; 2 on bad arguments (nothing sent).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -38,6 +39,7 @@ struct Args {
   double probability = 1.0, magnitude = 0.0;
   int burst = 1, delay = 1;
   double wait_s = 5.0;
+  int readers = 1;
 };
 
 /// The fault of `set`, or a usage error naming the option and what is allowed.
@@ -85,6 +87,8 @@ int main(int argc, char** argv) {
     app.add_option("--magnitude", a.magnitude, "spike amplitude / bias step (deg, deg/s, m/s, m)");
     app.add_option("--delay", a.delay, "delay: extra samples (1..64 minus the noise delay)")->check(CLI::Range(1, 64));
     app.add_option("--wait", a.wait_s, "wait this long for the noise node to subscribe, s")->check(CLI::Range(0.1, 600.0));
+    app.add_option("--readers", a.readers, "send once this many readers subscribed (the noise node and any monitors)")
+        ->check(CLI::Range(1, 1000));
   };
   return runNode("fcs_fault", "switch the noise injector's fault modes", argc, argv, options, [&](NodeContext& ctx) {
     msg::FaultCommand cmd;
@@ -105,11 +109,11 @@ int main(int argc, char** argv) {
     }
     FaultCommandWriter writer(ctx.participant, kTopicNoiseFaults);
     const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(a.wait_s);
-    while (writer.matchedReaders() == 0 && std::chrono::steady_clock::now() < until && !stopFlag().load())
+    while (writer.matchedReaders() < a.readers && std::chrono::steady_clock::now() < until && !stopFlag().load())
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    if (writer.matchedReaders() == 0) {
-      std::fprintf(stderr, "fcs_fault: no noise node subscribed to %s within %.1f s (nothing sent)\n",
-                   kTopicNoiseFaults, a.wait_s);
+    if (writer.matchedReaders() < a.readers) {
+      std::fprintf(stderr, "fcs_fault: %d of the %d readers wanted subscribed to %s within %.1f s (nothing sent)\n",
+                   writer.matchedReaders(), a.readers, kTopicNoiseFaults, a.wait_s);
       return 1;
     }
     writer.write(cmd);
@@ -117,7 +121,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "fcs_fault: the command was not acknowledged within %.1f s\n", a.wait_s);
       return 1;
     }
-    ctx.log->info("{} slot {} sent to {} noise node(s)", a.action, a.slot, writer.matchedReaders());
+    ctx.log->info("{} slot {} sent to {} reader(s)", a.action, a.slot, writer.matchedReaders());
     return 0;
   });
 }

@@ -118,34 +118,14 @@ std::unique_ptr<TopicReader> rawReader(Participant& p, McapRecording& rec, const
   return std::make_unique<RawReaderOf<PubSubType>>(p, rec, rec.topic(topic, PubSubType().getName()));
 }
 
-/// fcs/health, the one topic this node also writes: in one participant a type name has one
-/// TypeSupport, and the node's own health writer has NodeHealth's real one, so this reader
-/// decodes the samples and serializes them again with the same fastddsgen code (the bytes an
-/// fcs node sent; a second participant for a raw reader was seen to miss discovery after a
-/// kill -9 and restart of the recorder).
+/// fcs/health, the one topic this node also writes, raw like the others: its type serves
+/// the node's own health writer too (TypedWriteRawReadType; this reader is created before
+/// ctx.run starts the HealthReporter, so its topic holds that type).
 struct HealthRecorder : TopicReader {
-  HealthRecorder(Participant& p, McapRecording& rec)
-      : topic(rec.topic(kTopicHealth, msg::NodeHealthPubSubType().getName())),
-        payload(msg::NodeHealthPubSubType().m_typeSize),
-        reader(p, kTopicHealth, SampleSink<msg::NodeHealth>{[this, &rec](const msg::NodeHealth& m, const WriterId& w) {
-                                                              record(rec, m, w);
-                                                            },
-                                                            {}}) {
-    sample.bytes.reserve(payload.max_size);
-  }
+  HealthRecorder(Participant& p, McapRecording& rec, McapRecording::Topic& t)
+      : reader(p, t.name, SampleSink<RawSample>{[&rec, &t](const RawSample& s, const WriterId& w) { rec.record(t, s, w); }, {}}) {}
   int matchedWriters() const override { return reader.matchedWriters(); }
-  void record(McapRecording& rec, const msg::NodeHealth& m, const WriterId& w) {  // (one listener thread)
-    // (serialize takes a non-const pointer but only reads the sample)
-    if (!type.serialize(const_cast<msg::NodeHealth*>(&m), &payload)) return;
-    sample.bytes.assign(payload.data, payload.data + payload.length);
-    sample.header = m.header();
-    rec.record(topic, sample, w);
-  }
-  McapRecording::Topic& topic;
-  msg::NodeHealthPubSubType type;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload;
-  RawSample sample;
-  HealthReader reader;
+  Reader<RawSample, TypedWriteRawReadType<msg::NodeHealthPubSubType>> reader;
 };
 
 /// The reader QoS every channel was recorded with (channel metadata).
@@ -219,7 +199,7 @@ int recordMcap(NodeContext& ctx, const fs::path& part_dir, int restart, const fs
   readers.push_back(rawReader<msg::SensorSamplePubSubType>(p, rec, kTopicSensorsMeasured));
   readers.push_back(rawReader<msg::AttitudeReferencePubSubType>(p, rec, kTopicReference));
   readers.push_back(rawReader<msg::ControllerStatusPubSubType>(p, rec, kTopicControllerStatus));
-  readers.push_back(std::make_unique<HealthRecorder>(p, rec));
+  readers.push_back(std::make_unique<HealthRecorder>(p, rec, rec.topic(kTopicHealth, msg::NodeHealthPubSubType().getName())));
   const std::size_t health = readers.size() - 1;
 
   // READY as the CSV recorder: once every topic of the estimator and controller side has a

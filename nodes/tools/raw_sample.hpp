@@ -64,4 +64,25 @@ class RawPubSubType : public eprosima::fastdds::dds::TopicDataType {
   bool getKey(void*, eprosima::fastrtps::rtps::InstanceHandle_t*, bool) override { return false; }
 };
 
+/// The type of a topic a node both writes typed and reads raw (fcs/health in fcs_record:
+/// its own HealthReporter writes NodeHealth, its recorder reads every node's payload as
+/// received). One participant holds one TypeSupport per type name, so this one serves both
+/// sides: serialize and the size provider take the writer's typed sample (the fastddsgen
+/// code), deserialize and createData the reader's RawSample (DataReaders never call the
+/// first two, DataWriters never the last two). Participant::topic keeps the first type a
+/// topic name was created with, so the raw reader's topic must be created first.
+template <class PubSubType>
+class TypedWriteRawReadType : public RawPubSubType<PubSubType> {
+ public:
+  bool serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* payload) override {
+    return typed_.serialize(data, payload);
+  }
+  std::function<std::uint32_t()> getSerializedSizeProvider(void* data) override {
+    return typed_.getSerializedSizeProvider(data);
+  }
+
+ private:
+  PubSubType typed_;
+};
+
 }  // namespace fcs::tools

@@ -61,7 +61,7 @@ services:
     command: ["/opt/fcs/bin/fcs_record", "--mode", "${FCS_MODE:-realtime}",
               "--domain", "${FCS_DOMAIN:-0}", "--duration", "${FCS_DURATION:-0}",
               "--secure", "/etc/fcs/security",
-              "--out", "/records/${FCS_RECORD_NAME:-latest}"]
+              "--out", "/records/${FCS_RECORD_NAME:-latest}", "--format", "${FCS_RECORD_FORMAT:-mcap}"]
 
   fcs_plant_node:
     volumes:

@@ -20,6 +20,7 @@
 #   FCS_EXPECT_EXTRA  more nodes fcs_plant_node waits for before step 0 (fcs_record with
 #                     the "record" profile)
 #   FCS_RECORD_NAME   recording directory in the fcs_records volume (default latest)
+#   FCS_RECORD_FORMAT mcap (default: run.mcap) or csv (one file a topic)
 #   FCS_IMAGE         image name (default fcs:latest)
 #
 # Local set (no profile): every container shares the network namespace and the IPC
@@ -114,7 +115,7 @@ services:
       - fcs_records:/records
     command: ["/opt/fcs/bin/fcs_record", "--mode", "${FCS_MODE:-realtime}",
               "--domain", "${FCS_DOMAIN:-0}", "--duration", "${FCS_DURATION:-0}",
-              "--out", "/records/${FCS_RECORD_NAME:-latest}"]
+              "--out", "/records/${FCS_RECORD_NAME:-latest}", "--format", "${FCS_RECORD_FORMAT:-mcap}"]
 
   # The sensor source (source: true): started last, after every node that always starts;
   # it sends step 0 once every node named by --expect reports READY. (A string command,

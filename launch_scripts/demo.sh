@@ -24,8 +24,9 @@ echo "the paper's figures (attitude tracking, EKF estimates, beta error, surface
 echo
 echo "== 2. DDS node set, lockstep (five processes; each run ~5 s)"
 for ekf in in out; do
+  # (CSV here: the comparison below reads the commands in Python, next to fcs_sim's CSV trace)
   ./launch_scripts/private_netns.sh ./launch_scripts/start_nodeset.sh --mode lockstep --sensors plant --ekf "$ekf" \
-    --record "$out/nodeset_$ekf/rec" --run-dir "$out/nodeset_$ekf" --build "$build" >"$out/nodeset_$ekf.log" 2>&1 ||
+    --record-format csv --record "$out/nodeset_$ekf/rec" --run-dir "$out/nodeset_$ekf" --build "$build" >"$out/nodeset_$ekf.log" 2>&1 ||
     { echo "node set run (EKF $ekf) failed:"; tail -n 20 "$out/nodeset_$ekf.log"; exit 1; }
 done
 "$build/nodes/sim/fcs_sim" metrics --ekf-in "$out/nodeset_in/rec" --ekf-out "$out/nodeset_out/rec" \
@@ -44,24 +45,9 @@ echo "== 3. DDS node set, realtime 10 s at 200 Hz"
 ./launch_scripts/private_netns.sh ./launch_scripts/start_nodeset.sh --mode realtime --sensors plant --ekf in \
   --duration 10 --record "$out/realtime/rec" --run-dir "$out/realtime" --build "$build" >"$out/realtime.log" 2>&1 ||
   { echo "realtime run failed:"; tail -n 20 "$out/realtime.log"; exit 1; }
-python3 - "$out/realtime" <<'PY'
-import csv, sys
-from pathlib import Path
-run = Path(sys.argv[1])
-rows = list(csv.DictReader(open(run / "rec" / "health.csv")))
-for node in sorted({r["node"] for r in rows} - {"fcs_record"}):
-    own = [r for r in rows if r["node"] == node]
-    active = [b for a, b in zip(own, own[1:]) if b["steps"] != a["steps"]][1:-1]
-    if len(active) < 2:
-        continue
-    steps = float(active[-1]["steps"]) - float(active[0]["steps"])
-    secs = (int(active[-1]["header.sample_stamp_ns"]) - int(active[0]["header.sample_stamp_ns"])) * 1e-9
-    print(f"  {node:22s} {steps / secs:7.2f} Hz   overruns {own[-1]['overruns']:>3}   stale inputs {own[-1]['stale_inputs']}")
-plant_log = next(run.glob("fcs_plant_node*.log")).read_text()
-for what in ("chain latency", "wake-up lateness"):
-    line = next((l for l in plant_log.splitlines() if what in l), None)
-    if line:
-        print("  " + line.split("] ")[-1])
-PY
+# The launcher's final table (steps, rate, overruns, rejected: from fcs/health), the plant's latencies.
+grep -E '^fcs_launch: +(node|fcs_)' "$out/realtime.log" | sed 's/^fcs_launch: /  /'
+grep -hE 'chain latency|wake-up lateness' "$out"/realtime/fcs_plant_node*.log | sed 's/^.*\] /  /'
+echo "  recording: $out/realtime/rec/run.mcap (MCAP: open it in Foxglove or Lichtblick; docs/mcap.md)"
 echo
 echo "results in $out"

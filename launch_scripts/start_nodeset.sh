@@ -6,7 +6,7 @@
 #
 #   launch_scripts/start_nodeset.sh --mode lockstep|realtime
 #       --sensors plant|replay:FILE|external | --set NAME|FILE   --ekf in|out
-#       [--duration S] [--record DIR] [--domain N] [--config DIR]
+#       [--duration S] [--record DIR [--record-format mcap|csv]] [--domain N] [--config DIR]
 #       [--build DIR] [--run-dir DIR] [--secure DIR] [--respawn]
 #       [--standby controller,ekf] [--vehicle NAME]
 #
@@ -21,7 +21,7 @@ usage() {
   cat <<'USAGE'
 usage: launch_scripts/start_nodeset.sh --mode lockstep|realtime
            --sensors plant|replay:FILE|external | --set NAME|FILE   --ekf in|out
-           [--duration S] [--record DIR] [--domain N] [--config DIR]
+           [--duration S] [--record DIR [--record-format mcap|csv]] [--domain N] [--config DIR]
            [--build DIR] [--run-dir DIR] [--secure DIR] [--respawn]
            [--standby controller,ekf] [--vehicle NAME]
 
@@ -47,6 +47,8 @@ stop_nodeset.sh). The sets are declared in config/nodesets/*.yaml.
                             run ends by itself
   --record DIR              also run the set's recorder, fcs_record --out DIR (the source
                             waits for it)
+  --record-format F         with --record: mcap (default: DIR/run.mcap, Foxglove opens
+                            it) or csv (DIR/<topic>.csv, one file a topic)
   --domain N                DDS domain id, 0..232 (default 0)
   --config DIR              config directory (default: the nodes' built-in one,
                             config/ of the source tree)
@@ -113,6 +115,7 @@ declare -A allowed=(
   [--ekf]="in or out"
   [--duration]="seconds, a number from 0 to 86400"
   [--record]="a directory for the recording"
+  [--record-format]="mcap or csv"
   [--domain]="a DDS domain id from 0 to 232"
   [--config]="a config directory"
   [--build]="a build directory"
@@ -123,7 +126,7 @@ declare -A allowed=(
 )
 
 # ---------------------------------------------------------------- arguments
-mode="" sensors="" set="" ekf="" duration="" record="" domain=0 config="" build=build run_dir="" respawn=0
+mode="" sensors="" set="" ekf="" duration="" record="" record_format="" domain=0 config="" build=build run_dir="" respawn=0
 secure="" standby="" vehicle=""
 while (($# > 0)); do
   opt=$1 val="" inline=0
@@ -141,7 +144,7 @@ while (($# > 0)); do
       shift
       continue
       ;;
-    --mode | --sensors | --set | --ekf | --duration | --record | --domain | --config | --build | --run-dir | --secure | --standby | --vehicle)
+    --mode | --sensors | --set | --ekf | --duration | --record | --record-format | --domain | --config | --build | --run-dir | --secure | --standby | --vehicle)
       if ((!inline)); then
         if (($# < 2)) || [[ $2 == --* ]]; then
           usage_error "$opt needs a value: ${allowed[$opt]}"
@@ -151,7 +154,7 @@ while (($# > 0)); do
       fi
       ;;
     -*)
-      usage_error "unknown option '$opt' (allowed: --mode --sensors --set --ekf --duration --record --domain --config --build --run-dir --secure --standby --vehicle --respawn --help)"
+      usage_error "unknown option '$opt' (allowed: --mode --sensors --set --ekf --duration --record --record-format --domain --config --build --run-dir --secure --standby --vehicle --respawn --help)"
       ;;
     *) usage_error "unexpected argument '$opt' (the script takes options only; see --help)" ;;
   esac
@@ -163,6 +166,7 @@ while (($# > 0)); do
     --ekf) ekf=$val ;;
     --duration) duration=$val ;;
     --record) record=$val ;;
+    --record-format) record_format=$val ;;
     --domain) domain=$val ;;
     --config) config=$val ;;
     --build) build=$val ;;
@@ -190,7 +194,7 @@ else
     external) launch_set=(--set external) ;;
     replay:*)
       replay_file=${sensors#replay:}
-      [[ -n $replay_file ]] || usage_error "--sensors replay:FILE needs a FILE, the recording to replay (e.g. --sensors replay:runs/rec/sensors_clean.csv)"
+      [[ -n $replay_file ]] || usage_error "--sensors replay:FILE needs a FILE, the recording to replay (e.g. --sensors replay:runs/rec/run.mcap, or a CSV recording's runs/rec/sensors_clean.csv)"
       [[ -e $replay_file && -r $replay_file ]] || usage_error "replay FILE '$replay_file' does not exist or is not readable (--sensors replay:FILE)"
       launch_set=(--set replay --var "replay=$(realpath -m -- "$replay_file")")
       ;;
@@ -242,6 +246,11 @@ if [[ -n $record ]]; then
   [[ ! -e $record || -d $record ]] || usage_error "--record '$record' exists and is not a directory"
   record=$(realpath -m -- "$record")
 fi
+case $record_format in
+  "" | mcap | csv) ;;
+  *) usage_error "bad --record-format '$record_format': allowed ${allowed[--record-format]}" ;;
+esac
+[[ -z $record_format || -n $record ]] || usage_error "--record-format applies with --record DIR only"
 if [[ -n $secure ]]; then
   # (fcs_launch and each node check their own files and name a missing one; this catches a wrong DIR early)
   [[ -d $secure && -r $secure/ca_cert.pem && -r $secure/governance.smime ]] ||
@@ -274,6 +283,7 @@ args=(run "${launch_set[@]}" --mode "$mode" --ekf "$ekf" --domain "$((10#$domain
   --run-dir "$run_dir" --stop-grace "$grace_s")
 [[ -n $duration ]] && args+=(--duration "$duration")
 [[ -n $record ]] && args+=(--record "$record")
+[[ -n $record_format ]] && args+=(--record-format "$record_format")
 [[ -n $config ]] && args+=(--config "$config")
 [[ -n $secure ]] && args+=(--secure "$secure")
 [[ -n $vehicle ]] && args+=(--vehicle "$vehicle")

@@ -23,7 +23,7 @@ nodes:
     role: monitor
     when: record
     restart: on-failure  # a monitor: its death never stops the flight; restarted (--respawn) it writes RECORD/restart-N/
-    args: [--out, "${record}"]
+    args: [--out, "${record}", --format, "${record_format}"]   # fcs_launch --record-format: mcap (default) or csv
     subscribes: [fcs/sensors/clean, fcs/sensors/measured, fcs/estimate, fcs/reference, fcs/actuators/command,
                  fcs/controller/status, fcs/health]
 external: [fcs/sensors/clean, fcs/clock, fcs/noise/faults]

@@ -1,5 +1,5 @@
 # Replay of a recording as the sensor source (start_nodeset.sh --sensors replay:FILE):
-#   fcs_launch run --set replay --var replay=RUN/rec/sensors_clean.csv --mode lockstep ...
+#   fcs_launch run --set replay --var replay=RUN/rec/run.mcap --mode lockstep ...   (or a CSV recording's sensors_clean.csv)
 set: replay
 description: fcs_replay publishes a recording's fcs/sensors/clean; no plant
 nodes:
@@ -22,7 +22,7 @@ nodes:
     role: monitor
     when: record
     restart: on-failure  # a monitor: its death never stops the flight; restarted (--respawn) it writes RECORD/restart-N/
-    args: [--out, "${record}"]
+    args: [--out, "${record}", --format, "${record_format}"]   # fcs_launch --record-format: mcap (default) or csv
     subscribes: [fcs/sensors/clean, fcs/sensors/measured, fcs/estimate, fcs/reference, fcs/actuators/command,
                  fcs/controller/status, fcs/health]
   - name: fcs_replay

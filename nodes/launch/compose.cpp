@@ -31,6 +31,7 @@ const std::string kExpectExtra = "${FCS_EXPECT_EXTRA:-}";
 const std::string kRecordsVolume = "fcs_records";
 const std::string kRecordsMount = "/records";
 const std::string kRecord = kRecordsMount + "/${FCS_RECORD_NAME:-latest}";
+const std::string kRecordFormat = "${FCS_RECORD_FORMAT:-mcap}";
 const std::string kShmSize = "256m";
 const std::string kMultihostXml = kConfigInImage + "/dds/profiles_multihost.xml";
 const std::string kMultihostProfile = "fcs_multihost";
@@ -293,6 +294,7 @@ class Generator {
     if (uses_record_)
       out << "#   FCS_RECORD_NAME   recording directory in the " << kRecordsVolume
           << " volume (default latest)\n";
+    if (uses_record_format_) out << "#   FCS_RECORD_FORMAT mcap (default: run.mcap) or csv (one file a topic)\n";
     out << "#   FCS_IMAGE         image name (default fcs:latest)\n#\n";
     const std::string& own = owner_->name;
     comment(out,
@@ -472,6 +474,9 @@ class Generator {
         out += kRecord;
         record_nodes_.insert(d.name);
         uses_record_ = true;
+      } else if (name == "record_format") {
+        out += kRecordFormat;
+        uses_record_format_ = true;
       } else if (name == "set_dir") {
         out += kSetDirInImage;
       } else if (name == "expect_csv") {
@@ -482,7 +487,7 @@ class Generator {
       } else if (name == "vehicle") {
         throw SetError(set_.file, d.line, "node " + d.name + ": argument '" + arg +
                                               "' names ${vehicle}: a compose project flies one vehicle, in its domain "
-                                              "FCS_DOMAIN (allowed in compose: ${ekf} ${mode} ${domain} ${record} "
+                                              "FCS_DOMAIN (allowed in compose: ${ekf} ${mode} ${domain} ${record} ${record_format} "
                                               "${expect} ${expect_csv} ${set_dir} and the set's vars)");
       } else if (const auto var = o_.vars.find(name); var != o_.vars.end()) {
         out += expand(var->second, d, arg, depth + 1);
@@ -503,7 +508,7 @@ class Generator {
   std::vector<std::string> expect_, recorders_, ekf_nodes_;  // ekf_nodes_: those naming ${ekf}
   std::set<std::string> record_nodes_;                         // those naming ${record}
   std::vector<std::vector<Line>> local_, multihost_;
-  bool uses_expect_ = false, uses_record_ = false;
+  bool uses_expect_ = false, uses_record_ = false, uses_record_format_ = false;
 };
 
 }  // namespace

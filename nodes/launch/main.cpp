@@ -69,13 +69,16 @@ int main(int argc, char** argv) {
                   "in sim seconds (default: the scenario's duration_s)")
       ->check(CLI::Range(0.0, 86400.0));
   run->add_option("--record", o.record_dir, "also start the set's recorder (when: record) writing here");
+  run->add_option("--record-format", o.record_format,
+                  "the recording's ${record_format}: mcap (DIR/run.mcap, Foxglove opens it) or csv (one file a topic)")
+      ->check(CLI::IsMember({"mcap", "csv"}));
   run->add_option("--domain", o.domain, "DDS domain id")->check(CLI::Range(0, 232));
   run->add_option("--vehicle", o.vehicle, "every node's --vehicle (its DDS partition, docs/fleets.md)");
   run->add_option("--config", config_dir, "config directory of every node (default: theirs)")->check(CLI::ExistingDirectory);
   run->add_option("--build", build, "build directory holding nodes/fcs_* (default: this executable's)");
   run->add_option("--run-dir", o.run_dir, "logs, PIDs and the result (default runs/launch-<UTC time>-<pid>)");
   std::vector<std::string> vars;
-  run->add_option("--var", vars, "NAME=VALUE: the set's ${NAME} (e.g. --var replay=runs/rec/sensors_clean.csv)");
+  run->add_option("--var", vars, "NAME=VALUE: the set's ${NAME} (e.g. --var replay=runs/rec/run.mcap)");
   run->add_option("--secure", o.secure_dir, "DDS-Security: the files of launch_scripts/make_security.sh DIR for every "
                                            "node and for the launcher (docs/security.md)");
   run->add_option("--standby", o.standby, "NODE,...: also a hot standby of each (NODE_standby, docs/fault-tolerance.md)")

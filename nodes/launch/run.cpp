@@ -202,7 +202,8 @@ class Launcher {
     }
   }
 
-  /// ${NAME} filled in: the launcher's own (ekf mode record domain vehicle expect_csv set_dir),
+  /// ${NAME} filled in: the launcher's own (ekf mode record record_format domain vehicle
+  /// expect_csv set_dir),
   /// then --var NAME=VALUE, then the set's vars: defaults. One left over is an error.
   std::string substitute(std::string a, const std::string& expect_csv, const NodeDecl& d) const {
     std::map<std::string, std::string> vars = set_.vars;
@@ -210,6 +211,7 @@ class Launcher {
     vars["ekf"] = o_.ekf;
     vars["mode"] = o_.mode;
     vars["record"] = o_.record_dir.string();
+    vars["record_format"] = o_.record_format;
     vars["domain"] = std::to_string(o_.domain);
     vars["vehicle"] = o_.vehicle;
     vars["expect_csv"] = expect_csv;

@@ -173,7 +173,7 @@ int main(int argc, char** argv) {
   if (argc >= 2 && std::string(argv[1]) == "recover") return tools::recoverCommand(argc - 1, argv + 1);
   std::filesystem::path out_dir;
   long long count = 0;
-  std::string format = "csv";
+  std::string format = "mcap";
   std::string compression = "zstd";
   tools::McapRecordOptions mcap_options;
   double split_size_mb = 0.0, split_duration_s = 0.0;

@@ -102,7 +102,7 @@ def fly(run_dir, domain):
     profile = ["--profiles-file", ARGS.profiles_file] if ARGS.profiles_file else []
     res = {"tx_before": tx_packets(), "groups": {}}
     with NodeSet(ARGS.bin_dir, run_dir, domain, mode="realtime") as ns:
-        ns.start("fcs_record", "--mode", "realtime", "--duration", str(DURATION_S + 6), "--out", str(run_dir / "rec"),
+        ns.start("fcs_record", "--format", "csv", "--mode", "realtime", "--duration", str(DURATION_S + 6), "--out", str(run_dir / "rec"),
                  *profile)
         for node in NODES:
             ns.start_node(node, "--duration", str(DURATION_S + 4), *profile)

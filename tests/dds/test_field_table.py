@@ -75,7 +75,7 @@ def finish(ns, names, timeout=60):
 def inner_flight(run_dir, domain):
     """The recorded lockstep set, every topic echoed twice (CSV and JSON), one fault command."""
     with Set(ARGS.bin_dir, run_dir, domain) as ns:
-        ns.start("fcs_record", "--mode", "lockstep", "--out", str(run_dir / "rec"))
+        ns.start("fcs_record", "--format", "csv", "--mode", "lockstep", "--out", str(run_dir / "rec"))
         for node in NODES:
             ns.start_node(node, "--duration", DURATION, *(["--ekf", "in"] if node == "controller" else []))
         echoes = []
@@ -90,7 +90,8 @@ def inner_flight(run_dir, domain):
         time.sleep(2.0)  # every echo's VOLATILE reader matched before the first sample (discovery: < 0.1 s)
         # One command on fcs/noise/faults: a bias that would begin after the run (changes nothing flown).
         ns.start("fcs_fault", "set", "--slot", "7", "--kind", "bias", "--channels", "h", "--magnitude", "1",
-                 "--start", "1000", "--wait", "20")
+                 "--start", "1000", "--wait", "20",
+                 "--readers", "3")  # the noise node and both echoes: the first to match is not the last
         finish(ns, ["fcs_fault"], timeout=40)
         ns.start_node("plant", "--duration", DURATION, "--expect", *NODE_NAMES, "fcs_record")
         finish(ns, ["fcs_plant_node"], timeout=120)
@@ -103,7 +104,7 @@ def inner_flight(run_dir, domain):
 def inner_replay(run_dir, domain, recording):
     """The set without its plant: fcs_replay publishes the recorded clean samples in lockstep."""
     with Set(ARGS.bin_dir, run_dir, domain) as ns:
-        ns.start("fcs_record", "--mode", "lockstep", "--out", str(run_dir / "rec"))
+        ns.start("fcs_record", "--format", "csv", "--mode", "lockstep", "--out", str(run_dir / "rec"))
         for node in NODES:
             ns.start_node(node, "--duration", DURATION, *(["--ekf", "in"] if node == "controller" else []))
         ns.start("fcs_replay", str(recording / "sensors_clean.csv"), "--mode", "lockstep", "--duration", DURATION,

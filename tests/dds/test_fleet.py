@@ -138,7 +138,7 @@ class Vehicle(NodeSet):
         return super().start(node, *args, *self.common, prefix=self.lan.prefix(self.side))
 
     def start_all_but_plant(self):
-        self.start("fcs_record", "--mode", "lockstep", "--out", str(self.run_dir / "rec"), "--count", str(STEPS))
+        self.start("fcs_record", "--format", "csv", "--mode", "lockstep", "--out", str(self.run_dir / "rec"), "--count", str(STEPS))
         for node in NODES:
             self.start_node(node, *(["--ekf", "in"] if node == "controller" else []))
 
@@ -293,7 +293,7 @@ class OneHostFleet(FleetTest):
         for v in ("v1", "v2"):
             with open(self.tmp / f"launch_{v}.log", "w") as out:  # (the launcher keeps its own copy of the fd)
                 argv = [script, "--mode", "lockstep", "--sensors", "plant", "--ekf", "in", "--vehicle", v,
-                        "--domain", str(self.domain), "--record", str(self.tmp / v / "rec"),
+                        "--domain", str(self.domain), "--record-format", "csv", "--record", str(self.tmp / v / "rec"),
                         "--run-dir", str(self.tmp / v / "run"), "--build", str(Path(ARGS.bin_dir).parent)]
                 procs[v] = subprocess.Popen([*self.lan.prefix("a"), *argv], stdout=out, stderr=subprocess.STDOUT)
         writers = {}

@@ -256,7 +256,7 @@ class LockstepMatchesSim(LaunchTest):
         mine.write_text(SIM_SET.read_text().replace('    args: [--ekf, "${ekf}"]\n', '    args: [--ekf, "${ekf}"]\n'
                                                     '    params:\n      controller: {c1: 0.9}\n', 1))
         for run, set_file in (("shipped", "sim"), ("mine", str(mine))):
-            p = self.launch("--set", set_file, "--mode", "lockstep", "--duration", "2", "--record",
+            p = self.launch("--set", set_file, "--mode", "lockstep", "--duration", "2", "--record-format", "csv", "--record",
                             str(self.tmp / f"rec_{run}"), run=run)
             self.assertEqual(p.wait(timeout=120), 0, self.output(run))
         self.assertIn("--param controller.c1=0.9", (self.tmp / "mine" / "commands.txt").read_text())
@@ -274,7 +274,7 @@ class LockstepMatchesSim(LaunchTest):
         sec = self.tmp / "sec"
         subprocess.run([str(REPO / "launch_scripts" / "make_security.sh"), "--build", str(Path(ARGS.bin_dir).parent),
                         str(sec)], check=True, capture_output=True, timeout=120)
-        p = self.launch("--set", "sim", "--mode", "lockstep", "--ekf", "in", "--record", str(self.tmp / "rec"),
+        p = self.launch("--set", "sim", "--mode", "lockstep", "--ekf", "in", "--record-format", "csv", "--record", str(self.tmp / "rec"),
                         "--secure", str(sec))
         self.assertEqual(p.wait(timeout=300), 0, self.output())
         self.assertMatchesSim()
@@ -295,7 +295,7 @@ class Supervision(LaunchTest):
         self.assertEqual([n for n, pid in pids_of(self.tmp / "run").items() if alive(pid)], [], "every node stopped")
 
     def test_a_killed_recorder_never_stops_the_flight(self):
-        p = self.launch(*self.REALTIME, "--duration", "8", "--record", str(self.tmp / "rec"))
+        p = self.launch(*self.REALTIME, "--duration", "8", "--record-format", "csv", "--record", str(self.tmp / "rec"))
         wait_for("every node READY", lambda: "every node READY" in self.output(), 30)
         time.sleep(2.0)
         os.kill(pids_of(self.tmp / "run")["fcs_record"], signal.SIGKILL)
@@ -307,7 +307,7 @@ class Supervision(LaunchTest):
 
     def test_a_recorder_killed_under_respawn_is_restarted_into_a_new_part_that_names_the_gap(self):
         rec = self.tmp / "rec"
-        p = self.launch(*self.REALTIME, "--duration", "10", "--respawn", "--record", str(rec))
+        p = self.launch(*self.REALTIME, "--duration", "10", "--respawn", "--record-format", "csv", "--record", str(rec))
         wait_for("every node READY", lambda: "every node READY" in self.output(), 30)
         time.sleep(3.0)
         os.kill(pids_of(self.tmp / "run")["fcs_record"], signal.SIGKILL)
@@ -365,7 +365,7 @@ class Supervision(LaunchTest):
         flight = self.tmp / "flight_10s.csv"
         flight.write_text("\n".join([*(line for line in lines if line.startswith("#")), lines[len(
             [x for x in lines if x.startswith("#")])], *rows]) + "\n")
-        p = self.launch("--set", "sensor_publisher", "--mode", "realtime", "--record", str(self.tmp / "rec"),
+        p = self.launch("--set", "sensor_publisher", "--mode", "realtime", "--record-format", "csv", "--record", str(self.tmp / "rec"),
                         "--var", f"csv={flight}")
         self.assertEqual(p.wait(timeout=90), 0, self.output())
         self.assertIn("fcs_sensor_publisher (the source) ended: the run is over", self.output())
@@ -376,7 +376,7 @@ class Supervision(LaunchTest):
 
     def test_respawn_replaces_a_hung_node_found_by_its_missing_health(self):
         p = self.launch(*self.REALTIME, "--duration", "14", "--respawn", "--health-timeout", "1",
-                        "--record", str(self.tmp / "rec"))
+                        "--record-format", "csv", "--record", str(self.tmp / "rec"))
         wait_for("every node READY", lambda: "every node READY" in self.output(), 30)
         time.sleep(2.0)
         ekf = pids_of(self.tmp / "run")["fcs_ekf_node"]

@@ -159,7 +159,7 @@ def wait_running(script, run_dir, n_nodes, timeout=30):
 def case_lockstep_record(work, domain):
     run_dir, rec = work / "run", work / "rec"
     s = Script(work, "start", *start_args(domain, run_dir, "--mode", "lockstep", "--sensors", "plant", "--ekf", "in",
-                                          "--record", str(rec)))
+                                          "--record-format", "csv", "--record", str(rec)))
     rc = s.wait(240)
     out, err = s.text()
     logs = {name: (run_dir / f"{name}.log").read_text() for _, name, _ in read_pids(run_dir)}
@@ -174,7 +174,7 @@ def case_lockstep_record(work, domain):
 def case_realtime_duration(work, domain):
     run_dir, rec = work / "run", work / "rec"
     s = Script(work, "start", *start_args(domain, run_dir, "--mode", "realtime", "--sensors", "plant", "--ekf", "out",
-                                          "--duration", "3", "--record", str(rec)))
+                                          "--duration", "3", "--record-format", "csv", "--record", str(rec)))
     rc = s.wait(60)
     out, err = s.text()
     logs = {name: (run_dir / f"{name}.log").read_text() for _, name, _ in read_pids(run_dir)}
@@ -248,11 +248,19 @@ def case_interrupt(work, domain):
                              for _, n, _ in read_pids(run_dir)}}
 
 
+def mcap_magic(path):
+    """(first 8 bytes, last 8 bytes) of an MCAP file: both the magic once its writer closed it."""
+    if not path.exists():
+        return None
+    data = path.read_bytes()
+    return data[:8].hex(), data[-8:].hex()
+
+
 def case_stop_script(work, domain):
     """stop_nodeset.sh RUN on an open-ended realtime run; and its PID-reuse guard."""
     run_dir = work / "run"
     s = Script(work, "start", *start_args(domain, run_dir, "--mode", "realtime", "--sensors", "plant", "--ekf", "in",
-                                          "--record", str(work / "rec")))
+                                          "--record", str(work / "rec")))  # (the set's default format: MCAP)
     up = wait_running(s, run_dir, 6)
     time.sleep(1)
     stop = Script(work, "stop", str(run_dir), script="stop_nodeset.sh")
@@ -261,7 +269,9 @@ def case_stop_script(work, domain):
     stop_out, stop_err = stop.text()
     out, err = s.text()
     result = {"rc": rc, "out": out, "err": err, "up": up, "stop_rc": stop_rc, "stop_out": stop_out,
-              "stop_err": stop_err, "leftovers": leftovers(run_dir), "nodes": [n for _, n, _ in read_pids(run_dir)]}
+              "stop_err": stop_err, "leftovers": leftovers(run_dir), "nodes": [n for _, n, _ in read_pids(run_dir)],
+              "recorded": sorted(p.name for p in (work / "rec").iterdir()) if (work / "rec").is_dir() else [],
+              "mcap_magic": mcap_magic(work / "rec" / "run.mcap")}
     # The launcher gone (SIGKILL): stop_nodeset.sh signals the nodes itself.
     run2 = work / "run2"
     s2 = Script(work, "start2", *start_args(domain, run2, "--mode", "realtime", "--sensors", "plant", "--ekf", "out"))
@@ -297,7 +307,7 @@ def fly_in_order(work, domain, order):
     with NodeSet(ARGS.bin_dir, work / "run", domain) as ns:
         for name in order:
             if name == "record":
-                ns.start("fcs_record", "--out", str(rec), "--count", str(STEPS))
+                ns.start("fcs_record", "--format", "csv", "--out", str(rec), "--count", str(STEPS))
             elif name == "plant":
                 ns.start_node("plant", "--expect", *[f"fcs_{n}_node" for n in NODES], "fcs_record")
             else:
@@ -502,6 +512,10 @@ class LaunchScripts(unittest.TestCase):
             self.assertRegex(r["stop_out"], rf"stopped\s+{name}\s")
         self.assertEqual(r["rc"], 0, f"start_nodeset.sh after stop_nodeset.sh:\n{tail(r['err'])}")
         self.assertNoLeftovers(r)
+        # --record without --record-format: the set's recorder writes one complete MCAP file, no CSV.
+        self.assertEqual(r["recorded"], ["run.mcap"], "the default recording")
+        magic = "894d434150300d0a"
+        self.assertEqual(r["mcap_magic"], [magic, magic], "run.mcap not closed (no end magic)")
         self.assertTrue(r["up2"])
         self.assertEqual(r["stop2_rc"], 0, r["stop2_out"])
         self.assertEqual(r["leftovers2"], [])

@@ -54,7 +54,7 @@ def fly_lockstep(run_dir, ekf, domain, config=None, standby=False):
              *(["--standby", ",".join(f"fcs_{n}_node" for n in STANDBYS)] if standby else [])]
     with NodeSet(ARGS.bin_dir, run_dir, domain) as ns:
         t0 = time.monotonic()
-        ns.launch("sim", "--ekf", ekf, "--record", str(run_dir / "rec"), *extra)
+        ns.launch("sim", "--ekf", ekf, "--record-format", "csv", "--record", str(run_dir / "rec"), *extra)
         rc = ns.wait("fcs_launch", timeout=180)
         wall = time.monotonic() - t0
         assert rc == 0, f"fcs_launch exited {rc}:\n{ns.log('fcs_launch')}"

@@ -50,7 +50,7 @@ def inner_race(work, domain, seed):
     try:
         for i in range(ROUNDS):
             run_dir = work / f"round_{i}"
-            starts = [("fcs_record", ["--mode", "lockstep", "--out", str(run_dir / "rec"), "--count", str(STEPS)])]
+            starts = [("fcs_record", ["--format", "csv", "--mode", "lockstep", "--out", str(run_dir / "rec"), "--count", str(STEPS)])]
             starts += [(n, ["--mode", "lockstep"]) for n in NODE_NAMES]
             starts.append(("fcs_plant_node", ["--mode", "lockstep", "--expect", *NODE_NAMES, "fcs_record"]))
             rng.shuffle(starts)

@@ -120,7 +120,7 @@ def fly(run_dir, domain, ekf, place, profile_args, udp_stats):
     of every node are sampled. Returns the plant's wall time and those samples."""
     shm, groups = {}, {}
     with NodeSet(ARGS.bin_dir, run_dir, domain) as ns:
-        ns.start("fcs_record", "--mode", "lockstep", "--out", str(run_dir / "rec"), "--count", str(STEPS),
+        ns.start("fcs_record", "--format", "csv", "--mode", "lockstep", "--out", str(run_dir / "rec"), "--count", str(STEPS),
                  *profile_args("fcs_record"), prefix=place("fcs_record"))
         for node in NODES:
             name = f"fcs_{node}_node"

@@ -68,7 +68,7 @@ def case_faults(work, domain):
     run_dir, rec = work / "run", work / "rec"
     shm_before = shm_files()
     s = Script(work, "start", *start_args(domain, run_dir, "--mode", "realtime", "--sensors", "plant", "--ekf", "in",
-                                          "--duration", str(DURATION_S), "--record", str(rec), "--respawn"))
+                                          "--duration", str(DURATION_S), "--record-format", "csv", "--record", str(rec), "--respawn"))
     r = {"up": wait_running(s, run_dir, 6), "faults": []}
     if r["up"]:
         t_start = time.monotonic()

@@ -50,7 +50,7 @@ HOST_MISS_SHARE = 0.005              # the control may miss 0.5 % of its deadlin
 
 def fly_realtime(run_dir, domain):
     with NodeSet(ARGS.bin_dir, run_dir, domain, mode="realtime") as ns:
-        ns.start("fcs_record", "--mode", "realtime", "--duration", str(DURATION_S + 6), "--out", str(run_dir / "rec"))
+        ns.start("fcs_record", "--format", "csv", "--mode", "realtime", "--duration", str(DURATION_S + 6), "--out", str(run_dir / "rec"))
         for node in NODES:
             ns.start_node(node, "--duration", str(DURATION_S + 4))
         ns.start_node("plant", "--duration", str(DURATION_S), "--expect", *[f"fcs_{n}_node" for n in NODES],

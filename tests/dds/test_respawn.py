@@ -86,7 +86,7 @@ def case_respawn_ekf(work, domain):
     run_dir, rec = work / "run", work / "rec"
     shm_before = shm_files()
     s = Script(work, "start", *start_args(domain, run_dir, "--mode", "realtime", "--sensors", "plant", "--ekf", "in",
-                                          "--duration", "10", "--record", str(rec), "--respawn"))
+                                          "--duration", "10", "--record-format", "csv", "--record", str(rec), "--respawn"))
     up = wait_running(s, run_dir, 6)
     r = {"up": up}
     if up:

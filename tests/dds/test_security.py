@@ -100,7 +100,7 @@ def fly(run_dir, domain, secure, intruders):
             if name in INTRUDERS:
                 ns.start_intruder(name, INTRUDERS[name](secure), seconds=250)
         lo0 = lo_bytes()
-        ns.start("fcs_record", "--out", str(run_dir / "rec"), "--count", str(STEPS))
+        ns.start("fcs_record", "--format", "csv", "--out", str(run_dir / "rec"), "--count", str(STEPS))
         for node in NODES:
             ns.start_node(node, *(["--ekf", "in"] if node == "controller" else []))
         extras = "standby_and_third" in intruders
@@ -136,7 +136,7 @@ def control(run_dir, domain):
     counts matter here), then everything stops."""
     with SecureSet(run_dir, domain, None) as ns:
         ns.start_intruder("no_certificate", [], seconds=250)
-        ns.start("fcs_record", "--out", str(run_dir / "rec"))
+        ns.start("fcs_record", "--format", "csv", "--out", str(run_dir / "rec"))
         for node in NODES:
             ns.start_node(node, *(["--ekf", "in"] if node == "controller" else []))
         ns.start_node("plant", "--expect", *NODE_NAMES, "fcs_record")

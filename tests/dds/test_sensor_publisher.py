@@ -83,7 +83,7 @@ def inner_flight(run_dir, domain):
     """The node set without a plant, in realtime, fed by the example publisher."""
     n = len(sensor_rows(ARGS.csv))
     with SensorSet(ARGS.bin_dir, run_dir, domain, mode="realtime") as ns:
-        ns.start("fcs_record", "--mode", "realtime", "--duration", str(NODES_DURATION_S + 2),
+        ns.start("fcs_record", "--format", "csv", "--mode", "realtime", "--duration", str(NODES_DURATION_S + 2),
                  "--out", str(run_dir / "rec"))
         for node in NODES:
             ns.start_node(node, "--duration", str(NODES_DURATION_S), *(["--ekf", "in"] if node == "controller" else []))

@@ -63,7 +63,7 @@ def fly(run_dir, domain, standby=(), fault=None, target="controller", intruder=F
     Writes fault_ns (CLOCK_REALTIME of the fault) and cpu (CPU seconds of each controller)."""
     shm_before = shm_files()
     with NodeSet(ARGS.bin_dir, run_dir, domain, mode="realtime") as ns:
-        ns.start("fcs_record", "--mode", "realtime", "--out", str(run_dir / "rec"))
+        ns.start("fcs_record", "--format", "csv", "--mode", "realtime", "--out", str(run_dir / "rec"))
         for node in NODES:
             ns.start_node(node, "--duration", str(FLY_S + 30))
         expect = [f"fcs_{n}_node" for n in NODES] + ["fcs_record"]
@@ -319,7 +319,7 @@ class LauncherStartsStandbys(unittest.TestCase):
             script = str(Path(ARGS.repo) / "launch_scripts" / "start_nodeset.sh")
             build = str(Path(ARGS.bin_dir).parent)
             rc = run_isolated([script, "--mode", "lockstep", "--sensors", "plant", "--ekf", "in", "--standby",
-                               "controller,ekf", "--record", str(tmp / "rec"), "--run-dir", str(tmp / "run"),
+                               "controller,ekf", "--record-format", "csv", "--record", str(tmp / "rec"), "--run-dir", str(tmp / "run"),
                                "--domain", str(20 + os.getpid() % 10), "--build", build], timeout=300)
             self.assertEqual(rc, 0, (tmp / "run" / "launcher.log").read_text())
             for name in ("fcs_controller_node_standby", "fcs_ekf_node_standby"):

@@ -75,7 +75,7 @@ def stop_recorder(ns):
 def inner_recorded_run(run_dir, domain):
     """A lockstep run (EKF in) recorded by fcs_record, watched by fcs_topics, and fcs_echo joining once it runs."""
     with ToolSet(ARGS.bin_dir, run_dir, domain) as ns:
-        ns.start("fcs_record", "--out", str(run_dir / "rec"), "--count", str(STEPS))
+        ns.start("fcs_record", "--format", "csv", "--out", str(run_dir / "rec"), "--count", str(STEPS))
         for node in NODES:
             ns.start_node(node, *(["--ekf", "in"] if node == "controller" else []))
         # fcs_topics listens across the start of the run: 4 s from here covers set-up and
@@ -96,7 +96,7 @@ def inner_recorded_run(run_dir, domain):
 def inner_replay_run(run_dir, domain, recording):
     """The same node set minus the plant: fcs_replay publishes the recorded clean samples in lockstep."""
     with ToolSet(ARGS.bin_dir, run_dir, domain) as ns:
-        ns.start("fcs_record", "--out", str(run_dir / "rec"), "--count", str(STEPS))
+        ns.start("fcs_record", "--format", "csv", "--out", str(run_dir / "rec"), "--count", str(STEPS))
         for node in NODES:
             ns.start_node(node, *(["--ekf", "in"] if node == "controller" else []))
         # No pause: the replay waits for every node and the recorder to report READY

@@ -69,7 +69,7 @@ def fly_then_cut_inputs(run_dir, domain):
     """In the namespace: FLIGHT_S of flight, SIGKILL noise and EKF, CUT_S more, stop; writes the kill time."""
     shm_before = shm_files()
     with NodeSet(ARGS.bin_dir, run_dir, domain, mode="realtime") as ns:
-        ns.start("fcs_record", "--mode", "realtime", "--out", str(run_dir / "rec"))
+        ns.start("fcs_record", "--format", "csv", "--mode", "realtime", "--out", str(run_dir / "rec"))
         for node in NODES:
             ns.start_node(node)
         ns.start_node("plant", "--expect", *[f"fcs_{n}_node" for n in NODES], "fcs_record")
@@ -165,7 +165,7 @@ def run_and_watch_exits(run_dir, domain):
     """In the namespace: start_nodeset.sh --duration RUN_S --record; polls every node's PID and
     writes 'NAME EXIT_TIME' lines (wall clock) and the launcher's exit code."""
     launcher = subprocess.Popen([str(Path(ARGS.repo) / "launch_scripts" / "start_nodeset.sh"), "--mode", "realtime",
-                                 "--sensors", "plant", "--ekf", "in", "--duration", str(RUN_S), "--record",
+                                 "--sensors", "plant", "--ekf", "in", "--duration", str(RUN_S), "--record-format", "csv", "--record",
                                  str(run_dir / "rec"), "--run-dir", str(run_dir), "--domain", str(domain),
                                  "--build", str(Path(ARGS.bin_dir).parent)],
                                 stdout=open(run_dir.parent / f"{run_dir.name}.out", "w"), stderr=subprocess.STDOUT)

@@ -165,7 +165,7 @@ class EngineTest(unittest.TestCase):
         """The set in lockstep with the recorder: up, the plant's end, the recorder stopped.
         BESIDE: the argv of a container started in the set's namespaces once it is up.
         Returns (recording dir, {service: exit code}, the beside container's (exit, output))."""
-        p = Project(self.engine, name, {"FCS_MODE": "lockstep", "FCS_EXPECT_EXTRA": "fcs_record",
+        p = Project(self.engine, name, {"FCS_MODE": "lockstep", "FCS_EXPECT_EXTRA": "fcs_record", "FCS_RECORD_FORMAT": "csv",
                                         "FCS_RECORD_NAME": "run", **dict(env)}, files)
         try:
             t0 = time.monotonic()
@@ -271,7 +271,7 @@ class EngineTest(unittest.TestCase):
             t0 = time.monotonic()
             subprocess.run([*ns.prefix(), str(Path(ARGS.build_dir) / "nodes/fcs_launch"), "run", "--set", "sim",
                             "--mode", "lockstep", "--domain", "7", "--run-dir", str(self.tmp / "native"),
-                            "--record", str(self.tmp / "native_rec")], check=True, stdout=subprocess.DEVNULL,
+                            "--record-format", "csv", "--record", str(self.tmp / "native_rec")], check=True, stdout=subprocess.DEVNULL,
                            stderr=subprocess.STDOUT, timeout=300)
             return time.monotonic() - t0
 
@@ -290,7 +290,8 @@ class EngineTest(unittest.TestCase):
         for attempt in range(ATTEMPTS):
             name = f"fcsrt{attempt}"
             p = Project(self.engine, name, {"FCS_MODE": "realtime", "FCS_DURATION": str(REALTIME_S),
-                                            "FCS_EXPECT_EXTRA": "fcs_record", "FCS_RECORD_NAME": "run"},
+                                            "FCS_EXPECT_EXTRA": "fcs_record", "FCS_RECORD_NAME": "run",
+                                            "FCS_RECORD_FORMAT": "csv"},
                         self.rt_override())
             probe_file = self.tmp / f"probe{attempt}.json"
             try:

@@ -102,7 +102,7 @@ def inner_flight(run_dir, domain, recorder_args, kill_at_bytes=0):
     kill_at_bytes > 0: SIGKILL the recorder once run.mcap has grown that big, then let the set end."""
     before = shm_files()
     with NodeProcesses(ARGS.bin_dir, run_dir, domain) as ns:
-        ns.start("fcs_record", "--mode", "lockstep", "--out", str(run_dir / "rec"), "--format", "mcap",
+        ns.start("fcs_record", "--mode", "lockstep", "--out", str(run_dir / "rec"),  # (MCAP: the default)
                  "--count", str(STEPS), *recorder_args)
         for node in NODES:
             ns.start_node(node, *(["--ekf", "in"] if node == "controller" else []))

@@ -2,9 +2,12 @@
 
 #include <chrono>
 #include <fstream>
+#include <future>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "fcs/config/load.hpp"
@@ -64,17 +67,18 @@ int runCommand(const CommonOptions& common, const RunOptions& run, std::ostream&
 
   std::filesystem::create_directories(run.out_dir);
   const auto t0 = std::chrono::steady_clock::now();
+  // The runs share nothing (each its ClosedLoop, its RNG, its trace file), so --ekf both
+  // flies them on two threads: each writes its 24,000-row trace while the other flies.
+  std::vector<std::pair<std::string, std::future<RunMetrics>>> flying;
+  for (const auto& [name, feed] : {std::pair{"ekf_in", ControllerFeed::kEkf}, std::pair{"ekf_out", ControllerFeed::kRaw}}) {
+    if (run.ekf != "both" && run.ekf != (feed == ControllerFeed::kEkf ? "in" : "out")) continue;
+    ClosedLoopConfig c = base;
+    c.feed = feed;
+    flying.emplace_back(name, std::async(std::launch::async, runOnce, c, run.out_dir / ("trace_" + std::string(name) + ".csv"),
+                                         run.mcap_path));
+  }
   RunSet runs;
-  if (run.ekf != "out") {
-    ClosedLoopConfig c = base;
-    c.feed = ControllerFeed::kEkf;
-    runs["ekf_in"] = runOnce(c, run.out_dir / "trace_ekf_in.csv", run.mcap_path);
-  }
-  if (run.ekf != "in") {
-    ClosedLoopConfig c = base;
-    c.feed = ControllerFeed::kRaw;
-    runs["ekf_out"] = runOnce(c, run.out_dir / "trace_ekf_out.csv", run.mcap_path);
-  }
+  for (auto& [name, metrics] : flying) runs[name] = metrics.get();  // (rethrows a run's error)
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   const ReportHeader header{run.scenario, base.noise.seed, base.plant.scale.CL - 1.0, base.scenario.duration_s, wall_s};

@@ -13,8 +13,8 @@ was short. These tests fly long and stop the inputs.
   no gap over 2 periods + 5 ms between its published commands (header stamps), and
   its mode goes to hold trim and stays there.
 - EveryNodeEndsWithItsRun: GIVEN 10 consecutive realtime runs of start_nodeset.sh
-  --duration 6 --record, THEN every node exits within 1 s of its --duration and the
-  launcher exits 0, every time.
+  --duration 6 --record, THEN every node exits within 1 s of its --duration, the
+  recorder's run.mcap is closed (its end magic written) and the launcher exits 0, every time.
 - SigtermStopsAnIdleNodeAtOnce: GIVEN every input-driven node (and fcs_record,
   fcs_echo, and the plant waiting in its start gate) up in lockstep and in realtime,
   receiving nothing, WHEN SIGTERM comes,
@@ -55,6 +55,7 @@ HOLD_TRIM = 2                    # msg::MODE_HOLD_TRIM (idl/actuators.idl)
 ATTEMPTS = 3
 HOST_MISS_SHARE = 0.005          # the control may miss 0.5 % of its deadlines by more than a period
 RUNS, RUN_S, END_TOL_S = 10, 6.0, 1.0
+MCAP_MAGIC = bytes.fromhex("894d434150300d0a")  # an MCAP file begins and ends with it
 STOP_TOL_S = 0.1
 
 
@@ -165,7 +166,7 @@ def run_and_watch_exits(run_dir, domain):
     """In the namespace: start_nodeset.sh --duration RUN_S --record; polls every node's PID and
     writes 'NAME EXIT_TIME' lines (wall clock) and the launcher's exit code."""
     launcher = subprocess.Popen([str(Path(ARGS.repo) / "launch_scripts" / "start_nodeset.sh"), "--mode", "realtime",
-                                 "--sensors", "plant", "--ekf", "in", "--duration", str(RUN_S), "--record-format", "csv", "--record",
+                                 "--sensors", "plant", "--ekf", "in", "--duration", str(RUN_S), "--record",
                                  str(run_dir / "rec"), "--run-dir", str(run_dir), "--domain", str(domain),
                                  "--build", str(Path(ARGS.bin_dir).parent)],
                                 stdout=open(run_dir.parent / f"{run_dir.name}.out", "w"), stderr=subprocess.STDOUT)
@@ -205,6 +206,8 @@ class EveryNodeEndsWithItsRun(unittest.TestCase):
                 self.assertEqual(lines[-1], "launcher 0", f"run {i}: {(tmp / f'run{i}.out').read_text()}")
                 ends = dict(line.split() for line in lines[:-1])
                 self.assertEqual(len(ends), 6, f"run {i}: {ends}")
+                # the recorder (MCAP, the default) closed its file at the end of the run: the end magic is there
+                self.assertEqual((run / "rec" / "run.mcap").read_bytes()[-8:], MCAP_MAGIC, f"run {i}: run.mcap not closed")
                 lags = {name: float(t_exit) - log_time(first_line(run / f"{name}.log", "] up: ")) - RUN_S
                         for name, t_exit in ends.items()}
                 print(f"\nrun {i + 1}: exit after --duration: " +

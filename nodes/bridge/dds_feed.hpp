@@ -1,7 +1,8 @@
 #pragma once
 // The DDS side of fcs_bridge: a reader per advertised channel whose listener only copies
 // each sample's payload into the channel's TopicRing and calls `wake` (which must not
-// block); everything else happens on the I/O thread.
+// block); everything else happens on the I/O thread. Create it before the node's health
+// reporter (NodeContext::run): its fcs/health reader's type must be the topic's first.
 #include <functional>
 #include <memory>
 #include <vector>

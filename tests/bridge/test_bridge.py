@@ -88,7 +88,8 @@ def start_bridge(ns, *args):
 
 def start_set(ns, flight_s, *expect):
     """The realtime set with fcs_record (CSV, every topic) for flight_s of plant time."""
-    ns.start("fcs_record", "--mode", "realtime", "--duration", str(flight_s + 8), "--out", str(ns.run_dir / "rec"))
+    ns.start("fcs_record", "--format", "csv", "--mode", "realtime", "--duration", str(flight_s + 8),
+             "--out", str(ns.run_dir / "rec"))
     for node in NODES:
         ns.start_node(node, "--duration", str(flight_s + 4))
     ns.start_node("plant", "--duration", str(flight_s), "--expect", *[f"fcs_{n}_node" for n in NODES], "fcs_record",

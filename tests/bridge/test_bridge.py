@@ -6,7 +6,8 @@ own domain, so that the timing-free ones run in parallel):
             identity and its subscribe-only grants from config/nodesets/tools.yaml): @foxglove/ws-protocol's FoxgloveClient over `ws` (live_client.mjs,
             installed by `npm ci` from the committed package-lock.json) lists the channels,
             subscribes to all and decodes every message with @foxglove/omgidl-serialization
-            from the advertised schemas; 3 s of fcs/actuators/command arrive without a gap
+            from the advertised schemas (--topics leaves fcs/noise/faults out, --max-rate-hz
+            sends fcs/plant/truth at 50 Hz); 3 s of fcs/actuators/command arrive without a gap
             (every step once) and equal, sample for sample by header.seq, what fcs_record
             recorded; the ?encoding=json connection's objects equal the CDR-decoded samples.
   Stalled   a client that completes the handshake, subscribes to everything and never reads:
@@ -50,6 +51,8 @@ NODE_NAMES = [f"fcs_{n}_node" for n in NODES] + ["fcs_plant_node"]
 RATE_HZ, RATE_TOL_HZ = 200.0, 2.0  # 200 Hz +- 1 %
 HOST_MISS_SHARE = 0.005            # as tests/dds/test_realtime.py
 CHANNELS = 10                      # kTopicTable
+LIVE_TOPICS = ["fcs/clock", "fcs/plant/truth", "fcs/sensors/clean", "fcs/sensors/measured", "fcs/estimate",
+               "fcs/reference", "fcs/actuators/command", "fcs/controller/status", "fcs/health"]
 
 
 def clients_dir():
@@ -126,7 +129,9 @@ def inner_live(run_dir, domain):
     subprocess.run([str(HERE.parents[1] / "launch_scripts" / "make_security.sh"), "--build",
                     str(Path(ARGS.bin_dir).parent), str(secure)], check=True, stdout=subprocess.DEVNULL, timeout=120)
     with SecureProcesses(ARGS.bin_dir, run_dir, domain, mode="realtime", secure=secure) as ns:
-        start_bridge(ns, "--duration", str(flight_s + 10))
+        # Every topic but the operator's fault commands (--topics), the truth at a quarter of its rate.
+        start_bridge(ns, "--duration", str(flight_s + 10), "--topics", ",".join(LIVE_TOPICS),
+                     "--max-rate-hz", "fcs/plant/truth=50")
         start_set(ns, flight_s, "fcs_bridge")
         p = subprocess.run(["node", str(clients_dir() / "live_client.mjs"), f"ws://127.0.0.1:{PORT}/", "3",
                             str(run_dir / "client.json")], capture_output=True, text=True, timeout=120)
@@ -293,7 +298,7 @@ class Bridge(unittest.TestCase):
             conn = c[mode]
             self.assertEqual(conn["serverInfo"]["name"], "fcs_bridge")
             self.assertIn("time", conn["serverInfo"]["capabilities"])
-            self.assertEqual(len(conn["channels"]), CHANNELS, mode)
+            self.assertEqual([ch["topic"] for ch in conn["channels"]], LIVE_TOPICS, f"{mode}: --topics")
             self.assertTrue(all(ch["encoding"] == encoding and ch["schemaEncoding"] == schema and
                                 ch["schemaName"].startswith("fcs::msg::") for ch in conn["channels"]), conn["channels"])
             self.assertEqual(conn["decodeErrors"], [], mode)
@@ -323,6 +328,9 @@ class Bridge(unittest.TestCase):
                 got = float(v) if isinstance(v, float) or k.startswith("delta") else int(v)
                 self.assertEqual(got, float(want) if isinstance(got, float) else int(want), f"seq {f['header.seq']} {k}")
         # The JSON channels: the same samples.
+        # --max-rate-hz fcs/plant/truth=50: a quarter of the 200 Hz samples (counted in the same window).
+        ratio = c["counts"]["cdr"]["fcs/plant/truth"] / c["counts"]["cdr"]["fcs/actuators/command"]
+        self.assertTrue(0.2 < ratio < 0.3, f"fcs/plant/truth limited to 50 Hz: {ratio:.3f} of the commands' count")
         self.assertEqual(c["mismatches"], [])
         self.assertGreater(c["compared"], 1000)
         print(f"{c['compared']} JSON objects equal to their CDR-decoded samples; counts {c['counts']['cdr']}")

@@ -13,7 +13,6 @@ using namespace fcs::runtime;
 
 struct DdsFeed::Reader {
   virtual ~Reader() = default;
-  virtual int matchedWriters() const = 0;
 };
 
 namespace {
@@ -32,7 +31,6 @@ struct RawReader : DdsFeed::Reader {
                                                          wake();
                                                        },
                                                        {}}) {}
-  int matchedWriters() const override { return reader.matchedWriters(); }
   runtime::Reader<tools::RawSample, Type> reader;
 };
 
@@ -56,11 +54,5 @@ DdsFeed::DdsFeed(Participant& p, const std::vector<Channel>& channels, std::vect
 }
 
 DdsFeed::~DdsFeed() = default;
-
-std::vector<int> DdsFeed::matchedWriters() const {
-  std::vector<int> n;
-  for (const auto& r : readers_) n.push_back(r->matchedWriters());
-  return n;
-}
 
 }  // namespace fcs::bridge

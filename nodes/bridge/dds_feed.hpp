@@ -19,8 +19,6 @@ class DdsFeed {
   DdsFeed(runtime::Participant& p, const std::vector<Channel>& channels, std::vector<std::unique_ptr<TopicRing>>& rings,
           std::function<void()> wake);
   ~DdsFeed();
-  /// Writers matched per channel (for the log).
-  std::vector<int> matchedWriters() const;
 
   struct Reader;
 

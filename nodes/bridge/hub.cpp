@@ -38,7 +38,6 @@ const Channel* Hub::channel(std::uint32_t id) const {
 void Hub::join(const std::shared_ptr<WsSession>& s) {
   sessions_[s->id()] = s;
   log_.info("client {} ({}) connected: {} channels", s->id(), s->peer(), s->encoding() == Encoding::kJson ? "json" : "cdr");
-  clients.store(static_cast<int>(sessions_.size()));
 }
 
 void Hub::leave(std::uint64_t id, const std::string& why) {
@@ -58,7 +57,6 @@ void Hub::remove(std::uint64_t id) {
   dropped.fetch_add(it->second->queue().droppedTotal() - reported, std::memory_order_relaxed);
   sessions_.erase(it);
   reported_.erase(id);
-  clients.store(static_cast<int>(sessions_.size()));
 }
 
 void Hub::dispatch(const Outgoing& sample) {

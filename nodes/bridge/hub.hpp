@@ -75,7 +75,6 @@ class Hub {
   runtime::LatencyLog* sendLatency() const { return send_latency_; }
   /// Messages handed to clients' sockets / dropped by a client's full queue, over all clients.
   std::atomic<std::uint64_t> forwarded{0}, dropped{0};
-  std::atomic<int> clients{0};
 
  private:
   void forEach(const std::function<void(WsSession&)>& f);

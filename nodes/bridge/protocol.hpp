@@ -17,6 +17,9 @@ namespace fcs::bridge {
 inline constexpr const char* kSubprotocols[] = {"foxglove.websocket.v1", "foxglove.sdk.v1"};
 /// Frames from a client larger than this are refused (its operations are small JSON).
 inline constexpr std::size_t kMaxClientFrameBytes = 1 << 20;
+/// Subscriptions a client may hold: each sends every sample of its channel once more, so
+/// thousands on one channel would make one client cost the I/O thread what thousands do.
+inline constexpr std::size_t kMaxSubscriptions = 64;
 
 /// How a connection's channels carry their messages: the DDS payload as received, or
 /// the field table's JSON objects (?encoding=json).

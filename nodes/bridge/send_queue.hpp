@@ -24,7 +24,6 @@ struct Frame {
   std::size_t head_size = 0;
   std::shared_ptr<const std::string> body;
   std::int64_t arrival_ns = 0;            ///< a data frame's: when its sample came from DDS (monotonic)
-  std::size_t size() const { return head_size + (body ? body->size() : 0); }
 };
 
 class SendQueue {

@@ -79,6 +79,12 @@ void WsSession::handle(const std::string& text) {
                                             " (subscribe to a channel id of the advertise message)");
         continue;
       }
+      if (channel_of_.size() >= kMaxSubscriptions) {
+        sendStatus(StatusLevel::kError, "subscribe: at most " + std::to_string(kMaxSubscriptions) +
+                                            " subscriptions per client (subscription " + std::to_string(sub) +
+                                            " refused): unsubscribe some first");
+        continue;
+      }
       if (const auto it = channel_of_.find(sub); it != channel_of_.end()) {
         sendStatus(StatusLevel::kError, "subscribe: subscription id " + std::to_string(sub) + " is in use (channel " +
                                             std::to_string(it->second) + "): unsubscribe it first or choose another id");

@@ -16,7 +16,7 @@ own domain, so that the timing-free ones run in parallel):
             case (RUN_SERIAL); as tests/dds/test_realtime.py, a flight during which a bare
             control loop could not keep time either is skipped rather than failed.
   BadInput  malformed JSON, an unknown op, a subscribe to an unknown channel, a duplicate
-            subscription id, a binary frame, a 16 MiB frame, a wrong or missing subprotocol, a
+            subscription id, 65 subscriptions (64 is the most), a binary frame, a 16 MiB frame, a wrong or missing subprotocol, a
             wrong or missing token, a bad encoding, a path out of the web directory, garbage
             instead of HTTP, and 1,000 connect/disconnect cycles: each gets an error status, an
             HTTP error or a close naming it, another client stays served throughout, and the
@@ -202,6 +202,8 @@ def inner_bad_input(run_dir, domain):
         report["duplicate_id"] = status_of([text({"op": "subscribe", "subscriptions": [{"id": 1, "channelId": 1}]}),
                                             text({"op": "subscribe", "subscriptions": [{"id": 1, "channelId": 2}]})])
         report["binary"] = status_of([ws_raw.frame(b"\x01\x00\x00\x00", 0x2)])
+        report["too_many"] = status_of([text({"op": "subscribe",
+                                              "subscriptions": [{"id": i, "channelId": 1} for i in range(65)]})])
         report["bad_subscribe"] = status_of([text({"op": "subscribe", "subscriptions": [{"id": "a", "channelId": 1}]})])
 
         # A 16 MiB frame: closed (1009, message too big) after its header, without reading it all.
@@ -361,7 +363,8 @@ class Bridge(unittest.TestCase):
     def test_bad_input(self):
         self.inner("bad_input", 120)
         r = json.loads((self.tmp / "report.json").read_text())
-        errors = {k: r[k] for k in ("malformed", "unknown_op", "unknown_channel", "duplicate_id", "binary", "bad_subscribe")}
+        errors = {k: r[k] for k in ("malformed", "unknown_op", "unknown_channel", "duplicate_id", "binary", "bad_subscribe",
+                                    "too_many")}
         for k, s in errors.items():
             self.assertEqual((s["op"], s["level"]), ("status", 2), k)
         self.assertIn("malformed JSON", r["malformed"]["message"])
@@ -371,6 +374,7 @@ class Bridge(unittest.TestCase):
         self.assertIn("subscription id 1 is in use", r["duplicate_id"]["message"])
         self.assertIn("read-only", r["binary"]["message"])
         self.assertIn("'id'", r["bad_subscribe"]["message"])
+        self.assertIn("at most 64 subscriptions per client (subscription 64 refused)", r["too_many"]["message"])
         self.assertEqual(r["big"]["code"], 1009, r["big"])  # message too big
         for k in ("wrong_protocol", "no_protocol"):
             self.assertEqual(r[k]["status"], 400, k)

@@ -17,6 +17,8 @@ namespace fcs::bridge {
 inline constexpr const char* kSubprotocols[] = {"foxglove.websocket.v1", "foxglove.sdk.v1"};
 /// Frames from a client larger than this are refused (its operations are small JSON).
 inline constexpr std::size_t kMaxClientFrameBytes = 1 << 20;
+/// The kernel send buffer of a client's socket (ws_session.cpp).
+inline constexpr int kSendBufferBytes = 256 * 1024;
 /// Subscriptions a client may hold: each sends every sample of its channel once more, so
 /// thousands on one channel would make one client cost the I/O thread what thousands do.
 inline constexpr std::size_t kMaxSubscriptions = 64;

@@ -24,6 +24,11 @@ WsSession::WsSession(asio::ip::tcp::socket&& socket, Hub& hub, Encoding encoding
 
 void WsSession::start(http::request<http::string_body> request) {
   beast::get_lowest_layer(ws_).expires_never();  // (the HTTP read's timeout) the websocket has its own
+  // A fixed kernel send buffer: Linux grows an autotuned one to megabytes, which for a slow
+  // client means seconds of stale samples queued where no drop can be counted; 256 KiB is
+  // still over half a second of every topic.
+  beast::error_code ignored;
+  beast::get_lowest_layer(ws_).socket().set_option(asio::socket_base::send_buffer_size(kSendBufferBytes), ignored);
   websocket::stream_base::timeout timeout = websocket::stream_base::timeout::suggested(beast::role_type::server);
   // A client that answers no ping for 20 s is gone (a stalled one too: it reads nothing).
   timeout.idle_timeout = std::chrono::seconds(20);

@@ -350,7 +350,7 @@ class Bridge(unittest.TestCase):
         print(f"\nrates {', '.join(f'{n} {r:.2f} Hz' for n, r in rates.items())}; {describe_probe(host)}\n"
               f"bridge dropped {dropped[-1]} messages; RSS {rss[0]}..{max(rss)} kB")
         self.assertGreater(len(bridge), 20, "bridge health reports")
-        self.assertGreater(dropped[-1], 1000, "the stalled client's drops counted on fcs/health")
+        self.assertGreater(dropped[-1], 5000, "the stalled client's drops counted on fcs/health (of ~16,000 sent)")
         self.assertGreater(dropped[-1], dropped[len(dropped) // 2], "drops grow while it stalls")
         self.assertLess(max(rss) - rss[len(rss) // 4], 8 * 1024, f"bridge RSS grew: {rss}")
         log = (self.tmp / "fcs_bridge.log").read_text()

@@ -18,7 +18,8 @@ own domain, so that the timing-free ones run in parallel):
   BadInput  malformed JSON, an unknown op, a subscribe to an unknown channel, a duplicate
             subscription id, 65 subscriptions (64 is the most), a binary frame, a 16 MiB frame, a wrong or missing subprotocol, a
             wrong or missing token, a bad encoding, a path out of the web directory, garbage
-            instead of HTTP, and 1,000 connect/disconnect cycles: each gets an error status, an
+            instead of HTTP, a 9th client over --max-clients 8, and 1,000 connect/disconnect
+            cycles: each gets an error status, an
             HTTP error or a close naming it, another client stays served throughout, and the
             bridge's fd count and RSS return to their level."""
 import argparse
@@ -163,7 +164,7 @@ def inner_bad_input(run_dir, domain):
     token = "s3cret"
     report = {}
     with NodeProcesses(ARGS.bin_dir, run_dir, domain, mode="realtime") as ns:
-        pid = start_bridge(ns, "--token", token)
+        pid = start_bridge(ns, "--token", token, "--max-clients", "8")
         q = f"/?token={token}"
         # The client that must stay served: connected throughout, asked at the end.
         keeper, status, _, rest = ws_raw.handshake(PORT, q)
@@ -268,6 +269,11 @@ def inner_bad_input(run_dir, domain):
         report["after"] = proc_status(pid)
         keeper.sendall(text({"op": "unsubscribe", "subscriptionIds": [77]}))
         report["keeper"] = keeper_reader.next_client_error()
+        # --max-clients 8: the keeper and 7 more are served, a 9th is refused.
+        more = [ws_raw.handshake(PORT, q) for _ in range(7)]
+        report["max_clients"] = [st for _, st, _, _ in more] + [refused(q)["status"]]
+        for s, _, _, _ in more:
+            s.close()
         keeper.close()
     for arg in (["--bind", "0.0.0.0"], ["--topics", "fcs/nope"], ["--max-rate-hz", "fcs/estimate=0"]):
         p = subprocess.run([str(Path(ARGS.bin_dir) / "fcs_bridge"), "--domain", str(domain), *arg], capture_output=True,
@@ -397,6 +403,7 @@ class Bridge(unittest.TestCase):
         print(f"\nafter 1,000 connect/disconnect cycles and the bad input: fds {fd0} -> {fd1}, RSS {rss0} -> {rss1} kB")
         self.assertLessEqual(fd1, fd0, "file descriptors left open")
         self.assertLess(rss1 - rss0, 4 * 1024, "RSS did not return to its level")
+        self.assertEqual(r["max_clients"], [101] * 7 + [503], "--max-clients 8")
         for arg, want in (("--bind 0.0.0.0", "--token"), ("--topics fcs/nope", "fcs/nope"),
                           ("--max-rate-hz fcs/estimate=0", "HZ > 0")):
             u = r["usage " + arg]

@@ -6,6 +6,8 @@ add_executable(fcs_core_tests
   test_rk4.cpp
   test_kalman.cpp
   test_ekf.cpp
+  test_trim.cpp
+  test_rigid_body.cpp
   test_noise.cpp
   test_command_filter.cpp
   test_dtibs_controller.cpp

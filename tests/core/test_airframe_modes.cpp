@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "fcs/core/trim.hpp"
 #include "test_support.hpp"
@@ -71,6 +72,24 @@ TEST(AirframeModes, UnscaledUltraStickReproducesUmnControlColumns) {
   EXPECT_NEAR(lin.B(rb::kQ, surf::kElevator), -133.7, 0.001 * 133.7);
   EXPECT_NEAR(lin.B(rb::kP, surf::kAileron), 156.46, 0.001 * 156.46);
   EXPECT_NEAR(lin.B(rb::kR, surf::kRudder), -82.04, 0.001 * 82.04);
+}
+
+TEST(AirframeModes, ModeFrequencyAndDampingDescribeTheirEigenvalue) {
+  // GIVEN the unscaled Ultra Stick's modes at 17 m/s (all stable: re < 0)
+  const Modes m = linearizeUnscaledAt17().modes;
+  const std::pair<const char*, Mode> modes[] = {{"short period", m.short_period}, {"phugoid", m.phugoid},
+                                                 {"roll", m.roll}, {"Dutch roll", m.dutch_roll},
+                                                 {"spiral", m.spiral}};
+  for (const auto& [name, mode] : modes) {
+    // THEN the eigenvalue is re +- i im = wn (-zeta +- i sqrt(1 - zeta^2)): wn = |lambda| and a stable mode
+    // has positive damping, 0 < zeta <= 1 (1 for a real root)
+    ASSERT_LT(mode.re, 0.0) << name;
+    EXPECT_NEAR(mode.wn, std::hypot(mode.re, mode.im), 1e-12 * mode.wn) << name;
+    EXPECT_GT(mode.zeta, 0.0) << name;
+    EXPECT_LE(mode.zeta, 1.0 + 1e-12) << name;
+    EXPECT_NEAR(-mode.zeta * mode.wn, mode.re, 1e-12 * mode.wn) << name;
+    EXPECT_NEAR(mode.wn * std::sqrt(std::max(0.0, 1.0 - mode.zeta * mode.zeta)), mode.im, 1e-9 * mode.wn) << name;
+  }
 }
 
 TEST(AirframeModes, WingsLevelTrimDecouplesLongitudinalAndLateralDynamics) {

@@ -114,6 +114,57 @@ TEST(Ekf, SecondCallPredictsWithPreviousSampleInputsThenUpdates) {
   EXPECT_GT((x_prior - x0).cwiseAbs().maxCoeff(), 1e-4);
 }
 
+TEST(Ekf, PredictOnlyStepsAreEulerStepsOfTheModelAndGoingInvalidGrowsTheCovarianceByQx) {
+  // GIVEN an EKF started off trim (f != 0) by one measurement, and an independently built nominal model
+  const EkfConfig cfg;
+  const AirframeConfig af;
+  Ekf ekf(cfg, af);
+  const SensorSample m0 = sampleWith((Vec5() << 0.09, 0.03, 0.2, -0.1, 0.05).finished(), 21.5, 0.15, 0.06,
+                                     Vec3(0.02, -0.09, 0.015), 29.0);
+  ekf.step(m0);
+  const AttitudeModel model(af);
+  const KnownInputs k0{21.5, 0.15, 0.06, 29.0};
+  const Vec3 u0(0.02, -0.09, 0.015);
+  const double Ts = 0.005;
+  const Eigen::MatrixXd R = Eigen::MatrixXd(cfg.sigma_meas.cwiseAbs2().asDiagonal());
+  const Eigen::MatrixXd Qx = 0.02 * R;
+  const Eigen::MatrixXd Qu = Eigen::MatrixXd::Identity(3, 3) * std::pow(deg2rad(0.3), 2);
+  Vec5 x = m0.xF();
+  Eigen::MatrixXd P = R;
+  // WHEN it predicts without measurements for its whole horizon (max_predict_s = 0.05 s: 10 samples)
+  for (int i = 0; i < 10; ++i) {
+    const EkfOutput& out = ekf.predict();
+    // THEN each step is x + Ts f(x, u) with the last sample's inputs and servo positions, and
+    // P' = Phi P Phi' + G Qu G' + Qx with Phi = I + F Ts, G = [0; M_CA] Ts (no update in between)
+    const AttitudeModelJacobian jac = model.jacobian(x, u0, k0);
+    const Eigen::MatrixXd Phi = Eigen::MatrixXd::Identity(5, 5) + Eigen::MatrixXd(jac.F) * Ts;
+    Eigen::MatrixXd G = Eigen::MatrixXd::Zero(5, 3);
+    G.bottomRows(3) = Eigen::MatrixXd(jac.Gu).bottomRows(3) * Ts;
+    const Vec5 step = Ts * model.f(x, u0, k0);
+    x += step;
+    P = Phi * P * Phi.transpose() + G * Qu * G.transpose() + Qx;
+    ASSERT_TRUE(out.valid) << "step " << i;
+    EXPECT_FALSE(out.updated);
+    // (the step moves the state by far more than the tolerance: a 1 % error in Ts f is ~1e-6)
+    ASSERT_GT(step.cwiseAbs().maxCoeff(), 1e-4) << "step " << i;
+    for (int j = 0; j < 5; ++j) EXPECT_NEAR(out.x_hat[j], x[j], 1e-12) << "step " << i << " state " << j;
+    EXPECT_LT((ekf.covariance() - P).cwiseAbs().maxCoeff(), 1e-15) << "step " << i;
+  }
+  // WHEN the horizon is over
+  const Mat5 P_last = ekf.covariance();
+  const EkfOutput& out = ekf.predict();
+  // THEN the estimate is invalid and held, and the covariance grows by Qx to say so
+  EXPECT_FALSE(out.valid);
+  EXPECT_EQ(out.x_hat, x);
+  for (int j = 0; j < 5; ++j) EXPECT_NEAR(ekf.covariance()(j, j) - P_last(j, j), Qx(j, j), 1e-15) << j;
+  EXPECT_EQ(out.P_diag, ekf.covariance().diagonal());
+  // and further samples without a measurement leave the given-up filter as it is
+  const Mat5 P_invalid = ekf.covariance();
+  EXPECT_FALSE(ekf.predict().valid);
+  EXPECT_EQ(ekf.output().x_hat, x);
+  EXPECT_EQ(ekf.covariance(), P_invalid);
+}
+
 TEST(Ekf, NoiseFreeTrimmedSteadyStateEstimateStaysAtTruth) {
   // GIVEN a trimmed plant identical to the EKF's nominal model, measured without noise or delay
   Plant plant = nominalTrimmedPlant();

@@ -88,6 +88,30 @@ TEST(Actuator, FortyDegreeCommandNeverTakesServoPastPositionLimit) {
   EXPECT_NEAR(plant.truth().servo_rad[surf::kElevator], -limit, 1e-9);
 }
 
+TEST(Actuator, PositionStopHaltsMotionIntoTheStopButNotAwayFromIt) {
+  // GIVEN servos pushed past their 25 deg stops: aileron and rudder still moving outward, elevator
+  // already moving back inward
+  const ActuatorConfig c;
+  const double lim = c.position_limit_rad;
+  Servo6 dv;
+  dv << lim + 0.01, -lim - 0.02, lim + 0.03, deg2rad(50.0), deg2rad(30.0), -deg2rad(20.0);
+  // WHEN the mechanical stop acts
+  applyPositionStop(c, dv);
+  // THEN each sits on its stop; motion into the stop is halted, motion away from it is kept
+  EXPECT_EQ(dv[0], lim);
+  EXPECT_EQ(dv[1], -lim);
+  EXPECT_EQ(dv[2], lim);
+  EXPECT_EQ(dv[3], 0.0);             // +50 deg/s into the + stop: halted
+  EXPECT_EQ(dv[4], deg2rad(30.0));   // +30 deg/s away from the - stop: kept
+  EXPECT_EQ(dv[5], -deg2rad(20.0));  // -20 deg/s away from the + stop: kept
+  // and a servo inside its range is not touched
+  Servo6 inside;
+  inside << 0.1, -0.2, 0.0, 1.0, -1.0, 0.5;
+  const Servo6 before = inside;
+  applyPositionStop(c, inside);
+  EXPECT_EQ(inside, before);
+}
+
 TEST(Actuator, SurfaceIsServoPlusBias) {
   // GIVEN the plant with its +0.3 deg bias WHEN moving the servos
   Plant plant = trimmedPlant();

@@ -73,6 +73,16 @@ TEST(ControllerSupervisor, FreshInputsFlyNominal) {
   EXPECT_EQ(h.runSeconds(0.5, true, true), ControllerMode::kNominal);
 }
 
+TEST(ControllerSupervisor, WithTheEkfOutMeasurementsAloneFlyNominal) {
+  // GIVEN a supervisor configured with the EKF out, fed measurements and references but never an estimate
+  SupervisorHarness h(/*ekf_in=*/false);
+  // WHEN it runs
+  const ControllerMode mode = h.runSeconds(0.5, true, false);
+  // THEN it flies nominal on the raw measurements (no estimate is expected, so none is missing)
+  EXPECT_EQ(mode, ControllerMode::kNominal);
+  EXPECT_NE(h.step(true, false).control, nullptr);
+}
+
 TEST(ControllerSupervisor, StaleEstimateSwitchesToDegradedMode) {
   SupervisorHarness h;
   h.runSeconds(0.5, true, true);

@@ -118,6 +118,18 @@ TEST(SensorFaults, BadFaultsAreRefusedNamingTheField) {
   EXPECT_EQ(faultProblem(f, ch::kCount, 63), nullptr);
   f.channels = 1u << 20;
   EXPECT_NE(faultProblem(f, ch::kCount, 63), nullptr);
+  // the last channel of the sample is allowed, the first beyond it is not
+  f.channels = 1u << (ch::kCount - 1);
+  EXPECT_EQ(faultProblem(f, ch::kCount, 63), nullptr);
+  f.channels = 1u << ch::kCount;
+  EXPECT_NE(faultProblem(f, ch::kCount, 63), nullptr);
+  // an empty interval [start, start) is refused: a fault acts over start <= t < end
+  f.channels = 1u << ch::kAlpha;
+  f.start_s = 2.0;
+  f.end_s = 2.0;
+  EXPECT_NE(faultProblem(f, ch::kCount, 63), nullptr);
+  f.end_s = 2.005;
+  EXPECT_EQ(faultProblem(f, ch::kCount, 63), nullptr);
   NoiseConfig c = quiet();
   c.faults.fault[0] = fault(FaultKind::kDropout, 1, 0, 1);
   c.faults.fault[0].probability = 2;

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <utility>
 
 #include "fcs/core/validation.hpp"
 
@@ -57,6 +58,56 @@ TEST(SampleValidation, PhysicalRangesAreEnforcedAtTheirBounds) {
   s = level();
   s.y[ch::kV] = -1;
   EXPECT_EQ(checkSensor(s, c).field, ch::kV);
+}
+
+TEST(SampleValidation, TwoSidedRangesAcceptBothOfTheirBoundsAndRejectJustOutside) {
+  // GIVEN the channels with a [lo, hi] range: airspeed, altitude and thrust (0 N: motor off, a glide)
+  const ValidationConfig c;
+  struct Range {
+    int field;
+    double lo, hi;
+  };
+  const Range ranges[] = {{ch::kV, c.V_min_mps, c.V_max_mps},
+                          {ch::kH, c.h_min_m, c.h_max_m},
+                          {ch::kCount, 0.0, c.thrust_max_N}};
+  const auto with = [](int field, double v) {
+    SensorSample s = level();
+    (field == ch::kCount ? s.thrust_N : s.y[field]) = v;
+    return s;
+  };
+  for (const Range& r : ranges) {
+    // WHEN a sample carries exactly a bound THEN it is accepted; a step beyond either bound is rejected naming it
+    const double step = 1e-6 * (1.0 + r.hi - r.lo);
+    EXPECT_TRUE(checkSensor(with(r.field, r.lo), c).ok()) << sensorFieldName(r.field) << " at " << r.lo;
+    EXPECT_TRUE(checkSensor(with(r.field, r.hi), c).ok()) << sensorFieldName(r.field) << " at " << r.hi;
+    for (const double v : {r.lo - step, r.hi + step}) {
+      const Verdict verdict = checkSensor(with(r.field, v), c);
+      EXPECT_EQ(verdict.why, Rejection::kOutOfRange) << sensorFieldName(r.field) << " at " << v;
+      EXPECT_EQ(verdict.field, r.field) << sensorFieldName(r.field) << " at " << v;
+    }
+  }
+}
+
+TEST(SampleValidation, EverySymmetricallyBoundedChannelAcceptsItsBoundAndRejectsJustBeyondNamingIt) {
+  // GIVEN each channel with a +-bound: alpha, beta, the three rates, phi, theta and the three servos
+  const ValidationConfig c;
+  const std::pair<int, double> bounds[] = {
+      {ch::kAlpha, c.alpha_beta_max_rad}, {ch::kBeta, c.alpha_beta_max_rad}, {ch::kP, c.rate_max_radps},
+      {ch::kQ, c.rate_max_radps},         {ch::kR, c.rate_max_radps},        {ch::kPhi, c.phi_max_rad},
+      {ch::kTheta, c.theta_max_rad},      {ch::kServoA, c.surface_max_rad},  {ch::kServoE, c.surface_max_rad},
+      {ch::kServoR, c.surface_max_rad}};
+  for (const auto& [field, bound] : bounds) {
+    for (const double sign : {1.0, -1.0}) {
+      // WHEN one channel is at its bound THEN the sample is accepted; just beyond, it is rejected naming that channel
+      SensorSample s = level();
+      s.y[field] = sign * bound;
+      EXPECT_TRUE(checkSensor(s, c).ok()) << sensorFieldName(field) << " at " << s.y[field];
+      s.y[field] = sign * bound * (1.0 + 1e-6);
+      const Verdict v = checkSensor(s, c);
+      EXPECT_EQ(v.why, Rejection::kOutOfRange) << sensorFieldName(field) << " at " << s.y[field];
+      EXPECT_EQ(v.field, field) << sensorFieldName(field) << " at " << s.y[field];
+    }
+  }
 }
 
 TEST(SampleValidation, EstimateCommandReferenceAndTimeChecks) {

@@ -27,6 +27,23 @@ Run (takes ~10-20 minutes on a 2-core machine; not registered in CTest):
     python3 tests/mutation/run_mutations.py --list           # the list, no build
     python3 tests/mutation/run_mutations.py --scratch /tmp/fcs-mut --timeout 120
 
+Results (2026-12-25, 53 mutations):
+  * before the tests of issue 15 item 5 (the suite of main at 6267d17): 40 killed, 11 survived, 2 did not
+    compile (-Werror: an unused variable; both replaced since by mutations that compile, see below).
+    Survivors: ekf-invalid-covariance-stops-growing, actuator-stop-min-max, failsafe-degraded-without-ekf,
+    validation-within-lo-strict, validation-sensor-r-unchecked, faults-end-equal-start-accepted,
+    faults-channel-bound-off-by-one, rb-psi-dot-times-cos, trim-converged-always, trim-converged-flipped,
+    trim-mode-zeta-sign.  The EKF's 1 % Ts f / Phi / G errors were already killed (by
+    Ekf.SecondCallPredictsWithPreviousSampleInputsThenUpdates); the false trim convergence was not.
+  * after (tests added, none changed): the 11 survivors and the 2 re-written mutations
+    (kalman-propagate-drops-Qx, airframe-qhat-drops-half) rerun with --only: 13 killed.  The other 40 were
+    killed by tests that are unchanged, so 53 of 53 are killed; EXPECTED_SURVIVORS is empty.
+
+Finding (reported, not fixed: core behaviour unchanged): trimLevel has no physical-range check, so far below
+stall it can report convergence on a mathematical equilibrium that is no flight condition, e.g. V = 0.1 m/s
+"converges" at alpha = 5440 rad with -275 N of thrust (V = 1 m/s: alpha 55 rad, -282 N).  The tests here only
+require the flag to be true exactly when the returned state is an equilibrium of the 6-DOF equations.
+
 Every build and test run takes /tmp/fcs-heavy.lock (flock, the machine's shared lock for
 heavy jobs) and runs under `nice -n 10`; the lock is released between mutations so other
 jobs interleave.  Do not wrap the whole script in flock (it takes the lock itself).
@@ -146,8 +163,8 @@ MUTATIONS: list[Mutation] = [
       "dx.segment<3>(rb::kPn) = C_nb.transpose() * v_B;"),
     M("rb-beta-disturbance-axis", "core/src/rigid_body.cpp", "air.V_mps * C_bw.col(1);", "air.V_mps * C_bw.col(2);"),
     # --- airframe.cpp ---
-    M("airframe-qhat-uses-span", "core/src/airframe.cpp", "const double q_hat = omega_B.y() * c / (2.0 * V);",
-      "const double q_hat = omega_B.y() * b / (2.0 * V);"),
+    M("airframe-qhat-drops-half", "core/src/airframe.cpp", "const double q_hat = omega_B.y() * c / (2.0 * V);",
+      "const double q_hat = omega_B.y() * c / V;"),
     M("airframe-CDda-uses-rudder", "core/src/airframe.cpp", "a.CDda * std::abs(da)", "a.CDda * std::abs(dr)"),
     M("airframe-ref-point-moment-sign", "core/src/airframe.cpp", "w.M_B = M_ref + r_ref.cross(w.F_B);",
       "w.M_B = M_ref - r_ref.cross(w.F_B);"),

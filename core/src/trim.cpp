@@ -64,10 +64,7 @@ TrimResult trimLevel(const Airframe& af, const TrimCondition& c) {
     const Vec5u r = trimResidual(af, c, z);
     result.iterations = it;
     result.residual = r.cwiseAbs().maxCoeff();
-    if (result.residual < 1e-12) {
-      result.converged = true;
-      break;
-    }
+    if (result.residual < 1e-12) break;
     Eigen::Matrix<double, 5, 5> Jac;
     for (int j = 0; j < 5; ++j) {
       const double h = 1e-6 * std::max(1.0, std::abs(z[j]));
@@ -78,7 +75,10 @@ TrimResult trimLevel(const Airframe& af, const TrimCondition& c) {
     }
     z -= Jac.partialPivLu().solve(r);
   }
-  if (!result.converged) result.converged = result.residual < 1e-9;
+  // Converged: the equations hold (to 1e-9), and as a level flight: the nose ahead of the
+  // velocity (|alpha| < 90 deg) and the propeller pushing (T >= 0). Far below stall Newton
+  // finds roots that are neither (0.1 m/s: alpha 5440 rad, T -275 N), once reported converged.
+  result.converged = result.residual < 1e-9 && std::abs(z[0]) < 0.5 * kPi && z[2] >= 0.0;
   result.V_mps = c.V_mps;
   result.alpha_rad = z[0];
   result.theta_rad = z[0];

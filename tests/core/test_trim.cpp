@@ -84,22 +84,38 @@ TEST(Trim, UnreachableConditionsReportNotConverged) {
   }
 }
 
+// A level flight: the nose ahead of the velocity and the propeller pushing.
+bool isLevelFlight(const TrimResult& t) { return std::abs(t.alpha_rad) < 0.5 * kPi && t.thrust_N >= 0.0; }
+
 TEST(Trim, ConvergedFlagAgreesWithTheIndependentEquilibriumCheckAcrossSpeeds) {
   // GIVEN speeds from none to far beyond the envelope (the solve is not told which are flyable)
   const Airframe af{AirframeConfig{}};
   int converged = 0, not_converged = 0;
-  for (const double V : {0.0, 1e-3, 0.01, 2.0, 8.0, 22.0, 60.0, 150.0}) {
+  for (const double V : {0.0, 1e-3, 0.01, 0.1, 1.0, 2.0, 8.0, 22.0, 60.0, 150.0}) {
     // WHEN trimmed
     const TrimResult t = trimLevel(af, TrimCondition{V, 100.0});
     // THEN converged is true exactly when the returned state is an equilibrium to 1e-9 (the solve's
-    // tolerance) by the 6-DOF equations evaluated here
+    // tolerance) by the 6-DOF equations evaluated here, and a level flight
     const double defect = equilibriumDefect(af, t, 100.0);
-    EXPECT_EQ(t.converged, defect < 1e-9) << "V " << V << " defect " << defect;
+    EXPECT_EQ(t.converged, defect < 1e-9 && isLevelFlight(t))
+        << "V " << V << " defect " << defect << " alpha " << t.alpha_rad << " rad, T " << t.thrust_N << " N";
     (t.converged ? converged : not_converged)++;
   }
   // (both outcomes occur, so the check has teeth either way)
   EXPECT_GT(converged, 0);
   EXPECT_GT(not_converged, 0);
+}
+
+TEST(Trim, EquationRootsFarBelowStallAreNoTrim) {
+  // GIVEN speeds far below stall, where Newton finds roots of the equations that fly no aircraft
+  // (seen: 0.1 m/s gave alpha 5440 rad with -275 N of thrust, 1 m/s alpha 55 rad with -282 N)
+  const Airframe af{AirframeConfig{}};
+  for (const double V : {0.1, 1.0}) {
+    // WHEN trimmed
+    const TrimResult t = trimLevel(af, TrimCondition{V, 100.0});
+    // THEN the result is not called converged, whatever its residual
+    EXPECT_FALSE(t.converged) << "V " << V << " alpha " << t.alpha_rad << " rad, T " << t.thrust_N << " N";
+  }
 }
 
 }  // namespace

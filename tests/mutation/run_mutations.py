@@ -39,10 +39,10 @@ Results (2026-12-25, 53 mutations):
     (kalman-propagate-drops-Qx, airframe-qhat-drops-half) rerun with --only: 13 killed.  The other 40 were
     killed by tests that are unchanged, so 53 of 53 are killed; EXPECTED_SURVIVORS is empty.
 
-Finding (reported, not fixed: core behaviour unchanged): trimLevel has no physical-range check, so far below
-stall it can report convergence on a mathematical equilibrium that is no flight condition, e.g. V = 0.1 m/s
-"converges" at alpha = 5440 rad with -275 N of thrust (V = 1 m/s: alpha 55 rad, -282 N).  The tests here only
-require the flag to be true exactly when the returned state is an equilibrium of the 6-DOF equations.
+Finding, since fixed: trimLevel had no physical-range check, so far below stall it reported convergence on
+a root of the equations that is no flight condition (V = 0.1 m/s: alpha = 5440 rad with -275 N of thrust;
+V = 1 m/s: alpha 55 rad, -282 N).  A converged trim is now also a level flight (|alpha| < 90 deg, T >= 0);
+Trim.EquationRootsFarBelowStallAreNoTrim and the converged-flag test hold it.
 
 Every build and test run takes /tmp/fcs-heavy.lock (flock, the machine's shared lock for
 heavy jobs) and runs under `nice -n 10`; the lock is released between mutations so other
@@ -169,11 +169,15 @@ MUTATIONS: list[Mutation] = [
     M("airframe-ref-point-moment-sign", "core/src/airframe.cpp", "w.M_B = M_ref + r_ref.cross(w.F_B);",
       "w.M_B = M_ref - r_ref.cross(w.F_B);"),
     # --- trim.cpp: the named one of issue 15 (trim falsely reports convergence) and neighbours ---
-    M("trim-converged-always", "core/src/trim.cpp", "if (!result.converged) result.converged = result.residual < 1e-9;",
-      "if (!result.converged) result.converged = true;"),
-    M("trim-converged-flipped", "core/src/trim.cpp", "result.converged = result.residual < 1e-9;",
-      "result.converged = result.residual > 1e-9;"),
-    M("trim-loose-tolerance", "core/src/trim.cpp", "if (result.residual < 1e-12) {", "if (result.residual < 1e-3) {"),
+    M("trim-converged-always", "core/src/trim.cpp",
+      "result.converged = result.residual < 1e-9 && std::abs(z[0]) < 0.5 * kPi && z[2] >= 0.0;",
+      "result.converged = true;"),
+    M("trim-converged-flipped", "core/src/trim.cpp", "result.converged = result.residual < 1e-9 &&",
+      "result.converged = result.residual > 1e-9 &&"),
+    M("trim-level-flight-check-dropped", "core/src/trim.cpp",
+      "result.converged = result.residual < 1e-9 && std::abs(z[0]) < 0.5 * kPi && z[2] >= 0.0;",
+      "result.converged = result.residual < 1e-9;"),
+    M("trim-loose-tolerance", "core/src/trim.cpp", "if (result.residual < 1e-12) break;", "if (result.residual < 1e-3) break;"),
     M("trim-plant-state-bias-sign", "core/src/trim.cpp", "trim.surface_rad - Vec3::Constant(actuator.bias_rad);",
       "trim.surface_rad + Vec3::Constant(actuator.bias_rad);"),
     M("trim-linearize-B-half-step", "core/src/trim.cpp", "lin.B.col(j) = (f(trim.x, dp) - f(trim.x, dm)) / (2.0 * h);",

@@ -4,7 +4,8 @@
 #     and draws the paper's figures (launch_scripts/plot.sh);
 #  2. flies it through the DDS node set in lockstep, EKF in and out, and prints the
 #     same table computed from the recordings;
-#  3. runs the node set 10 s in realtime and prints its rates and latencies.
+#  3. runs the node set 10 s (FCS_DEMO_REALTIME_S) in realtime with its live view, printing the
+#     dashboard's URL while it flies, then prints its rates and latencies.
 # Results go to ${FCS_DEMO_OUT:-runs/demo}.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -40,16 +41,21 @@ if len(node_set) == len(sim) and all(float(n[a]) == float(s[b]) for n, s in zip(
 PY
 
 echo
-echo "== 3. DDS node set, realtime 10 s at 200 Hz"
-./launch_scripts/private_netns.sh ./launch_scripts/start_nodeset.sh --mode realtime --sensors plant --ekf in \
-  --duration 10 --record "$out/realtime/rec" --run-dir "$out/realtime" --build "$build" >"$out/realtime.log" 2>&1 ||
-  { echo "realtime run failed:"; tail -n 20 "$out/realtime.log"; exit 1; }
+realtime_s=${FCS_DEMO_REALTIME_S:-10}
+echo "== 3. DDS node set, realtime $realtime_s s at 200 Hz"
+# --view: fcs_bridge (the set file's when: view entry); --forward: the host's 127.0.0.1:8765 leads into
+# the set's private network namespace (as root; otherwise the set runs on the host's loopback).
+echo "live view while it flies: http://127.0.0.1:8765/ in a browser on this machine (Foxglove or Lichtblick:"
+echo "  ws://127.0.0.1:8765; docs/live-view.md). Longer: FCS_DEMO_REALTIME_S=120 $0"
+./launch_scripts/private_netns.sh --forward 8765 ./launch_scripts/start_nodeset.sh --mode realtime --sensors plant \
+  --ekf in --duration "$realtime_s" --record "$out/realtime/rec" --run-dir "$out/realtime" --build "$build" --view \
+  >"$out/realtime.log" 2>&1 || { echo "realtime run failed:"; tail -n 20 "$out/realtime.log"; exit 1; }
 python3 - "$out/realtime" <<'PY'
 import csv, sys
 from pathlib import Path
 run = Path(sys.argv[1])
 rows = list(csv.DictReader(open(run / "rec" / "health.csv")))
-for node in sorted({r["node"] for r in rows} - {"fcs_record"}):
+for node in sorted({r["node"] for r in rows} - {"fcs_record", "fcs_bridge"}):
     own = [r for r in rows if r["node"] == node]
     active = [b for a, b in zip(own, own[1:]) if b["steps"] != a["steps"]][1:-1]
     if len(active) < 2:

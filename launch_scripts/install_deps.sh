@@ -15,6 +15,9 @@ packages=(
   cyclonedds-dev cyclonedds-tools  # another vendor's DDS (C library + idlc): tests/dds/test_cyclone_interop.py
   zlib1g-dev libzstd-dev liblz4-dev  # fcs::mcap: CRC32, zstd and lz4 chunks of the MCAP recordings
   slurm-wlm munge  # a one-node Slurm (slurmctld, slurmd, sbatch, sacct) + its auth: tests/slurm/test_montecarlo_slurm.py
+  libjs-dygraphs  # fcs_bridge's dashboard draws with it (served from /usr/share/javascript/dygraphs)
+  chromium  # the dashboard's browser test, headless (tests/dashboard; playwright-core from npm drives it)
+  socat  # private_netns.sh --forward: the host's 127.0.0.1:8765 into the set's namespace (demo.sh's live view)
 )
 # tests/mcap reads our MCAP files with npm's @mcap/core: Debian's nodejs + npm, unless a
 # Node.js with npm is there already (another vendor's nodejs package conflicts with Debian's npm).

@@ -8,7 +8,7 @@
 #       --sensors plant|replay:FILE|external | --set NAME|FILE   --ekf in|out
 #       [--duration S] [--record DIR] [--domain N] [--config DIR]
 #       [--build DIR] [--run-dir DIR] [--secure DIR] [--respawn]
-#       [--standby controller,ekf] [--vehicle NAME]
+#       [--standby controller,ekf] [--vehicle NAME] [--view]
 #
 # See usage() below, or run it with --help.
 set -euo pipefail
@@ -23,7 +23,7 @@ usage: launch_scripts/start_nodeset.sh --mode lockstep|realtime
            --sensors plant|replay:FILE|external | --set NAME|FILE   --ekf in|out
            [--duration S] [--record DIR] [--domain N] [--config DIR]
            [--build DIR] [--run-dir DIR] [--secure DIR] [--respawn]
-           [--standby controller,ekf] [--vehicle NAME]
+           [--standby controller,ekf] [--vehicle NAME] [--view]
 
 Starts a node set through fcs_launch (BUILD/nodes/fcs_launch run; docs/node-sets.md):
 the set's nodes, the sensor source last, each with its log (stdout + stderr) and PID
@@ -47,6 +47,10 @@ stop_nodeset.sh). The sets are declared in config/nodesets/*.yaml.
                             run ends by itself
   --record DIR              also run the set's recorder, fcs_record --out DIR (the source
                             waits for it)
+  --view                    also run the set's live view, fcs_bridge (when: view in the set
+                            file): the dashboard at http://127.0.0.1:8765/ and Foxglove's
+                            WebSocket ws://127.0.0.1:8765 (docs/live-view.md); the source
+                            does not wait for it
   --domain N                DDS domain id, 0..232 (default 0)
   --config DIR              config directory (default: the nodes' built-in one,
                             config/ of the source tree)
@@ -124,7 +128,7 @@ declare -A allowed=(
 
 # ---------------------------------------------------------------- arguments
 mode="" sensors="" set="" ekf="" duration="" record="" domain=0 config="" build=build run_dir="" respawn=0
-secure="" standby="" vehicle=""
+secure="" standby="" vehicle="" view=0
 while (($# > 0)); do
   opt=$1 val="" inline=0
   if [[ $opt == --*=* ]]; then
@@ -141,6 +145,12 @@ while (($# > 0)); do
       shift
       continue
       ;;
+    --view)
+      ((!inline)) || usage_error "--view takes no value (got '--view=$val')"
+      view=1
+      shift
+      continue
+      ;;
     --mode | --sensors | --set | --ekf | --duration | --record | --domain | --config | --build | --run-dir | --secure | --standby | --vehicle)
       if ((!inline)); then
         if (($# < 2)) || [[ $2 == --* ]]; then
@@ -151,7 +161,7 @@ while (($# > 0)); do
       fi
       ;;
     -*)
-      usage_error "unknown option '$opt' (allowed: --mode --sensors --set --ekf --duration --record --domain --config --build --run-dir --secure --standby --vehicle --respawn --help)"
+      usage_error "unknown option '$opt' (allowed: --mode --sensors --set --ekf --duration --record --domain --config --build --run-dir --secure --standby --vehicle --respawn --view --help)"
       ;;
     *) usage_error "unexpected argument '$opt' (the script takes options only; see --help)" ;;
   esac
@@ -278,5 +288,6 @@ args=(run "${launch_set[@]}" --mode "$mode" --ekf "$ekf" --domain "$((10#$domain
 [[ -n $secure ]] && args+=(--secure "$secure")
 [[ -n $vehicle ]] && args+=(--vehicle "$vehicle")
 [[ -n $standby_nodes ]] && args+=(--standby "$standby_nodes")
+((view)) && args+=(--view)
 ((respawn)) && args+=(--respawn --respawn-max-attempts "$((10#$respawn_max))")
 exec "$bin_dir/fcs_launch" "${args[@]}"

@@ -509,7 +509,13 @@ class Generator {
 }  // namespace
 
 std::string composeFile(const NodeSet& set, const ComposeOptions& options) {
-  return Generator(set, options).text();
+  // The live view (when: view) is not a service: the set's network namespace has loopback only
+  // (network_mode: none), so nothing outside could reach its port.
+  NodeSet services = set;
+  services.nodes.erase(std::remove_if(services.nodes.begin(), services.nodes.end(),
+                                      [](const NodeDecl& d) { return d.needs_view; }),
+                       services.nodes.end());
+  return Generator(services, options).text();
 }
 
 int writeComposeFile(const NodeSet& set, const std::string& set_arg, const std::vector<std::string>& vars,

@@ -69,6 +69,9 @@ int main(int argc, char** argv) {
                   "in sim seconds (default: the scenario's duration_s)")
       ->check(CLI::Range(0.0, 86400.0));
   run->add_option("--record", o.record_dir, "also start the set's recorder (when: record) writing here");
+  run->add_flag("--view", o.view,
+                "also start the set's live view (when: view): fcs_bridge, the dashboard and Foxglove's WebSocket at "
+                "http://127.0.0.1:8765/ (docs/live-view.md)");
   run->add_option("--domain", o.domain, "DDS domain id")->check(CLI::Range(0, 232));
   run->add_option("--vehicle", o.vehicle, "every node's --vehicle (its DDS partition, docs/fleets.md)");
   run->add_option("--config", config_dir, "config directory of every node (default: theirs)")->check(CLI::ExistingDirectory);

@@ -99,8 +99,11 @@ class Parser {
     if (n["source"]) d.source = flag(n["source"], where + " source");
     if (n["when"]) {
       const std::string when = text(n["when"], where + " when");
-      if (when != "record") fail(n["when"], where + ": bad when '" + when + "': allowed record (started only with --record)");
-      d.needs_record = true;
+      if (when != "record" && when != "view")
+        fail(n["when"], where + ": bad when '" + when +
+                            "': allowed record (started only with --record) or view (started only with --view)");
+      d.needs_record = when == "record";
+      d.needs_view = when == "view";
     }
     if (n["restart"]) {
       const std::string r = text(n["restart"], where + " restart");

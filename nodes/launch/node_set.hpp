@@ -21,6 +21,7 @@ struct NodeDecl {
   Role role = Role::kFlight;
   bool source = false;                  ///< the sensor source: started last, waits for every other node
   bool needs_record = false;            ///< started only with --record (when: record)
+  bool needs_view = false;              ///< started only with --view (when: view): the live view, fcs_bridge
   bool restart = true;                  ///< restart: on-failure (default) or never, under --respawn
   /// fcs_options: true (default): it takes the options of every fcs node (--mode --domain
   /// --config --duration --vehicle), added by the launcher, and reports on fcs/health;

@@ -167,12 +167,14 @@ class Launcher {
     const std::vector<const NodeDecl*> decls = declarations();
     std::vector<std::string> expect;
     for (const NodeDecl* d : decls)
-      if (!d->source && (!d->needs_record || !o_.record_dir.empty())) expect.push_back(d->name);
+      // (the source never waits for a viewer: a live view that joins late misses the first samples, no more)
+      if (!d->source && !d->needs_view && (!d->needs_record || !o_.record_dir.empty())) expect.push_back(d->name);
     std::string expect_csv;
     for (const std::string& e : expect) expect_csv += (expect_csv.empty() ? "" : ",") + e;
     for (const NodeDecl* decl : decls) {
       const NodeDecl& d = *decl;
       if (d.needs_record && o_.record_dir.empty()) continue;
+      if (d.needs_view && !o_.view) continue;
       Proc p;
       p.decl = &d;
       p.argv = {exe_of.at(d.exe).string()};

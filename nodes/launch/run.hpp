@@ -16,6 +16,7 @@ struct RunOptions {
   std::string ekf = "in";                ///< the controller's feed
   std::optional<double> duration_s;      ///< realtime: every node runs this long (none or 0: until stopped)
   std::filesystem::path record_dir;      ///< nodes with `when: record` run with ${record} = this
+  bool view = false;                     ///< --view: also the nodes with `when: view` (the live view)
   int domain = 0;
   std::string vehicle;                   ///< --vehicle of every node
   std::filesystem::path config_dir;      ///< --config of every node (empty: the nodes' default)

@@ -28,6 +28,15 @@ nodes:
     args: [--out, "${record}"]
     subscribes: [fcs/sensors/clean, fcs/sensors/measured, fcs/estimate, fcs/reference, fcs/actuators/command,
                  fcs/controller/status, fcs/health]
+  # The live view (fcs_launch run --view, start_nodeset.sh --view): fcs_bridge serves the dashboard
+  # and Foxglove's WebSocket protocol on http://127.0.0.1:8765/ (docs/live-view.md). It only reads;
+  # the source does not wait for it, and its death never stops the flight.
+  - name: fcs_bridge
+    role: monitor
+    when: view
+    restart: on-failure
+    subscribes: [fcs/clock, fcs/plant/truth, fcs/sensors/clean, fcs/sensors/measured, fcs/estimate, fcs/reference,
+                 fcs/actuators/command, fcs/controller/status, fcs/health, fcs/noise/faults]
   # Not an fcs node: it takes its own options only (fcs_options: false), and it ends when its
   # file does, which ends the run.
   - name: fcs_sensor_publisher

@@ -211,6 +211,9 @@ class CheckRefusesBadSets(unittest.TestCase):
         text = self.BASE.replace("    publishes: [fcs/reference]\n", "    publishes: [fcs/referense]\n")
         self.assertRefused(text, self.line_of(text, "    publishes: [fcs/referense]"), "unknown topic 'fcs/referense'",
                            "allowed: fcs/clock")
+        text = self.BASE.replace("    when: view\n", "    when: always\n")
+        self.assertRefused(text, self.line_of(text, "    when: always"), "bad when 'always'",
+                           "allowed record (started only with --record) or view (started only with --view)")
 
     def test_an_argument_without_a_value_is_refused_before_anything_starts(self):
         tmp = Path(tempfile.mkdtemp(prefix="fcs_launch_check_"))
@@ -301,6 +304,7 @@ class Supervision(LaunchTest):
         os.kill(pids_of(self.tmp / "run")["fcs_record"], signal.SIGKILL)
         self.assertEqual(p.wait(timeout=60), 0, self.output())
         self.assertIn("monitor fcs_record was killed by SIGKILL (exit 137): the flight goes on", self.output())
+        self.assertNotIn("fcs_bridge", (self.tmp / "run" / "commands.txt").read_text(), "the live view without --view")
         # 8 s at 200 Hz, from step 0 (which waits for every node's READY)
         self.assertGreater(self.summary_steps("fcs_plant_node"), 0.95 * 8 * 200)
         self.assertGreater(self.summary_steps("fcs_controller_node"), 0.95 * 8 * 200)

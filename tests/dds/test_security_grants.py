@@ -112,7 +112,7 @@ class Grants(unittest.TestCase):
         got = read_grants(self.tmp / "g")
         self.assertEqual(sorted(got), sorted([
             "fcs_plant_node", "fcs_noise_node", "fcs_ekf_node", "fcs_controller_node", "fcs_reference_node",
-            "fcs_controller_node_standby", "fcs_ekf_node_standby", "fcs_record", "fcs_echo", "fcs_topics",
+            "fcs_controller_node_standby", "fcs_ekf_node_standby", "fcs_record", "fcs_bridge", "fcs_echo", "fcs_topics",
             "fcs_top", "fcs_replay", "fcs_sensor_publisher", "fcs_fault", "fcs_intruder", "fcs_launch"]))
         union = {}
         for f in files:  # a name in several sets gets the union of its declarations

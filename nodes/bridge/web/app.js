@@ -102,7 +102,7 @@
   // ---- the charts' buffers ----------------------------------------------------------------
   function sampleTimeNs(obj, frameTsNs) {
     const s = obj['header.sample_stamp_ns'];
-    return typeof s === 'number' && s > 0 ? s : Number(frameTsNs);
+    return typeof s === 'number' ? s : Number(frameTsNs);
   }
 
   function put(chart, index, tNs, value) {
@@ -199,6 +199,7 @@
   let ws = null;
   let backoff = FIRST_BACKOFF_MS;
   let reconnectTimer = null;
+  let failures = 0;             // attempts in a row that did not open
   let channels = new Map();     // channel id -> topic (the current connection's advertise)
   let subs = new Map();         // subscription id -> topic
   let nextSubId = 1;
@@ -235,6 +236,7 @@
       if (ws !== sock) return;
       stats.connects++;
       backoff = FIRST_BACKOFF_MS;
+      failures = 0;
       stats.lastMessageAt = performance.now();
       setConn('open', 'connected');
       event(0, `connected to ${location.host}` + (stats.connects > 1 ? ` (connection ${stats.connects})` : ''));
@@ -253,8 +255,11 @@
     if (reconnectTimer) return;
     const delay = backoff;
     backoff = Math.min(MAX_BACKOFF_MS, backoff * 2);
-    setConn('reconnecting', `${why}; reconnecting in ${(delay / 1000).toFixed(2)} s`);
-    event(1, `${why}; reconnecting in ${(delay / 1000).toFixed(2)} s`);
+    failures++;
+    setConn('reconnecting', `${why}; reconnecting in ${(delay / 1000).toFixed(2)} s` +
+      (failures > 1 ? ` (attempt ${failures})` : ''));
+    // (the list says when a connection is lost, not every attempt of a bridge that is down)
+    if (failures === 1 || failures % 60 === 0) event(1, `${why}; reconnecting every ${MAX_BACKOFF_MS / 1000} s at most`);
     reconnectTimer = setTimeout(connect, delay);
   }
 

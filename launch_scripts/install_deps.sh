@@ -10,12 +10,12 @@ packages=(
   libeigen3-dev libyaml-cpp-dev libcli11-dev libspdlog-dev
   libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev
   python3 python3-matplotlib
+  libboost-dev libjs-dygraphs  # fcs_bridge: Boost.Beast/Asio (HTTP, WebSocket); the dashboard's charts (served from /usr/share/javascript)
   libncurses-dev tmux  # fcs_top's screen (ncurses); its test drives it in tmux (tests/dds/test_top.py)
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools libssl-dev openssl iproute2
   cyclonedds-dev cyclonedds-tools  # another vendor's DDS (C library + idlc): tests/dds/test_cyclone_interop.py
   zlib1g-dev libzstd-dev liblz4-dev  # fcs::mcap: CRC32, zstd and lz4 chunks of the MCAP recordings
   slurm-wlm munge  # a one-node Slurm (slurmctld, slurmd, sbatch, sacct) + its auth: tests/slurm/test_montecarlo_slurm.py
-  libjs-dygraphs  # fcs_bridge's dashboard draws with it (served from /usr/share/javascript/dygraphs)
   chromium  # the dashboard's browser test, headless (tests/dashboard; playwright-core from npm drives it)
   socat  # private_netns.sh --forward: the host's 127.0.0.1:8765 into the set's namespace (demo.sh's live view)
 )

@@ -17,7 +17,8 @@ import { readFileSync } from 'node:fs';
 const args = { 'watch-s': '3', 'fps-s': '5', 'shot-after-s': '0' };
 for (let i = 2; i < process.argv.length; i += 2) args[process.argv[i].replace(/^--/, '')] = process.argv[i + 1];
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
-const report = { errors: [] };
+const report = { errors: [], expected_console: [] };
+let bridgeDown = false;  // after the kill: Chromium logs each refused reconnect as a console error
 
 // Chromium on a machine without a network: no sandbox (root), no GPU, no connections
 // of its own (background networking, updates, sync): it reaches the page and nothing else.
@@ -54,7 +55,15 @@ const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', hea
 try {
   const page = await browser.newPage({ viewport: { width: 1680, height: 1000 } });
   page.on('pageerror', (e) => report.errors.push('pageerror: ' + e.message));
-  page.on('console', (m) => { if (m.type() === 'error') report.errors.push('console: ' + m.text()); });
+  page.on('console', (m) => {
+    if (m.type() !== 'error') return;
+    if (bridgeDown && /^WebSocket connection to .* failed: .*ERR_CONNECTION_REFUSED/.test(m.text())) {
+      report.expected_console.push(m.text());
+    } else {
+      report.errors.push('console: ' + m.text());
+    }
+  });
+  page.on('response', (r) => { if (r.status() >= 400) report.errors.push(`HTTP ${r.status()}: ${r.url()}`); });
   page.on('requestfailed', (r) => report.errors.push(`requestfailed: ${r.url()} ${r.failure()?.errorText}`));
   const t0 = Date.now();
   const resp = await page.goto(args.url, { waitUntil: 'load', timeout: 15000 });
@@ -94,6 +103,7 @@ try {
     if (!cmd.endsWith('/fcs_bridge')) throw new Error(`pid ${pid} of ${args['kill-pidfile']} runs ${cmd}, not fcs_bridge`);
     const before = await snapshot(page);
     const tKill = Date.now();
+    bridgeDown = true;
     process.kill(pid, 'SIGKILL');
     report.killed_pid = pid;
     report.closed_ms = await waitFor(page, 'the page saw the connection close', () =>
@@ -102,6 +112,7 @@ try {
     report.reopened_ms = await waitFor(page, 'the page reconnected', () =>
       document.getElementById('conn-state').dataset.state === 'open', null, 20000) + report.closed_ms;
     const reopened = await snapshot(page);
+    bridgeDown = false;
     await waitFor(page, 'samples again after the reconnect', (n) => window.fcsStats.messages > n + 200,
       reopened.stats.messages, 10000);
     await sleep(1000);  // (fcs/health: every node reports again, 10 Hz)

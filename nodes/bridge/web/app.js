@@ -15,7 +15,7 @@
 
 (function () {
   const WINDOW_S = 30;        // the charts' window of sample time
-  const BUCKET_MS = 40;       // one chart row per 40 ms of sample time (25 rows/s of 200 Hz input)
+  const BUCKET_MS = 50;       // one chart row per 50 ms of sample time (20 rows/s of 200 Hz input)
   const DRAW_MIN_MS = 50;     // at most 20 redraws a second
   const TABLE_MIN_MS = 200;   // the node table: 5 Hz is plenty to read
   const LOST_MS = 400;        // a node without a report for 4 of its 10 Hz reports is LOST (as fcs_top)
@@ -91,8 +91,12 @@
   });
   const wanted = new Set([...byTopic.keys(), T.health, T.status, T.command]);
 
-  let t0Ns = null;            // sample time of x = 0 s (the first sample seen)
+  // x is the sample time in s: header.sample_stamp_ns, the time since the run started in the
+  // shipped sets (the plant's, a replay's); a source that stamps the wall clock (ns since the
+  // epoch) is shown from its first sample on.
+  let t0Ns = null;
   let newestBucket = -Infinity;
+  let newestNs = -Infinity;
   const nodes = new Map();    // node name -> {health, at (performance.now())}
   const modes = new Map();    // controller strength (2 primary, 1 standby) -> mode
   const latest = { phi: null, alpha: null, beta: null, phiRef: null, mode: null };
@@ -106,7 +110,8 @@
   }
 
   function put(chart, index, tNs, value) {
-    if (t0Ns === null || tNs < t0Ns - 5e9) resetTime(tNs);  // the first sample, or a new set's clock
+    if (t0Ns === null || tNs < newestNs - 5e9) resetTime(tNs);  // the first sample, or a new run's clock
+    if (tNs > newestNs) newestNs = tNs;
     const bucket = Math.floor((tNs - t0Ns) / (BUCKET_MS * 1e6));
     const { rows, buckets } = chart;
     let at = buckets.length - 1;
@@ -130,8 +135,9 @@
   }
 
   function resetTime(tNs) {
-    t0Ns = tNs;
+    t0Ns = tNs > 1e17 ? tNs : 0;
     newestBucket = -Infinity;
+    newestNs = -Infinity;
     for (const c of charts) { c.rows.length = 0; c.buckets.length = 0; c.dirty = true; }
   }
 
@@ -349,25 +355,46 @@
   }
 
   // ---- drawing ----------------------------------------------------------------------------
+  // Each chart's title and legend are the page's own HTML, made once: dygraphs' own title and
+  // 'always' legend are rebuilt at every redraw, which at 20 Hz and 11 charts costs more than
+  // the lines. Hovering a chart shows the values (dygraphs' legend on mouse-over).
+  function makeHead(c) {
+    const head = document.createElement('div');
+    head.className = 'chart-head';
+    const title = document.createElement('b');
+    title.textContent = c.title;
+    head.append(title, ` (${c.unit}) `);
+    for (const [label, , , , style] of c.series) {
+      const key = document.createElement('span');
+      key.className = 'key';
+      key.style.setProperty('--key-color', style.color);
+      if (style.strokePattern) key.classList.add('dashed');
+      key.textContent = label;
+      head.append(key);
+    }
+    const box = document.createElement('div');  // (one cell of the row's grid: the head above the chart)
+    c.div.replaceWith(box);
+    box.append(head, c.div);
+  }
+  charts.forEach(makeHead);
+
   function makeGraph(c, range) {
     const series = {};
     c.series.forEach(([label, , , , style]) => { series[label] = style; });
     return new Dygraph(c.div, c.rows, {
       labels: ['t (s)', ...c.series.map((s) => s[0])],
       series,
-      title: c.title,
-      ylabel: c.small ? '' : c.unit,
-      xlabel: c.small ? '' : 't (s)',
       connectSeparatedPoints: true,
-      legend: 'always',
+      legend: 'onmouseover',
       labelsSeparateLines: false,
       labelsKMB: false,
       strokeWidth: 1.2,
       drawPoints: false,
       animatedZooms: false,
       interactionModel: {},   // a live view: no zoom by drag
-      axes: { x: { valueFormatter: (x) => x.toFixed(2) + ' s' },
-              y: { valueFormatter: (y) => (y === null ? '-' : y.toFixed(2)) } },
+      axes: { x: { valueFormatter: (x) => x.toFixed(2) + ' s', pixelsPerLabel: 60 },
+              y: { valueFormatter: (y) => (y === null ? '-' : y.toFixed(2)), pixelsPerLabel: 28,
+                   axisLabelWidth: 40 } },
       rightGap: 4,
       dateWindow: range,
     });
@@ -375,7 +402,9 @@
 
   function drawCharts() {
     const xMax = newestBucket * BUCKET_MS / 1000;
-    const range = [Math.max(0, xMax - WINDOW_S), Math.max(xMax, 1)];
+    const firsts = charts.filter((c) => c.rows.length).map((c) => c.rows[0][0]);
+    const xMin = firsts.length ? Math.min(...firsts) : 0;
+    const range = [Math.max(xMin, xMax - WINDOW_S), Math.max(xMax, xMin + 1)];
     if (typeof Dygraph === 'undefined') return;
     for (const c of charts) {
       if (!c.dirty || c.rows.length < 2) continue;
@@ -450,7 +479,7 @@
       const t = performance.now();
       drawCharts();
       drawReadouts();
-      if (now - lastTable >= TABLE_MIN_MS) { lastTable = now; drawTable(now); }
+      if (now - lastTable >= TABLE_MIN_MS) { lastTable = now; drawTable(performance.now()); }
       const ms = performance.now() - t;
       stats.framesDrawn++;
       stats.drawMsTotal += ms;

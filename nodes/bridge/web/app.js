@@ -43,10 +43,10 @@
       ['measured', T.measured, 'phi_rad', DEG, MEAS], ['truth', T.truth, 'x[6]', DEG, TRUE]] },
     { id: 'chart-alpha', title: 'angle of attack α', unit: 'deg', series: [
       ['y_r', T.reference, 'alpha_rad', DEG, REF], ['y_c', T.status, 'y_c[1]', DEG, CMD],
-      ['measured', T.measured, 'alpha_rad', DEG, MEAS], ['truth', T.truth, 'alpha_rad', DEG, TRUE]] },
+      ['truth', T.truth, 'alpha_rad', DEG, TRUE]] },  // (its noisy measurement: the EKF row)
     { id: 'chart-beta', title: 'sideslip β', unit: 'deg', series: [
       ['y_r', T.reference, 'beta_rad', DEG, REF], ['y_c', T.status, 'y_c[2]', DEG, CMD],
-      ['measured', T.measured, 'beta_rad', DEG, MEAS], ['truth', T.truth, 'beta_rad', DEG, TRUE]] },
+      ['truth', T.truth, 'beta_rad', DEG, TRUE]] },
   ];
   ['aileron', 'elevator', 'rudder'].forEach((name, i) => CHARTS.push({
     id: 'chart-' + name, title: name, unit: 'deg', series: [

@@ -24,7 +24,7 @@ nodes:
     role: monitor
     when: record
     restart: on-failure  # a monitor: its death never stops the flight; restarted (--respawn) it writes RECORD/restart-N/
-    args: [--out, "${record}"]
+    args: [--out, "${record}", --format, "${record_format}"]   # fcs_launch --record-format: mcap (default) or csv
     subscribes: [fcs/plant/truth, fcs/sensors/clean, fcs/sensors/measured, fcs/estimate, fcs/reference,
                  fcs/actuators/command, fcs/controller/status, fcs/health]
   # The live view (fcs_launch run --view, start_nodeset.sh --view): fcs_bridge serves the dashboard
@@ -34,6 +34,7 @@ nodes:
     role: monitor
     when: view
     restart: on-failure
+    args: [--sched, other]  # a viewer: no SCHED_FIFO thread beside the flight nodes' executors
     subscribes: [fcs/clock, fcs/plant/truth, fcs/sensors/clean, fcs/sensors/measured, fcs/estimate, fcs/reference,
                  fcs/actuators/command, fcs/controller/status, fcs/health, fcs/noise/faults]
   # The sensor source: started last; it sends step 0 once every node above is READY.

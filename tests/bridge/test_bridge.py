@@ -2,10 +2,12 @@
 """fcs_bridge against clients (label dds; each case in a network namespace of its own, on its
 own domain, so that the timing-free ones run in parallel):
   Live      a realtime set (plant, noise, EKF, controller, reference) with fcs_record (CSV) and
-            the bridge: @foxglove/ws-protocol's FoxgloveClient over `ws` (live_client.mjs,
+            the bridge, every one a DDS-Security participant (make_security.sh: the bridge's
+            identity and its subscribe-only grants from config/nodesets/tools.yaml): @foxglove/ws-protocol's FoxgloveClient over `ws` (live_client.mjs,
             installed by `npm ci` from the committed package-lock.json) lists the channels,
             subscribes to all and decodes every message with @foxglove/omgidl-serialization
-            from the advertised schemas; 3 s of fcs/actuators/command arrive without a gap
+            from the advertised schemas (--topics leaves fcs/noise/faults out, --max-rate-hz
+            sends fcs/plant/truth at 50 Hz); 3 s of fcs/actuators/command arrive without a gap
             (every step once) and equal, sample for sample by header.seq, what fcs_record
             recorded; the ?encoding=json connection's objects equal the CDR-decoded samples.
   Stalled   a client that completes the handshake, subscribes to everything and never reads:
@@ -14,7 +16,7 @@ own domain, so that the timing-free ones run in parallel):
             case (RUN_SERIAL); as tests/dds/test_realtime.py, a flight during which a bare
             control loop could not keep time either is skipped rather than failed.
   BadInput  malformed JSON, an unknown op, a subscribe to an unknown channel, a duplicate
-            subscription id, a binary frame, a 16 MiB frame, a wrong or missing subprotocol, a
+            subscription id, 65 subscriptions (64 is the most), a binary frame, a 16 MiB frame, a wrong or missing subprotocol, a
             wrong or missing token, a bad encoding, a path out of the web directory, garbage
             instead of HTTP, and 1,000 connect/disconnect cycles: each gets an error status, an
             HTTP error or a close naming it, another client stays served throughout, and the
@@ -24,6 +26,7 @@ import fcntl
 import json
 import os
 import shutil
+import signal
 import socket
 import subprocess
 import sys
@@ -48,6 +51,8 @@ NODE_NAMES = [f"fcs_{n}_node" for n in NODES] + ["fcs_plant_node"]
 RATE_HZ, RATE_TOL_HZ = 200.0, 2.0  # 200 Hz +- 1 %
 HOST_MISS_SHARE = 0.005            # as tests/dds/test_realtime.py
 CHANNELS = 10                      # kTopicTable
+LIVE_TOPICS = ["fcs/clock", "fcs/plant/truth", "fcs/sensors/clean", "fcs/sensors/measured", "fcs/estimate",
+               "fcs/reference", "fcs/actuators/command", "fcs/controller/status", "fcs/health"]
 
 
 def clients_dir():
@@ -67,6 +72,17 @@ def clients_dir():
     return d
 
 
+class SecureProcesses(NodeProcesses):
+    """Every process started with --secure DIR."""
+
+    def __init__(self, *args, secure, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.secure = secure
+
+    def start(self, name, *args, **kwargs):
+        return super().start(name, *args, "--secure", str(self.secure), **kwargs)
+
+
 def start_bridge(ns, *args):
     ns.start("fcs_bridge", "--mode", "realtime", "--sched", "other", "--port", str(PORT), *args)
     wait_for_log(ns, "fcs_bridge", "serving http://", timeout=30)
@@ -75,7 +91,8 @@ def start_bridge(ns, *args):
 
 def start_set(ns, flight_s, *expect):
     """The realtime set with fcs_record (CSV, every topic) for flight_s of plant time."""
-    ns.start("fcs_record", "--mode", "realtime", "--duration", str(flight_s + 8), "--out", str(ns.run_dir / "rec"))
+    ns.start("fcs_record", "--format", "csv", "--mode", "realtime", "--duration", str(flight_s + 8),
+             "--out", str(ns.run_dir / "rec"))
     for node in NODES:
         ns.start_node(node, "--duration", str(flight_s + 4))
     ns.start_node("plant", "--duration", str(flight_s), "--expect", *[f"fcs_{n}_node" for n in NODES], "fcs_record",
@@ -84,10 +101,18 @@ def start_set(ns, flight_s, *expect):
 
 
 def end_set(ns, flight_s):
-    for name in ["fcs_plant_node", *[f"fcs_{n}_node" for n in NODES], "fcs_record", "fcs_bridge"]:
-        if name in ns.procs:
-            rc = ns.wait(name, timeout=flight_s + 40)
-            assert rc == 0, f"{name} exited {rc}:\n{ns.log(name)[-3000:]}"
+    """Once the plant has flown: the others are stopped (SIGTERM ends a realtime node's run with
+    exit 0), the nodes first, then the recorder (their last reports recorded), then the bridge."""
+    rc = ns.wait("fcs_plant_node", timeout=flight_s + 40)
+    assert rc == 0, f"fcs_plant_node exited {rc}:\n{ns.log('fcs_plant_node')[-3000:]}"
+    for group in ([f"fcs_{n}_node" for n in NODES], ["fcs_record"], ["fcs_bridge"]):
+        for name in group:
+            if name in ns.procs:
+                ns.procs[name].send_signal(signal.SIGTERM)
+        for name in group:
+            if name in ns.procs:
+                rc = ns.wait(name, timeout=30)
+                assert rc == 0, f"{name} exited {rc}:\n{ns.log(name)[-3000:]}"
 
 
 def proc_status(pid):
@@ -100,8 +125,13 @@ def proc_status(pid):
 
 def inner_live(run_dir, domain):
     flight_s = 6
-    with NodeProcesses(ARGS.bin_dir, run_dir, domain, mode="realtime") as ns:
-        start_bridge(ns, "--duration", str(flight_s + 10))
+    secure = run_dir / "sec"
+    subprocess.run([str(HERE.parents[1] / "launch_scripts" / "make_security.sh"), "--build",
+                    str(Path(ARGS.bin_dir).parent), str(secure)], check=True, stdout=subprocess.DEVNULL, timeout=120)
+    with SecureProcesses(ARGS.bin_dir, run_dir, domain, mode="realtime", secure=secure) as ns:
+        # Every topic but the operator's fault commands (--topics), the truth at a quarter of its rate.
+        start_bridge(ns, "--duration", str(flight_s + 10), "--topics", ",".join(LIVE_TOPICS),
+                     "--max-rate-hz", "fcs/plant/truth=50")
         start_set(ns, flight_s, "fcs_bridge")
         p = subprocess.run(["node", str(clients_dir() / "live_client.mjs"), f"ws://127.0.0.1:{PORT}/", "3",
                             str(run_dir / "client.json")], capture_output=True, text=True, timeout=120)
@@ -172,6 +202,8 @@ def inner_bad_input(run_dir, domain):
         report["duplicate_id"] = status_of([text({"op": "subscribe", "subscriptions": [{"id": 1, "channelId": 1}]}),
                                             text({"op": "subscribe", "subscriptions": [{"id": 1, "channelId": 2}]})])
         report["binary"] = status_of([ws_raw.frame(b"\x01\x00\x00\x00", 0x2)])
+        report["too_many"] = status_of([text({"op": "subscribe",
+                                              "subscriptions": [{"id": i, "channelId": 1} for i in range(65)]})])
         report["bad_subscribe"] = status_of([text({"op": "subscribe", "subscriptions": [{"id": "a", "channelId": 1}]})])
 
         # A 16 MiB frame: closed (1009, message too big) after its header, without reading it all.
@@ -268,7 +300,7 @@ class Bridge(unittest.TestCase):
             conn = c[mode]
             self.assertEqual(conn["serverInfo"]["name"], "fcs_bridge")
             self.assertIn("time", conn["serverInfo"]["capabilities"])
-            self.assertEqual(len(conn["channels"]), CHANNELS, mode)
+            self.assertEqual([ch["topic"] for ch in conn["channels"]], LIVE_TOPICS, f"{mode}: --topics")
             self.assertTrue(all(ch["encoding"] == encoding and ch["schemaEncoding"] == schema and
                                 ch["schemaName"].startswith("fcs::msg::") for ch in conn["channels"]), conn["channels"])
             self.assertEqual(conn["decodeErrors"], [], mode)
@@ -298,6 +330,9 @@ class Bridge(unittest.TestCase):
                 got = float(v) if isinstance(v, float) or k.startswith("delta") else int(v)
                 self.assertEqual(got, float(want) if isinstance(got, float) else int(want), f"seq {f['header.seq']} {k}")
         # The JSON channels: the same samples.
+        # --max-rate-hz fcs/plant/truth=50: a quarter of the 200 Hz samples (counted in the same window).
+        ratio = c["counts"]["cdr"]["fcs/plant/truth"] / c["counts"]["cdr"]["fcs/actuators/command"]
+        self.assertTrue(0.2 < ratio < 0.3, f"fcs/plant/truth limited to 50 Hz: {ratio:.3f} of the commands' count")
         self.assertEqual(c["mismatches"], [])
         self.assertGreater(c["compared"], 1000)
         print(f"{c['compared']} JSON objects equal to their CDR-decoded samples; counts {c['counts']['cdr']}")
@@ -328,7 +363,8 @@ class Bridge(unittest.TestCase):
     def test_bad_input(self):
         self.inner("bad_input", 120)
         r = json.loads((self.tmp / "report.json").read_text())
-        errors = {k: r[k] for k in ("malformed", "unknown_op", "unknown_channel", "duplicate_id", "binary", "bad_subscribe")}
+        errors = {k: r[k] for k in ("malformed", "unknown_op", "unknown_channel", "duplicate_id", "binary", "bad_subscribe",
+                                    "too_many")}
         for k, s in errors.items():
             self.assertEqual((s["op"], s["level"]), ("status", 2), k)
         self.assertIn("malformed JSON", r["malformed"]["message"])
@@ -338,6 +374,7 @@ class Bridge(unittest.TestCase):
         self.assertIn("subscription id 1 is in use", r["duplicate_id"]["message"])
         self.assertIn("read-only", r["binary"]["message"])
         self.assertIn("'id'", r["bad_subscribe"]["message"])
+        self.assertIn("at most 64 subscriptions per client (subscription 64 refused)", r["too_many"]["message"])
         self.assertEqual(r["big"]["code"], 1009, r["big"])  # message too big
         for k in ("wrong_protocol", "no_protocol"):
             self.assertEqual(r[k]["status"], 400, k)

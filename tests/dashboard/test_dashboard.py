@@ -4,7 +4,7 @@
 never downloads a browser) through tests/dashboard/dashboard.mjs.
 
 The realtime sim set flies as a user starts it with the live view: `fcs_launch run --set sim
---mode realtime --record DIR --view --respawn` (plant, noise, EKF, controller, reference,
+--mode realtime --record DIR --record-format csv --view --respawn` (plant, noise, EKF, controller, reference,
 fcs_record and fcs_bridge), in a network namespace of its own on its own domain. The page,
 loaded from the bridge (http://127.0.0.1:PORT/ inside the namespace):
   - 3 s after the load shows the five flight nodes RUNNING in its node table, and its φ
@@ -65,7 +65,8 @@ def inner(run_dir, domain):
     report = {}
     with NodeProcesses(ARGS.bin_dir, run_dir, domain, mode="realtime") as ns:
         t_start = time.monotonic()
-        ns.launch("sim", "--ekf", "in", "--record", str(run_dir / "rec"), "--view", "--respawn")
+        ns.launch("sim", "--ekf", "in", "--record", str(run_dir / "rec"), "--record-format", "csv", "--view",
+                  "--respawn")
         launch_log = run_dir / "fcs_launch.log"
         try:
             wait_for_line(launch_log, "every node READY", 30)

@@ -13,8 +13,8 @@ was short. These tests fly long and stop the inputs.
   no gap over 2 periods + 5 ms between its published commands (header stamps), and
   its mode goes to hold trim and stays there.
 - EveryNodeEndsWithItsRun: GIVEN 10 consecutive realtime runs of start_nodeset.sh
-  --duration 6 --record, THEN every node exits within 1 s of its --duration and the
-  launcher exits 0, every time.
+  --duration 6 --record, THEN every node exits within 1 s of its --duration, the
+  recorder's run.mcap is closed (its end magic written) and the launcher exits 0, every time.
 - SigtermStopsAnIdleNodeAtOnce: GIVEN every input-driven node (and fcs_record,
   fcs_echo, and the plant waiting in its start gate) up in lockstep and in realtime,
   receiving nothing, WHEN SIGTERM comes,
@@ -55,6 +55,7 @@ HOLD_TRIM = 2                    # msg::MODE_HOLD_TRIM (idl/actuators.idl)
 ATTEMPTS = 3
 HOST_MISS_SHARE = 0.005          # the control may miss 0.5 % of its deadlines by more than a period
 RUNS, RUN_S, END_TOL_S = 10, 6.0, 1.0
+MCAP_MAGIC = bytes.fromhex("894d434150300d0a")  # an MCAP file begins and ends with it
 STOP_TOL_S = 0.1
 
 
@@ -69,7 +70,7 @@ def fly_then_cut_inputs(run_dir, domain):
     """In the namespace: FLIGHT_S of flight, SIGKILL noise and EKF, CUT_S more, stop; writes the kill time."""
     shm_before = shm_files()
     with NodeSet(ARGS.bin_dir, run_dir, domain, mode="realtime") as ns:
-        ns.start("fcs_record", "--mode", "realtime", "--out", str(run_dir / "rec"))
+        ns.start("fcs_record", "--format", "csv", "--mode", "realtime", "--out", str(run_dir / "rec"))
         for node in NODES:
             ns.start_node(node)
         ns.start_node("plant", "--expect", *[f"fcs_{n}_node" for n in NODES], "fcs_record")
@@ -205,6 +206,8 @@ class EveryNodeEndsWithItsRun(unittest.TestCase):
                 self.assertEqual(lines[-1], "launcher 0", f"run {i}: {(tmp / f'run{i}.out').read_text()}")
                 ends = dict(line.split() for line in lines[:-1])
                 self.assertEqual(len(ends), 6, f"run {i}: {ends}")
+                # the recorder (MCAP, the default) closed its file at the end of the run: the end magic is there
+                self.assertEqual((run / "rec" / "run.mcap").read_bytes()[-8:], MCAP_MAGIC, f"run {i}: run.mcap not closed")
                 lags = {name: float(t_exit) - log_time(first_line(run / f"{name}.log", "] up: ")) - RUN_S
                         for name, t_exit in ends.items()}
                 print(f"\nrun {i + 1}: exit after --duration: " +

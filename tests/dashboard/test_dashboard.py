@@ -141,7 +141,8 @@ class Dashboard(unittest.TestCase):
         row = truth[int(later["seq"])]
         self.assertEqual(later["stampNs"], row["header.stamp_ns"])
         later_deg = float(row["x[6]"]) * 180 / 3.141592653589793
-        self.assertLess(abs(float(later["text"]) - later_deg), 0.5, f"φ on the page {later['text']}° vs {later_deg:.3f}°")
+        self.assertLess(abs(float(later["text"]) - later_deg), 0.5,
+                        f"φ on the page {later['text']}° vs {later_deg:.3f}° recorded")
         self.assertGreater(abs(later_deg), 5.0, "no roll step in the flight by then?")
         self.assertGreater(int(later["seq"]), seq)
 
@@ -163,7 +164,8 @@ class Dashboard(unittest.TestCase):
             self.assertEqual(restart["after"]["nodes"].get(node), "RUNNING", restart["after"]["nodes"])
         wall = time.monotonic() - t0
         print(f"\nset READY after {report['ready_s']:.1f} s; browser part {report['browser_s']:.1f} s; "
-              f"φ {phi['text']}° = recorded {recorded_deg:.3f}° (seq {seq}), later {later['text']}° = {later_deg:.3f}°; "
+              f"φ {phi['text']}° = recorded {recorded_deg:.3f}° (seq {seq}), "
+              f"later {later['text']}° = {later_deg:.3f}°; "
               f"{fps['draws_per_s']:.1f} draws/s (mean {fps['draw_ms_mean']:.1f} ms, max {fps['draw_ms_max']:.1f} ms) "
               f"at {fps['messages_per_s']:.0f} msg/s in ({fps['truth_per_s']:.0f}/s of fcs/plant/truth), "
               f"requestAnimationFrame {fps['raf_per_s']:.0f}/s; "

@@ -344,7 +344,7 @@ def case_order_shuffled(work, domain):
 
 
 BAD_ARGUMENTS = [  # (arguments, words the message must hold)
-    (["--mode", "lockstep", "--sensors", "plant", "--ekf", "in", "--bogus"], ["--bogus", "--mode", "--sensors"]),
+    (["--mode", "lockstep", "--sensors", "plant", "--ekf", "in", "--bogus"], ["--bogus", "--mode", "--sensors", "--view"]),
     (["--mode", "fast", "--sensors", "plant", "--ekf", "in"], ["fast", "lockstep", "realtime"]),
     (["--mode", "lockstep", "--sensors", "replay:", "--ekf", "in"], ["replay:FILE", "FILE"]),
     (["--mode", "lockstep", "--sensors", "replay:/nonexistent/rec.csv", "--ekf", "in"], ["/nonexistent/rec.csv"]),
@@ -355,6 +355,7 @@ BAD_ARGUMENTS = [  # (arguments, words the message must hold)
     (["--sensors", "plant", "--ekf", "in"], ["--mode", "lockstep", "realtime"]),
     (["--mode", "lockstep", "--sensors", "plant", "--ekf", "in", "--domain", "999"], ["999", "--domain"]),
     (["--mode", "lockstep", "--sensors", "plant", "--ekf", "in", "stray"], ["stray"]),
+    (["--mode", "realtime", "--sensors", "plant", "--ekf", "in", "--view=yes"], ["--view takes no value"]),
 ]
 
 

@@ -160,6 +160,9 @@ class Dashboard(unittest.TestCase):
         self.assertEqual(restart["after"]["conn"], "open")
         self.assertEqual(restart["after"]["stats"]["connects"], 2)
         self.assertGreater(int(restart["after"]["phi"]["seq"]), int(restart["before"]["phi"]["seq"]))
+        events = restart["after"]["events"]  # (newest first)
+        self.assertTrue(any("(connection 2)" in e for e in events), f"no reconnect in the event list: {events}")
+        self.assertTrue(any("connection closed" in e for e in events), f"no lost connection in the events: {events}")
         for node in FLIGHT_NODES:
             self.assertEqual(restart["after"]["nodes"].get(node), "RUNNING", restart["after"]["nodes"])
         wall = time.monotonic() - t0

@@ -206,6 +206,7 @@
   let backoff = FIRST_BACKOFF_MS;
   let reconnectTimer = null;
   let failures = 0;             // attempts in a row that did not open
+  let silentCloses = 0;         // connections closed in a row for silence (a set that stopped)
   let channels = new Map();     // channel id -> topic (the current connection's advertise)
   let subs = new Map();         // subscription id -> topic
   let nextSubId = 1;
@@ -245,7 +246,9 @@
       failures = 0;
       stats.lastMessageAt = performance.now();
       setConn('open', 'connected');
-      event(0, `connected to ${location.host}` + (stats.connects > 1 ? ` (connection ${stats.connects})` : ''));
+      if (silentCloses === 0) {
+        event(0, `connected to ${location.host}` + (stats.connects > 1 ? ` (connection ${stats.connects})` : ''));
+      }
     };
     sock.onmessage = (ev) => { if (ws === sock) onFrame(sock, ev.data); };
     sock.onerror = () => {};  // onclose follows
@@ -288,6 +291,7 @@
     if (op === 0x01 && view.byteLength >= 13) {
       const topic = subs.get(view.getUint32(1, true));
       if (!topic) return;
+      silentCloses = 0;
       stats.messages++;
       stats.bytes += view.byteLength;
       stats.perTopic[topic] = (stats.perTopic[topic] || 0) + 1;
@@ -334,11 +338,16 @@
   // reopen it.
   setInterval(() => {
     if (ws && ws.readyState === WebSocket.OPEN && performance.now() - stats.lastMessageAt > SILENT_MS) {
-      event(1, `nothing received for ${SILENT_MS / 1000} s: reconnecting`);
+      // (said once: a bridge whose set stopped stays silent, and the page keeps trying)
+      if (++silentCloses === 1) event(1, `nothing received for ${SILENT_MS / 1000} s: reconnecting until data comes`);
       const sock = ws;
       ws = null;
       sock.close();
-      scheduleReconnect('silent connection');
+      if (silentCloses === 1) scheduleReconnect('silent connection');
+      else {
+        setConn('reconnecting', `nothing received for ${SILENT_MS / 1000} s; reconnecting (attempt ${silentCloses})`);
+        reconnectTimer = setTimeout(connect, MAX_BACKOFF_MS);
+      }
     }
   }, 1000);
 
@@ -466,7 +475,7 @@
     });
   }
 
-  let lastDraw = 0;
+  let nextDraw = 0;  // the redraws' grid: one every DRAW_MIN_MS at most, on average exactly
   let lastTable = 0;
   let rateAt = performance.now();
   let rateMessages = 0;
@@ -474,8 +483,9 @@
 
   function frame(now) {
     stats.rafTicks++;
-    if (now - lastDraw >= DRAW_MIN_MS - 1) {  // (1 ms of slack: a 60 Hz display's frames are 16.7 ms apart)
-      lastDraw = now;
+    if (now >= nextDraw - 1) {  // (1 ms of slack: a 60 Hz display's frames come 16.7 ms apart, jittered)
+      // on the grid while the frames keep up; a frame that came late starts it anew (no burst)
+      nextDraw = now - nextDraw > DRAW_MIN_MS ? now + DRAW_MIN_MS : nextDraw + DRAW_MIN_MS;
       const t = performance.now();
       drawCharts();
       drawReadouts();

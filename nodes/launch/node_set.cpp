@@ -243,11 +243,34 @@ bool parseVars(const std::vector<std::string>& args, std::map<std::string, std::
   return true;
 }
 
+namespace {
+
+/// The scenario a node's args give it (--scenario NAME or --scenario=NAME; a ${NAME} in it
+/// expanded from the set's vars: defaults), or the nodes' default, "paper".
+std::string scenarioOf(const NodeSet& set, const NodeDecl& d) {
+  std::string name = "paper";
+  for (std::size_t i = 0; i < d.args.size(); ++i) {
+    if (d.args[i] == "--scenario" && i + 1 < d.args.size()) name = d.args[i + 1];
+    if (d.args[i].rfind("--scenario=", 0) == 0) name = d.args[i].substr(11);
+  }
+  for (std::size_t at; (at = name.find("${")) != std::string::npos;) {
+    const std::size_t end = name.find('}', at);
+    const auto it = end == std::string::npos ? set.vars.end() : set.vars.find(name.substr(at + 2, end - at - 2));
+    if (it == set.vars.end())
+      throw SetError(set.file, d.line, "node " + d.name + ": --scenario '" + name +
+                                           "' names a var with no default under vars:, which the check needs");
+    name.replace(at, end - at + 1, it->second);
+  }
+  return name;
+}
+
+}  // namespace
+
 void checkParams(const NodeSet& set, const fs::path& config_dir) {
   for (const NodeDecl& d : set.nodes) {
     if (d.params.empty()) continue;
     try {
-      config::checkOverrides(config_dir, fs::path(d.exe).filename().string(), d.params);
+      config::checkOverrides(config_dir, fs::path(d.exe).filename().string(), d.params, scenarioOf(set, d));
     } catch (const config::ConfigError& e) {
       throw SetError(set.file, d.params_line, "node " + d.name + " params: " + e.what());
     }

@@ -68,7 +68,8 @@ NodeSet loadNodeSet(const std::filesystem::path& file);
 bool parseVars(const std::vector<std::string>& args, std::map<std::string, std::string>& out);
 
 /// The params: of every node, loaded with its config files from config_dir exactly as the
-/// node loads them when it starts (fcs::config::checkOverrides); throws SetError naming the
+/// node loads them when it starts (fcs::config::checkOverrides, with the scenario its args
+/// name, or "paper"); throws SetError naming the
 /// file, the line of the params and the config error (what is wrong and what is allowed).
 void checkParams(const NodeSet& set, const std::filesystem::path& config_dir);
 

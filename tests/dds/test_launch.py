@@ -197,6 +197,22 @@ class CheckRefusesBadSets(unittest.TestCase):
         text = self.with_params("      ekf: {qx_factor: 2}\n")
         self.assertRefused(text, self.line_of(text, "    params:"), "ekf.qx_factor=2", "controller")
 
+    def test_an_override_is_checked_with_the_scenario_the_node_is_given(self):
+        # GIVEN a valid override on a controller whose args name a scenario, WHEN the set is checked,
+        # THEN its files load with that scenario: a missing one is refused as the node would be
+        given = self.with_params("      controller: {c1: 0.97}\n")
+        args = '    args: [--ekf, "${ekf}", --scenario, %s]\n'
+        text = given.replace(self.CONTROLLER, args % "no_such", 1)
+        self.assertRefused(text, self.line_of(text, "    params:"), "no_such")
+        tmp = Path(tempfile.mkdtemp(prefix="fcs_launch_check_"))
+        try:
+            f = tmp / "ok.yaml"
+            f.write_text(given.replace(self.CONTROLLER, args % "roll_step", 1))
+            r = subprocess.run([launch_exe(), "check", "--set", str(f)], capture_output=True, text=True, timeout=30)
+            self.assertEqual(r.returncode, 0, r.stderr)
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+
     def test_an_override_that_is_no_map_is_refused(self):
         text = self.with_params("      controller: 0.97\n")
         self.assertRefused(text, self.line_of(text, "      controller: 0.97"), "expected a map of the file's keys")

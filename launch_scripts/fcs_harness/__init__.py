@@ -6,6 +6,7 @@
     traces    reading recorded CSV traces; comparing their doubles bit for bit
     shm       Fast DDS shared-memory files: which exist, who holds them, removing leaked ones
     machine   what the machine did meanwhile (a control loop, CPU steal)
+    npm       a test's npm folder installed from its committed lock file
 
 It lives beside the launch scripts (launch_scripts/private_netns.sh is the shell side of
 netns), not under tests/, so that bench/ needs nothing from tests/. Importers put

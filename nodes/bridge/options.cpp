@@ -3,9 +3,9 @@
 #include <boost/asio/ip/address.hpp>
 #include <charconv>
 #include <cmath>
-#include <system_error>
 
 #include "channels.hpp"
+#include "fcs/config/default_dir.hpp"
 
 #ifndef FCS_BRIDGE_WEB_SOURCE_DIR
 #error "FCS_BRIDGE_WEB_SOURCE_DIR (the source tree's nodes/bridge/web) must be defined"
@@ -61,14 +61,6 @@ void addBridgeOptions(CLI::App& app, BridgeOptions& o) {
   });
 }
 
-fs::path defaultWebDir() {
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec && !exe.empty()) {
-    const fs::path installed = (exe.parent_path() / FCS_BRIDGE_WEB_INSTALLED_RELDIR).lexically_normal();
-    if (fs::is_directory(installed, ec)) return installed;
-  }
-  return fs::path(FCS_BRIDGE_WEB_SOURCE_DIR);
-}
+fs::path defaultWebDir() { return config::installedOrSource(FCS_BRIDGE_WEB_INSTALLED_RELDIR, FCS_BRIDGE_WEB_SOURCE_DIR); }
 
 }  // namespace fcs::bridge

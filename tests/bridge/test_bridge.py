@@ -23,7 +23,6 @@ own domain, so that the timing-free ones run in parallel):
             HTTP error or a close naming it, another client stays served throughout, and the
             bridge's fd count and RSS return to their level."""
 import argparse
-import fcntl
 import json
 import os
 import shutil
@@ -44,6 +43,7 @@ from fcs_harness.logs import wait_for_log  # noqa: E402
 from fcs_harness.machine import describe_probe, read_probe, start_probe  # noqa: E402
 from fcs_harness.netns import run_isolated  # noqa: E402
 from fcs_harness.nodes import NODES, NodeProcesses  # noqa: E402
+from fcs_harness.npm import npm_folder  # noqa: E402
 from fcs_harness.traces import read_csv  # noqa: E402
 
 ARGS = None
@@ -58,19 +58,7 @@ LIVE_TOPICS = ["fcs/clock", "fcs/plant/truth", "fcs/sensors/clean", "fcs/sensors
 
 def clients_dir():
     """The npm clients, installed once per build directory from the committed lock file."""
-    d = Path(ARGS.work_dir) / "bridge_clients"
-    d.mkdir(parents=True, exist_ok=True)
-    with open(d / ".install.lock", "w") as lock_file:  # the cases run in parallel: one installs, the others wait
-        fcntl.flock(lock_file, fcntl.LOCK_EX)
-        for f in ("package.json", "package-lock.json", "live_client.mjs"):
-            shutil.copy(HERE / f, d / f)
-        stamp = d / "node_modules" / ".fcs-lock"
-        lock = (HERE / "package-lock.json").read_text()
-        if not stamp.exists() or stamp.read_text() != lock:
-            p = subprocess.run(["npm", "ci", "--no-audit", "--no-fund"], cwd=d, capture_output=True, text=True, timeout=600)
-            assert p.returncode == 0, f"npm ci failed:\n{p.stdout}\n{p.stderr}"
-            stamp.write_text(lock)
-    return d
+    return npm_folder(HERE, Path(ARGS.work_dir) / "bridge_clients", ["live_client.mjs"])
 
 
 class SecureProcesses(NodeProcesses):

@@ -17,7 +17,6 @@ loaded from the bridge (http://127.0.0.1:PORT/ inside the namespace):
 A screenshot goes to the test's directory (docs/img/live_dashboard.png is one of these)."""
 import argparse
 import csv
-import fcntl
 import json
 import os
 import shutil
@@ -32,6 +31,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "launch_scripts"))
 from fcs_harness.logs import tail, wait_for_line  # noqa: E402
 from fcs_harness.netns import run_isolated  # noqa: E402
 from fcs_harness.nodes import NodeProcesses  # noqa: E402
+from fcs_harness.npm import npm_folder  # noqa: E402
 from fcs_harness.shm import remove_leaked_shm, shm_files  # noqa: E402
 
 ARGS = None
@@ -42,20 +42,7 @@ PORT = 8765  # the bridge's default, in the namespace's own loopback: parallel r
 
 def driver_dir():
     """playwright-core, installed once per build directory from the committed lock file."""
-    d = Path(ARGS.work_dir) / "dashboard_driver"
-    d.mkdir(parents=True, exist_ok=True)
-    with open(d / ".install.lock", "w") as lock_file:
-        fcntl.flock(lock_file, fcntl.LOCK_EX)
-        for f in ("package.json", "package-lock.json", "dashboard.mjs"):
-            shutil.copy(HERE / f, d / f)
-        stamp = d / "node_modules" / ".fcs-lock"
-        lock = (HERE / "package-lock.json").read_text()
-        if not stamp.exists() or stamp.read_text() != lock:
-            p = subprocess.run(["npm", "ci", "--no-audit", "--no-fund"], cwd=d, capture_output=True, text=True,
-                               timeout=600)
-            assert p.returncode == 0, f"npm ci failed:\n{p.stdout}\n{p.stderr}"
-            stamp.write_text(lock)
-    return d
+    return npm_folder(HERE, Path(ARGS.work_dir) / "dashboard_driver", ["dashboard.mjs"])
 
 
 def inner(run_dir, domain):

@@ -14,7 +14,6 @@ committed package-lock.json into the build directory). Each case is its own ctes
               file, the byte offset and what is wrong; a bad --out leaves nothing written
 Each set runs in a network namespace of its own (fcs_harness.netns), on its own domain."""
 import argparse
-import fcntl
 import json
 import os
 import shutil
@@ -29,6 +28,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "launch_scripts"))
 from fcs_harness.logs import wait_for_log  # noqa: E402
 from fcs_harness.netns import run_isolated  # noqa: E402
 from fcs_harness.nodes import NODES, NodeProcesses  # noqa: E402
+from fcs_harness.npm import npm_folder  # noqa: E402
 from fcs_harness.shm import remove_leaked_shm, shm_files  # noqa: E402
 
 ARGS = None
@@ -39,19 +39,7 @@ NODE_NAMES = [f"fcs_{n}_node" for n in NODES]
 
 def readers_dir():
     """The npm readers, installed once per build directory from the committed lock file."""
-    d = Path(ARGS.work_dir) / "mcap_readers"
-    d.mkdir(parents=True, exist_ok=True)
-    with open(d / ".install.lock", "w") as lock_file:  # the cases run in parallel: one installs, the others wait
-        fcntl.flock(lock_file, fcntl.LOCK_EX)
-        for f in ("package.json", "package-lock.json", "check_recording.mjs"):
-            shutil.copy(HERE / f, d / f)
-        stamp = d / "node_modules" / ".fcs-lock"
-        lock = (HERE / "package-lock.json").read_text()
-        if not stamp.exists() or stamp.read_text() != lock:
-            p = subprocess.run(["npm", "ci", "--no-audit", "--no-fund"], cwd=d, capture_output=True, text=True, timeout=600)
-            assert p.returncode == 0, f"npm ci failed:\n{p.stdout}\n{p.stderr}"
-            stamp.write_text(lock)
-    return d
+    return npm_folder(HERE, Path(ARGS.work_dir) / "mcap_readers", ["check_recording.mjs"])
 
 
 def node_check(*args):

@@ -12,15 +12,18 @@
 
 namespace fcs::config {
 
-std::filesystem::path defaultConfigDir() {
+std::filesystem::path installedOrSource(const std::filesystem::path& installed_reldir,
+                                        const std::filesystem::path& source_dir) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec && !exe.empty()) {
-    const fs::path installed = (exe.parent_path() / FCS_INSTALLED_CONFIG_RELDIR).lexically_normal();
+    const fs::path installed = (exe.parent_path() / installed_reldir).lexically_normal();
     if (fs::is_directory(installed, ec)) return installed;
   }
-  return fs::path(FCS_DEFAULT_CONFIG_DIR);
+  return source_dir;
 }
+
+std::filesystem::path defaultConfigDir() { return installedOrSource(FCS_INSTALLED_CONFIG_RELDIR, FCS_DEFAULT_CONFIG_DIR); }
 
 }  // namespace fcs::config

@@ -70,10 +70,12 @@ class RawPubSubType : public eprosima::fastdds::dds::TopicDataType {
 /// sides: serialize and the size provider take the writer's typed sample (the fastddsgen
 /// code), deserialize and createData the reader's RawSample (DataReaders never call the
 /// first two, DataWriters never the last two). Participant::topic keeps the first type a
-/// topic name was created with, so the raw reader's topic must be created first.
+/// topic name was created with, so the raw reader's topic must be created first; a writer
+/// of P is then given this type (WritesAs), and the other order is refused there, loudly.
 template <class PubSubType>
 class TypedWriteRawReadType : public RawPubSubType<PubSubType> {
  public:
+  using WritesAs = PubSubType;  ///< (Participant::topic)
   bool serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* payload) override {
     return typed_.serialize(data, payload);
   }

@@ -144,3 +144,13 @@ foreach(_case Screen Plain Usage)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_top.py --bin-dir ${CMAKE_BINARY_DIR}/nodes ${_case})
   set_tests_properties(dds_top_${_case} PROPERTIES LABELS "dds" TIMEOUT 300 RUN_SERIAL TRUE)
 endforeach()
+# Participant::topic refuses a request that does not fit the topic's first type (one
+# participant, in a private namespace: it sends discovery like any participant).
+add_executable(fcs_participant_topics_tests test_participant_topics.cpp)
+target_include_directories(fcs_participant_topics_tests PRIVATE ${PROJECT_SOURCE_DIR}/nodes/tools)
+target_compile_definitions(fcs_participant_topics_tests PRIVATE
+  FCS_TEST_PROFILES_FILE="${PROJECT_SOURCE_DIR}/config/dds/profiles.xml")
+target_link_libraries(fcs_participant_topics_tests PRIVATE fcs::runtime GTest::gtest_main)
+add_test(NAME dds_participant_topics
+         COMMAND ${PROJECT_SOURCE_DIR}/launch_scripts/private_netns.sh $<TARGET_FILE:fcs_participant_topics_tests>)
+set_tests_properties(dds_participant_topics PROPERTIES LABELS "dds" TIMEOUT 60)

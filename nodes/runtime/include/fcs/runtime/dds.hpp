@@ -20,6 +20,8 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
+#include <typeindex>
 
 #include "fcs/core/writer_arbiter.hpp"
 #include "fcs/runtime/alloc_count.hpp"
@@ -114,16 +116,34 @@ class Participant {
   /// the last sample of a node that ended right after writing it).
   bool flush(double max_wait_s);
 
-  /// The topic of that name, created (and its type registered) on first use.
+  /// Who asks for a topic: its writers serialize typed samples, its readers take what the
+  /// type's deserialize makes.
+  enum class Use { kWrite, kRead };
+
+  /// The topic of that name, created (and its type registered) on first use. One
+  /// participant holds one type per topic, so a later request must fit the first: the same
+  /// PubSubType, or a writer's P on a topic created with a type that writes P's samples and
+  /// reads them otherwise (`using WritesAs = P;`, tools::TypedWriteRawReadType: a node that
+  /// records the fcs/health it also writes). Anything else would hand a reader samples of
+  /// another type: std::logic_error naming both, whatever the order of creation.
   template <class PubSubType>
-  dds::Topic* topic(const std::string& name) {
-    if (auto it = topics_.find(name); it != topics_.end()) return it->second;
+  dds::Topic* topic(const std::string& name, Use use) {
+    if (auto it = topics_.find(name); it != topics_.end()) {
+      const TopicType& t = it->second;
+      const std::type_index asked(typeid(PubSubType));
+      if (asked != t.type && !(use == Use::kWrite && asked == t.writes_as))
+        throw std::logic_error("topic " + name + " was created with the type " + t.type.name() + ", which cannot " +
+                               (use == Use::kWrite ? "write" : "read") + " as " + asked.name() +
+                               ": a topic both written and read raw needs its combined type (TypedWriteRawReadType) "
+                               "from its first use");
+      return t.topic;
+    }
     dds::TypeSupport type(new PubSubType());
     if (type.register_type(participant_) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
       throw std::runtime_error("cannot register type " + type.get_type_name());
     dds::Topic* t = participant_->create_topic(name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
     if (!t) throw std::runtime_error("cannot create topic " + name);
-    topics_.emplace(name, t);
+    topics_.emplace(name, TopicType{t, typeid(PubSubType), typeid(typename WritesAs<PubSubType>::type)});
     return t;
   }
 
@@ -136,7 +156,21 @@ class Participant {
   int publisher_fifo_priority_;
   std::uint16_t strength_;
   std::unique_ptr<PeerDirectory> peers_;  // outlives the participant (its listener)
-  std::map<std::string, dds::Topic*> topics_;
+  /// P::WritesAs when P declares it, else P.
+  template <class P, class = void>
+  struct WritesAs {
+    using type = P;
+  };
+  template <class P>
+  struct WritesAs<P, std::void_t<typename P::WritesAs>> {
+    using type = typename P::WritesAs;
+  };
+  struct TopicType {
+    dds::Topic* topic;
+    std::type_index type;       ///< the PubSubType it was created with
+    std::type_index writes_as;  ///< the PubSubType whose samples its writers take
+  };
+  std::map<std::string, TopicType> topics_;
 };
 
 template <class Msg, class PubSubType>
@@ -144,7 +178,7 @@ class Writer {
  public:
   Writer(Participant& p, const std::string& topic_name, const std::string& profile = "fcs_state_writer")
       : publisher_(p.publisher()), strength_(p.strength()) {
-    writer_ = publisher_->create_datawriter_with_profile(p.topic<PubSubType>(topic_name), profile);
+    writer_ = publisher_->create_datawriter_with_profile(p.topic<PubSubType>(topic_name, Participant::Use::kWrite), profile);
     if (!writer_) throw std::runtime_error("cannot create writer for " + topic_name + " (profile " + profile + ")");
   }
   ~Writer() { publisher_->delete_datawriter(writer_); }
@@ -192,7 +226,7 @@ class Reader : public dds::DataReaderListener {
   Reader(Participant& p, const std::string& topic_name, SampleSink<Msg> sink, const std::string& profile = "")
       : subscriber_(p.subscriber()), sink_(std::move(sink)) {
     const std::string& name = profile.empty() ? p.readerProfile() : profile;
-    reader_ = subscriber_->create_datareader_with_profile(p.topic<PubSubType>(topic_name), name, this);
+    reader_ = subscriber_->create_datareader_with_profile(p.topic<PubSubType>(topic_name, Participant::Use::kRead), name, this);
     if (!reader_) throw std::runtime_error("cannot create reader for " + topic_name + " (profile " + name + ")");
   }
   ~Reader() override {

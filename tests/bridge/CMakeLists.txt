@@ -6,9 +6,10 @@ gtest_discover_tests(fcs_bridge_unit_tests PROPERTIES LABELS unit TIMEOUT 60)
 
 # Clients nobody here wrote (live: @foxglove/ws-protocol + ws + omgidl-serialization, npm ci
 # from package-lock.json into the build directory) and hand-made misbehaving ones (ws_raw.py).
-# live and bad_input are timing-free and run in parallel; stalled asserts the set's 200 Hz.
+# live, long_flight (a minute, two clients for 55 s of it) and bad_input are timing-free and run
+# in parallel; stalled asserts the set's 200 Hz.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
-foreach(_case live stalled bad_input)
+foreach(_case live long_flight stalled bad_input)
   add_test(NAME bridge_${_case}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_bridge.py
                    --bin-dir ${CMAKE_BINARY_DIR}/nodes --work-dir ${CMAKE_CURRENT_BINARY_DIR} Bridge.test_${_case})

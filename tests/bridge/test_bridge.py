@@ -25,6 +25,7 @@ own domain, so that the timing-free ones run in parallel):
 import argparse
 import json
 import os
+import re
 import shutil
 import signal
 import socket
@@ -51,6 +52,7 @@ PORT = 8765  # (each case has a network namespace of its own: no two bridges sha
 NODE_NAMES = [f"fcs_{n}_node" for n in NODES] + ["fcs_plant_node"]
 RATE_HZ, RATE_TOL_HZ = 200.0, 2.0  # 200 Hz +- 1 %
 HOST_MISS_SHARE = 0.005            # as tests/dds/test_realtime.py
+LONG_FLIGHT_S, LONG_CLIENT_S = 60, 55
 CHANNELS = 10                      # kTopicTable
 LIVE_TOPICS = ["fcs/clock", "fcs/plant/truth", "fcs/sensors/clean", "fcs/sensors/measured", "fcs/estimate",
                "fcs/reference", "fcs/actuators/command", "fcs/controller/status", "fcs/health"]
@@ -125,6 +127,25 @@ def inner_live(run_dir, domain):
         p = subprocess.run(["node", str(clients_dir() / "live_client.mjs"), f"ws://127.0.0.1:{PORT}/", "3",
                             str(run_dir / "client.json")], capture_output=True, text=True, timeout=120)
         assert p.returncode == 0, f"live_client.mjs exited {p.returncode}:\n{p.stdout}\n{p.stderr}"
+        end_set(ns, flight_s)
+
+
+def inner_long(run_dir, domain):
+    """A minute of flight with two clients connected for 55 s of it; the bridge's RSS sampled meanwhile."""
+    flight_s, client_s = LONG_FLIGHT_S, LONG_CLIENT_S
+    with NodeProcesses(ARGS.bin_dir, run_dir, domain, mode="realtime") as ns:
+        pid = start_bridge(ns, "--duration", str(flight_s + 10))
+        start_set(ns, flight_s, "fcs_bridge")
+        client = subprocess.Popen(["node", str(clients_dir() / "live_client.mjs"), f"ws://127.0.0.1:{PORT}/",
+                                   str(client_s), str(run_dir / "client.json")], stdout=subprocess.PIPE,
+                                  stderr=subprocess.STDOUT, text=True)
+        rss = []
+        while client.poll() is None:
+            rss.append(proc_status(pid)[1])
+            time.sleep(0.5)
+        (run_dir / "rss_kb.json").write_text(json.dumps(rss))
+        out, _ = client.communicate()
+        assert client.returncode == 0, f"live_client.mjs exited {client.returncode}:\n{out}"
         end_set(ns, flight_s)
 
 
@@ -281,7 +302,7 @@ class Bridge(unittest.TestCase):
 
     def inner(self, kind, base):
         domain = base + os.getpid() % 40
-        if kind == "live":
+        if kind in ("live", "long"):
             clients_dir()  # (installed outside the namespace)
         rc = run_isolated([sys.executable, __file__, "--inner", kind, str(self.tmp), str(domain), "--bin-dir", ARGS.bin_dir,
                            "--work-dir", ARGS.work_dir], timeout=300)
@@ -330,6 +351,44 @@ class Bridge(unittest.TestCase):
         self.assertEqual(c["mismatches"], [])
         self.assertGreater(c["compared"], 1000)
         print(f"{c['compared']} JSON objects equal to their CDR-decoded samples; counts {c['counts']['cdr']}")
+
+    def test_long_flight(self):
+        # GIVEN a realtime flight of a minute with the bridge serving every topic, WHEN a CDR and a
+        # JSON client stay connected for 55 s of it, THEN the command stream reaches the CDR client
+        # in order to the end of its window, the JSON objects equal their CDR samples, the bridge
+        # reports RUNNING throughout and every message it dropped, and its memory does not grow.
+        # (What a client loses is its own speed: the Node clients keep every decoded sample and
+        # pause for garbage collection on a loaded machine, so losses are counted, not forbidden;
+        # bridge_live asserts every command of a short window arrives.)
+        self.inner("long", 160)
+        c = json.loads((self.tmp / "client.json").read_text())
+        self.assertEqual(c["cdr"]["decodeErrors"] + c["json"]["decodeErrors"], [])
+        seqs = [int(m["fields"]["header.seq"]) for m in c["command"]]
+        stamps = [int(m["fields"]["header.stamp_ns"]) for m in c["command"]]
+        self.assertTrue(all(b > a for a, b in zip(seqs, seqs[1:])), "command samples repeated or out of order")
+        self.assertGreater((stamps[-1] - stamps[0]) * 1e-9, 0.9 * LONG_CLIENT_S, "commands over the client's window")
+        sent = seqs[-1] - seqs[0] + 1
+        self.assertGreater(len(seqs), sent // 2, f"the client got {len(seqs)} of {sent} commands: the bridge stalled")
+        self.assertEqual(c["mismatches"], [])
+        self.assertGreater(c["compared"], 10000)
+        rows = read_csv(self.tmp / "rec" / "health.csv")
+        flying = [int(r["header.stamp_ns"]) for r in rows if r["node"] == "fcs_plant_node" and r["state"] == "2"]
+        health = [r for r in rows if r["node"] == "fcs_bridge"]
+        during = [r["state"] for r in health if flying[0] <= int(r["header.stamp_ns"]) <= flying[-1]]
+        self.assertGreater(len(during), 10 * LONG_FLIGHT_S * 0.9, "bridge health reports (10 Hz) while the plant flew")
+        self.assertEqual(set(during), {"2"}, "the bridge RUNNING (2) while the plant flew")
+        totals = [line for line in (self.tmp / "fcs_bridge.log").read_text().splitlines()
+                  if "messages sent to clients" in line]
+        self.assertEqual(len(totals), 1, "the bridge's final count")
+        m = re.search(r"(\d+) dropped for slow clients, (\d+) not taken in time from DDS", totals[0])
+        dropped, not_taken = int(m.group(1)), int(m.group(2))
+        self.assertEqual(int(health[-1]["rejected_samples"]), dropped + not_taken,
+                         "the drops on fcs/health are the bridge's own count")
+        rss = json.loads((self.tmp / "rss_kb.json").read_text())
+        print(f"\n{len(seqs)} of {sent} commands, in order; {dropped} messages dropped for the clients; "
+              f"{c['compared']} JSON objects equal; bridge RSS {rss[len(rss) // 4]} kB at a quarter, "
+              f"{max(rss[len(rss) // 4:])} kB at most after")
+        self.assertLess(max(rss[len(rss) // 4:]) - rss[len(rss) // 4], 8 * 1024, f"bridge RSS grew: {rss}")
 
     def test_stalled(self):
         self.inner("stalled", 80)
@@ -407,7 +466,7 @@ if __name__ == "__main__":
     ARGS, rest = parser.parse_known_args()
     if ARGS.inner:
         kind, run_dir, domain = ARGS.inner
-        {"live": inner_live, "stalled": inner_stalled, "bad_input": inner_bad_input}[kind](Path(run_dir), int(domain))
+        {"live": inner_live, "long": inner_long, "stalled": inner_stalled, "bad_input": inner_bad_input}[kind](Path(run_dir), int(domain))
         sys.exit(0)
     run = unittest.main(argv=[sys.argv[0], *rest], verbosity=2, exit=False).result
     sys.exit(1 if not run.wasSuccessful() else 77 if run.skipped else 0)  # (77: ctest's Skipped)

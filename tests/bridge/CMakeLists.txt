@@ -16,3 +16,6 @@ foreach(_case live long_flight stalled bad_input)
   set_tests_properties(bridge_${_case} PROPERTIES LABELS "dds;bridge" TIMEOUT 300 SKIP_RETURN_CODE 77)
 endforeach()
 set_tests_properties(bridge_stalled PROPERTIES RUN_SERIAL TRUE)
+# The flights with Node clients take one at a time (with the dashboard's browser, tests/dashboard):
+# two of them on 2 cores starve each other's clients.
+set_tests_properties(bridge_live bridge_long_flight PROPERTIES RESOURCE_LOCK live_view_clients)

@@ -6,4 +6,6 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME dashboard_browser
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_dashboard.py
                  --bin-dir ${CMAKE_BINARY_DIR}/nodes --work-dir ${CMAKE_CURRENT_BINARY_DIR})
-set_tests_properties(dashboard_browser PROPERTIES LABELS "dds;dashboard" TIMEOUT 300)
+# Chromium and a realtime set fill both cores: never beside the bridge's client flights
+# (tests/bridge), which it starves of CPU (seen: the page's nodes LOST after the reconnect).
+set_tests_properties(dashboard_browser PROPERTIES LABELS "dds;dashboard" TIMEOUT 300 RESOURCE_LOCK live_view_clients)

@@ -115,8 +115,19 @@ try {
     bridgeDown = false;
     await waitFor(page, 'samples again after the reconnect', (n) => window.fcsStats.messages > n + 200,
       reopened.stats.messages, 10000);
-    await sleep(1000);  // (fcs/health: every node reports again, 10 Hz)
+    // fcs/health: every node reports again at 10 Hz, once the new bridge has discovered them all
+    // (its discovery takes longer on a loaded machine: wait for it rather than a fixed time).
+    let healthMs = null;
+    try {
+      healthMs = await waitFor(page, 'every node RUNNING again', () => {
+        const rows = [...document.querySelectorAll('#nodes tr[data-node]')];
+        return rows.length > 0 && rows.every((tr) => tr.dataset.state === 'RUNNING');
+      }, null, 10000);
+    } catch (e) {
+      report.errors.push('driver: ' + e.message);
+    }
     const after = await snapshot(page);
+    after.health_ms = healthMs;
     report.restart = { before, down, reopened, after, since_kill_ms: Date.now() - tKill };
   }
 } catch (e) {

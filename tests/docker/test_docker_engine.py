@@ -22,7 +22,7 @@ a debootstrap rootfs (cached), and the runtime image built from BUILD's install 
   from the set, and a node given --secure without them refuses to start, naming the file.
 Every container has network_mode none or shares such a container's namespaces: loopback only.
 The figures (image sizes, build time, container start to READY, lockstep wall time in
-containers and without them) are printed, never asserted.
+containers, and with FCS_DOCKER_FIGURES=1 without them) are printed, never asserted.
 
 When dockerd cannot start (not root, no docker.io, an engine that exits), every test is
 skipped saying why, exit 77 (ctest: Skipped); the static checks (docker_static,
@@ -263,7 +263,8 @@ class EngineTest(unittest.TestCase):
         # the control of the secure run: without security, a container beside the set hears it
         self.assertEqual(echo_rc, 0, f"fcs_echo beside the plain set: {echo_out}")
         self.assertEqual(len([ln for ln in echo_out.splitlines() if ECHO_FIELD in ln]), 3, echo_out)
-        self.figures["lockstep without containers s"] = self.native_lockstep_wall()
+        if os.environ.get("FCS_DOCKER_FIGURES") == "1":  # (a figure only: about 10 s, kept out of the suite)
+            self.figures["lockstep without containers s"] = self.native_lockstep_wall()
 
     def native_lockstep_wall(self):
         """The same run with fcs_launch on the host (its own network namespace), for the figures."""

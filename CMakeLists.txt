@@ -41,7 +41,7 @@ if(FCS_BUILD_DDS)
 endif()
 
 # The CMake package: find_package(fcs CONFIG) gives fcs::core, fcs::config, fcs::fields and,
-# with the DDS node set, fcs::idl and fcs::runtime.
+# with the DDS node set, fcs::idl_types, fcs::idl and fcs::runtime.
 include(CMakePackageConfigHelpers)
 install(DIRECTORY config/ DESTINATION ${FCS_INSTALL_CONFIGDIR})
 install(EXPORT fcsTargets NAMESPACE fcs:: DESTINATION ${FCS_INSTALL_CMAKEDIR})

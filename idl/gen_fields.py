@@ -753,12 +753,18 @@ def emit_visit_header(model, tabs, idl_names):
     w("#include <type_traits>")
     w("")
     w("#include \"fcs/msg/field_table.hpp\"")
+    # The structs only (Fast CDR): fcs_sim includes this without linking Fast DDS, whose headers
+    # define static objects it would have to construct. The PubSubTypes are declared only: their
+    # users include NAMEPubSubTypes.h (fcs::idl).
     for f in model.files:
-        w(f"#include \"fcs/msg/{os.path.splitext(os.path.basename(f))[0]}PubSubTypes.h\"")
+        w(f"#include \"fcs/msg/{os.path.splitext(os.path.basename(f))[0]}.h\"")
     w("")
     w(f"namespace {ns} {{")
     w("")
-    w("/// TypeInfo<T>: the field table (Fields) and the fastddsgen PubSubType of struct T.")
+    for s, _ in tabs:
+        w(f"class {short(s.scoped)}PubSubType;")
+    w("")
+    w("/// TypeInfo<T>: the field table (Fields) and the fastddsgen PubSubType of struct T (declared here).")
     w("template <class T>")
     w("struct TypeInfo;")
     for s, _ in tabs:

@@ -10,11 +10,12 @@ add_executable(fcs_sim main.cpp sim_commands.cpp metrics_report.cpp trace_csv.cp
 target_link_libraries(fcs_sim PRIVATE fcs::core fcs::config fcs::fields CLI11::CLI11 nlohmann_json::nlohmann_json yaml-cpp Threads::Threads
                       OpenSSL::Crypto)
 # With the DDS types: run --mcap writes the node set's topics (the fastddsgen serialization,
-# convert.cpp's conversions) and metrics reads MCAP recordings.
+# convert.cpp's conversions) and metrics reads MCAP recordings. The types alone (fcs::idl_types,
+# Fast CDR), not their PubSubTypes: loading libfastrtps was 12 ms of every fcs_sim command.
 if(FCS_BUILD_DDS)
   target_sources(fcs_sim PRIVATE mcap_run.cpp recording_mcap.cpp ${PROJECT_SOURCE_DIR}/nodes/runtime/src/convert.cpp)
   target_include_directories(fcs_sim PRIVATE ${PROJECT_SOURCE_DIR}/nodes/runtime/include)
-  target_link_libraries(fcs_sim PRIVATE fcs::idl fcs::mcap fcs::idl_schemas)
+  target_link_libraries(fcs_sim PRIVATE fcs::idl_types fcs::mcap fcs::idl_schemas)
   target_compile_definitions(fcs_sim PRIVATE FCS_SIM_MCAP)
 endif()
 # shard.json records the version that flew the shard; merge warns when shards disagree.

@@ -2,9 +2,11 @@
 
 #include <map>
 
+#include "fcs/msg/cdr.hpp"
+#include "fcs/msg/fields.hpp"
 #include "fcs/msg/idl_schemas.hpp"
 #include "fcs/runtime/convert.hpp"
-#include "fcs/runtime/topics.hpp"
+#include "fcs/runtime/topic_names.hpp"
 
 namespace fcs::sim {
 
@@ -14,10 +16,10 @@ struct McapRunWriter::Impl {
   explicit Impl(const std::filesystem::path& path, const mcap::WriterOptions& o) : writer(path, o) {}
 
   /// A topic's channel (and its type's schema) on first use.
-  template <class PubSubType>
+  template <class Msg>
   std::uint16_t channel(const char* topic) {
     if (const auto it = channels.find(topic); it != channels.end()) return it->second;
-    const std::string type = PubSubType().getName();
+    const std::string type = msg::TypeInfo<Msg>::kName;
     auto schema = schemas.find(type);
     if (schema == schemas.end()) {
       const msg::IdlSchema* idl = msg::idlSchemaOf(type);
@@ -27,22 +29,21 @@ struct McapRunWriter::Impl {
     return channels[topic] = writer.addChannel(schema->second, topic, "cdr", {{"source", "fcs_sim (in-process)"}});
   }
 
-  template <class PubSubType, class Msg>
+  template <class Msg>
   void put(const char* topic, Msg& m, std::int64_t k) {
-    const std::uint16_t id = channel<PubSubType>(topic);
+    const std::uint16_t id = channel<Msg>(topic);
     msg::Header& h = m.header();
     h.stamp_ns(h.sample_stamp_ns());  // sim time: the run has no wall clock
     h.seq(static_cast<std::uint64_t>(k + 1));
     h.strength(2);  // a primary's (DdsOptions::strength)
-    PubSubType type;
-    payload.reserve(type.m_typeSize);
-    if (!type.serialize(&m, &payload)) throw std::runtime_error(std::string("cannot serialize a sample of ") + topic);
-    writer.write(id, static_cast<std::uint32_t>(h.seq()), h.stamp_ns(), h.stamp_ns(), payload.data, payload.length);
+    msg::encodeCdr(m, payload);  // the bytes the node set's PubSubType puts on the wire
+    writer.write(id, static_cast<std::uint32_t>(h.seq()), h.stamp_ns(), h.stamp_ns(), payload.data(),
+                 static_cast<std::uint32_t>(payload.size()));
   }
 
   mcap::Writer writer;
   std::map<std::string, std::uint16_t> schemas, channels;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload;
+  std::vector<std::uint8_t> payload;
   Vec3 flown_rad = Vec3::Zero();  // the surfaces' command the plant flew on to reach this step
   bool first = true;
 };
@@ -58,20 +59,20 @@ void McapRunWriter::write(const ClosedLoopSample& s) {
   if (w.first) w.flown_rad = s.truth.servo_rad;
   msg::PlantTruth truth = toMsg(s.truth);
   for (std::size_t i = 0; i < 3; ++i) truth.delta_cmd_rad()[i] = w.flown_rad(static_cast<Eigen::Index>(i));
-  w.put<msg::PlantTruthPubSubType>(kTopicTruth, truth, k);
+  w.put(kTopicTruth, truth, k);
   msg::SensorSample clean = toMsg(s.clean, k);
-  w.put<msg::SensorSamplePubSubType>(kTopicSensorsClean, clean, k);
+  w.put(kTopicSensorsClean, clean, k);
   msg::AttitudeReference reference = toReferenceMsg(s.y_r, s.truth.t_s, k);
-  w.put<msg::AttitudeReferencePubSubType>(kTopicReference, reference, k);
+  w.put(kTopicReference, reference, k);
   msg::SensorSample measured = toMsg(s.measured, k);
-  w.put<msg::SensorSamplePubSubType>(kTopicSensorsMeasured, measured, k);
+  w.put(kTopicSensorsMeasured, measured, k);
   msg::StateEstimate estimate = toMsg(s.estimate, s.measured.t_s, k);
-  w.put<msg::StateEstimatePubSubType>(kTopicEstimate, estimate, k);
+  w.put(kTopicEstimate, estimate, k);
   const auto mode = static_cast<msg::ControllerMode>(static_cast<std::uint8_t>(s.mode));
   msg::ActuatorCommand command = toCommandMsg(s.delta_cmd, mode, simStampNs(s.measured.t_s), k);
-  w.put<msg::ActuatorCommandPubSubType>(kTopicCommand, command, k);
+  w.put(kTopicCommand, command, k);
   msg::ControllerStatus status = toStatusMsg(s.control, s.measured.t_s, k, mode);
-  w.put<msg::ControllerStatusPubSubType>(kTopicControllerStatus, status, k);
+  w.put(kTopicControllerStatus, status, k);
   w.flown_rad = s.delta_applied;
   w.first = false;
 }

@@ -3,7 +3,7 @@
 #include <map>
 
 #include "fcs/msg/mcap_topics.hpp"
-#include "fcs/runtime/topics.hpp"
+#include "fcs/runtime/topic_names.hpp"
 
 namespace fcs::sim {
 
@@ -15,10 +15,10 @@ namespace {
 fs::path mcapFile(const fs::path& path) { return fs::is_directory(path) ? path / "run.mcap" : path; }
 
 /// The samples of one topic by step (a later one of the same step replaces an earlier: a standby's).
-template <class PubSubType, class Msg = typename PubSubType::type>
+template <class Msg>
 std::map<std::int64_t, Msg> byStep(const msg::McapTopics& rec, const char* topic) {
   std::map<std::int64_t, Msg> out;
-  for (Msg& m : rec.read<PubSubType>(topic)) out[m.header().step()] = std::move(m);
+  for (Msg& m : rec.read<Msg>(topic)) out[m.header().step()] = std::move(m);
   return out;
 }
 
@@ -32,11 +32,11 @@ bool isMcapRecording(const fs::path& path) {
 std::vector<MetricsSample> readMcapRecording(const fs::path& path) {
   try {
     const msg::McapTopics rec(mcapFile(path));
-    const auto truth = byStep<msg::PlantTruthPubSubType>(rec, kTopicTruth);
-    const auto status = byStep<msg::ControllerStatusPubSubType>(rec, kTopicControllerStatus);
-    const auto ref = byStep<msg::AttitudeReferencePubSubType>(rec, kTopicReference);
-    const auto meas = byStep<msg::SensorSamplePubSubType>(rec, kTopicSensorsMeasured);
-    const auto est = byStep<msg::StateEstimatePubSubType>(rec, kTopicEstimate);
+    const auto truth = byStep<msg::PlantTruth>(rec, kTopicTruth);
+    const auto status = byStep<msg::ControllerStatus>(rec, kTopicControllerStatus);
+    const auto ref = byStep<msg::AttitudeReference>(rec, kTopicReference);
+    const auto meas = byStep<msg::SensorSample>(rec, kTopicSensorsMeasured);
+    const auto est = byStep<msg::StateEstimate>(rec, kTopicEstimate);
     std::vector<MetricsSample> out;
     for (const auto& [step, t] : truth) {
       const auto s = status.find(step);

@@ -10,7 +10,7 @@ namespace fcs::tools {
 std::vector<msg::SensorSample> loadSensorMcap(const std::string& file) {
   std::vector<msg::SensorSample> rows;
   try {
-    rows = msg::McapTopics(file).read<msg::SensorSamplePubSubType>(runtime::kTopicSensorsClean);
+    rows = msg::McapTopics(file).read<msg::SensorSample>(runtime::kTopicSensorsClean);
   } catch (const mcap::FormatError& e) {
     throw std::runtime_error(std::string(e.what()) +
                              (e.problem().find("cut short") != std::string::npos

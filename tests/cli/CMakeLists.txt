@@ -10,3 +10,11 @@ set_tests_properties(plot_script PROPERTIES LABELS "cli" TIMEOUT 300)
 add_test(NAME fcs_sim_montecarlo
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_montecarlo.py --fcs-sim $<TARGET_FILE:fcs_sim>)
 set_tests_properties(fcs_sim_montecarlo PROPERTIES LABELS "cli" TIMEOUT 300)
+# fcs_sim loads no Fast DDS library, directly or through another (its MCAP goes through Fast CDR
+# alone, fcs::idl_types): loading and initializing libfastrtps was 12 ms of every command.
+if(FCS_BUILD_DDS)
+  add_test(NAME fcs_sim_links_no_fastrtps
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:fcs_sim> -DFORBIDDEN=libfastrtps
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_not_linked.cmake)
+  set_tests_properties(fcs_sim_links_no_fastrtps PROPERTIES LABELS "cli" TIMEOUT 60)
+endif()

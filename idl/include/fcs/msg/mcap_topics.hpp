@@ -1,7 +1,7 @@
 #pragma once
 // The samples of an fcs MCAP recording (fcs_record --format mcap, fcs_sim run --mcap),
-// decoded from their CDR payloads by the fastddsgen types. Header-only: for the programs
-// that link fcs::idl and fcs::mcap (fcs::mcap itself has no DDS in it).
+// decoded from their CDR payloads by the fastddsgen types (cdr.hpp). Header-only: for the
+// programs that link fcs::idl_types and fcs::mcap (neither has Fast DDS in it).
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include <fastdds/rtps/common/SerializedPayload.h>
-
 #include "fcs/mcap/reader.hpp"
+#include "fcs/msg/cdr.hpp"
+#include "fcs/msg/fields.hpp"
 
 namespace fcs::msg {
 
@@ -30,35 +30,26 @@ class McapTopics {
   }
   const std::string& name() const { return file_.name; }
 
-  /// Every message of `topic`, in file order, as PubSubType's type; none when the topic is
-  /// absent. Throws FormatError when the channel's encodings or schema are not the type's,
-  /// or a payload does not decode.
-  template <class PubSubType, class Msg = typename PubSubType::type>
+  /// Every message of `topic`, in file order, as type Msg; none when the topic is absent.
+  /// Throws FormatError when the channel's encodings or schema are not the type's, or a
+  /// payload does not decode.
+  template <class Msg>
   std::vector<Msg> read(const std::string& topic) const {
+    const std::string type = TypeInfo<Msg>::kName;
     std::vector<Msg> out;
-    PubSubType type;
     for (const auto& [id, channel] : summary_.channels) {
       if (channel.topic != topic) continue;
       const auto schema = summary_.schemas.find(channel.schema_id);
       const std::string schema_name = schema == summary_.schemas.end() ? "" : schema->second.name;
-      if (channel.message_encoding != "cdr" || schema_name != type.getName())
+      if (channel.message_encoding != "cdr" || schema_name != type)
         throw mcap::FormatError(file_.name, 0, "channel " + topic + " holds '" + channel.message_encoding + "' messages of schema '" +
-                                                  schema_name + "', not cdr of " + type.getName());
+                                                  schema_name + "', not cdr of " + type);
       const auto it = stored_.find(id);
       if (it == stored_.end()) continue;
-      eprosima::fastrtps::rtps::SerializedPayload_t payload(type.m_typeSize);
-      for (const Stored& s : it->second) {
-        Msg& m = out.emplace_back();
-        bool ok = s.bytes.size() <= payload.max_size;
-        if (ok) {
-          std::memcpy(payload.data, s.bytes.data(), s.bytes.size());
-          payload.length = static_cast<std::uint32_t>(s.bytes.size());
-          ok = type.deserialize(&payload, &m);
-        }
-        if (!ok)
+      for (const Stored& s : it->second)
+        if (!decodeCdr(s.bytes.data(), s.bytes.size(), out.emplace_back()))
           throw mcap::FormatError(file_.name, s.offset, "a message of " + topic + " (in the chunk here) does not decode as " +
-                                                           type.getName() + " (" + std::to_string(s.bytes.size()) + " bytes)");
-      }
+                                                           type + " (" + std::to_string(s.bytes.size()) + " bytes)");
     }
     return out;
   }

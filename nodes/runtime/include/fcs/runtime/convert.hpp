@@ -4,15 +4,16 @@
 // what fcs_sim computes.
 #include <cstdint>
 
-#include "actuatorsPubSubTypes.h"
-#include "estimatePubSubTypes.h"
-#include "faultsPubSubTypes.h"
+// The structs only, not their PubSubTypes: fcs_sim converts without linking Fast DDS.
+#include "actuators.h"
+#include "estimate.h"
+#include "faults.h"
 #include "fcs/core/closed_loop.hpp"
 #include "fcs/runtime/clock.hpp"
-#include "healthPubSubTypes.h"
-#include "plantPubSubTypes.h"
-#include "referencePubSubTypes.h"
-#include "sensorsPubSubTypes.h"
+#include "health.h"
+#include "plant.h"
+#include "reference.h"
+#include "sensors.h"
 
 namespace fcs::runtime {
 

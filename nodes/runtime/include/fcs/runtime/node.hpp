@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "fcs/core/closed_loop.hpp"
+#include "fcs/msg/pubsub_types.hpp"
 #include "fcs/runtime/dds.hpp"
 #include "fcs/runtime/event_log.hpp"
 #include "fcs/runtime/convert.hpp"

@@ -1,0 +1,17 @@
+# cmake -DEXE=program -DFORBIDDEN=libname -P check_not_linked.cmake: fails naming the library
+# when the program would load it, as a NEEDED entry of its own or of any library it loads.
+if(NOT EXISTS "${EXE}" OR FORBIDDEN STREQUAL "")
+  message(FATAL_ERROR "usage: cmake -DEXE=<program> -DFORBIDDEN=<library name> -P check_not_linked.cmake (EXE '${EXE}')")
+endif()
+file(GET_RUNTIME_DEPENDENCIES EXECUTABLES "${EXE}" RESOLVED_DEPENDENCIES_VAR resolved UNRESOLVED_DEPENDENCIES_VAR unresolved)
+list(LENGTH resolved count)
+if(count EQUAL 0)
+  message(FATAL_ERROR "${EXE}: no shared library resolved at all: the check cannot see what it loads")
+endif()
+foreach(lib ${resolved} ${unresolved})
+  get_filename_component(name "${lib}" NAME)
+  if(name MATCHES "^${FORBIDDEN}[.]")
+    message(FATAL_ERROR "${EXE} loads ${lib} (${FORBIDDEN} must not be among its ${count} libraries)")
+  endif()
+endforeach()
+message(STATUS "${EXE}: ${count} shared libraries, none of them ${FORBIDDEN}")

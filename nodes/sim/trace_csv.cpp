@@ -22,6 +22,9 @@ const char* TraceCsvWriter::header() {
 TraceCsvWriter::TraceCsvWriter(const std::filesystem::path& path) : path_(path) {
   file_ = std::fopen(path.c_str(), "w");
   if (!file_) throw std::runtime_error("cannot write trace file " + path.string());
+  // A run's trace is ~8 MB: in 1 MiB writes rather than stdio's 4 KiB (2000 system calls).
+  buffer_ = std::make_unique<char[]>(kBufferBytes);
+  std::setvbuf(file_, buffer_.get(), _IOFBF, kBufferBytes);
   std::fputs(header(), file_);
 }
 

@@ -2,6 +2,7 @@
 // Per-sample CSV trace of a closed-loop run, doubles written losslessly (std::to_chars, shortest round trip).
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <string>
 
 #include "fcs/core/closed_loop.hpp"
@@ -23,7 +24,9 @@ class TraceCsvWriter {
   static const char* header();
 
  private:
+  static constexpr std::size_t kBufferBytes = std::size_t{1} << 20;
   std::filesystem::path path_;
+  std::unique_ptr<char[]> buffer_;  // the FILE's buffer: outlives file_ (declared before it)
   std::FILE* file_ = nullptr;
 };
 

@@ -39,7 +39,7 @@ DURATION = "2"  # s of sim time: 400 steps
 STEPS = 400
 NODE_NAMES = [f"fcs_{n}_node" for n in NODES]
 NOT_RECORDED = ("fcs/clock", "fcs/noise/faults")  # (record.cpp: why)
-TOPICS = topic_table(REPO / "nodes" / "runtime" / "include" / "fcs" / "runtime" / "topics.hpp")
+TOPICS = topic_table(REPO / "nodes" / "runtime" / "include" / "fcs" / "runtime" / "topic_names.hpp")
 
 
 def file_of(topic):

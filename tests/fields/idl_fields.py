@@ -67,7 +67,7 @@ def nested_structs(structs, name):
 
 
 def topic_table(topics_hpp):
-    """[(topic, scoped type)] of kTopicTable in nodes/runtime/include/fcs/runtime/topics.hpp."""
+    """[(topic, scoped type)] of kTopicTable in nodes/runtime/include/fcs/runtime/topic_names.hpp."""
     text = Path(topics_hpp).read_text()
     names = dict(re.findall(r'inline constexpr const char\* (kTopic\w+) = "([^"]+)";', text))
     table = text[text.index("kTopicTable[]"):]

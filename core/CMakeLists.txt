@@ -10,6 +10,8 @@ add_library(fcs_core
   src/attitude_model.cpp
   src/kalman.cpp
   src/ekf.cpp
+  src/bias_model.cpp
+  src/bias_ekf.cpp
   src/command_filter.cpp
   src/dtibs_controller.cpp
   src/scenario.cpp

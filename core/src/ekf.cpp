@@ -4,7 +4,8 @@
 
 namespace fcs {
 
-Ekf::Ekf(const EkfConfig& config, const AirframeConfig& nominal) : config_(config), model_(nominal) {
+Ekf::Ekf(const EkfConfig& config, const AirframeConfig& nominal)
+    : config_(config), model_(nominal), bias_(config, nominal) {
   R_ = config.sigma_meas.cwiseAbs2().asDiagonal();
   Qx_ = config.qx_factor * R_;
   Qu_ = Mat3::Identity() * config.qu_sigma_rad * config.qu_sigma_rad;
@@ -23,7 +24,14 @@ void Ekf::propagate() {
   P_ = propagateCovariance(P_, Phi, G, Qu_, Qx_);
 }
 
+const EkfOutput& Ekf::fromBias(const EkfOutput& out) {
+  out_ = out;
+  P_ = bias_.covariance().topLeftCorner<5, 5>();
+  return out_;
+}
+
 const EkfOutput& Ekf::step(const SensorSample& meas) {
+  if (config_.augment == EkfAugment::kBias) return fromBias(bias_.step(meas));
   const Vec5 y = meas.xF();
   out_.updated = true;
   out_.outlier = false;
@@ -57,6 +65,7 @@ const EkfOutput& Ekf::step(const SensorSample& meas) {
 }
 
 const EkfOutput& Ekf::predict() {
+  if (config_.augment == EkfAugment::kBias) return fromBias(bias_.predict());
   out_.updated = false;
   out_.outlier = false;
   if (!out_.valid) return out_;  // nothing to predict from yet, or already given up

@@ -364,6 +364,16 @@ EkfConfig readEkf(Map m, double Ts_s) {
   e.nis_gate = m.param<double>("nis_gate");
   e.nis_reset_after = m.param<int>("nis_reset_after");
   e.max_predict_s = m.param<double>("max_predict_s");
+  e.augment = m.choice("augment") == 0 ? EkfAugment::kNone : EkfAugment::kBias;
+  Map b = m.map("bias");
+  e.bias_qx_factor = b.param<double>("qx_factor");
+  e.sigma_attitude_rad = deg2rad(b.param<double>("sigma_attitude_deg"));
+  e.sigma_h_m = b.param<double>("sigma_h_m");
+  e.model_error_walk_radps = deg2rad(b.param<double>("model_error_walk_degps"));
+  e.model_error_walk_radps2 = deg2rad(b.param<double>("model_error_walk_degps2"));
+  e.bias_walk = deg2rad(b.param<double>("bias_walk_deg"));
+  e.bias_sigma0 = deg2rad(b.param<double>("bias_sigma0_deg"));
+  b.finish();
   m.finish();
   return e;
 }

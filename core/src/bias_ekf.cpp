@@ -1,0 +1,125 @@
+#include "fcs/core/bias_ekf.hpp"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+
+namespace fcs {
+namespace {
+
+double wrapPi(double a) { return std::remainder(a, 2.0 * kPi); }
+
+/// The measured channels alpha .. psi and h (V is a known input, not measured here).
+VecBm measured(const SensorSample& m) {
+  VecBm y;
+  y << m.y.head<8>(), m.y[ch::kH];
+  return y;
+}
+
+}  // namespace
+
+BiasEkf::BiasEkf(const EkfConfig& c, const AirframeConfig& nominal) : config_(c), model_(nominal), H_(BiasModel::H()) {
+  const Vec5 R5 = c.sigma_meas.cwiseAbs2();
+  const double ra = c.sigma_attitude_rad * c.sigma_attitude_rad, rh = c.sigma_h_m * c.sigma_h_m;
+  VecBm r;
+  r << R5, ra, ra, ra, rh;
+  R_ = r.asDiagonal();
+  // Q: x_F as the 5-state filter (a factor of R); the kinematic states by their
+  // Euler-step error; the model-error and bias states as random walks.
+  const double Ts = c.Ts_s;
+  const double wa = c.model_error_walk_radps * c.model_error_walk_radps * Ts;
+  const double ww = c.model_error_walk_radps2 * c.model_error_walk_radps2 * Ts;
+  const double wb = c.bias_walk * c.bias_walk * Ts;
+  VecB q;
+  q << c.bias_qx_factor * R5, ra, ra, ra, rh, wa, wa, ww, ww, ww, wa, wb, wb, wb, wb;
+  Q_ = q.asDiagonal();
+  // A start knows x_F and the kinematic channels to their R; model error and
+  // biases start at zero with what one minute of their walk (or bias_sigma0) allows.
+  const double b0 = c.bias_sigma0 * c.bias_sigma0;
+  VecB p0;
+  p0 << r, 60.0 * wa / Ts, 60.0 * wa / Ts, 60.0 * ww / Ts, 60.0 * ww / Ts, 60.0 * ww / Ts, 60.0 * wa / Ts, b0, b0, b0,
+      b0;
+  P0_ = p0.asDiagonal();
+  Qu_ = Mat3::Identity() * c.qu_sigma_rad * c.qu_sigma_rad;
+}
+
+void BiasEkf::initialise(const SensorSample& m) {
+  x_.setZero();
+  x_.head<bx::kMeas>() = measured(m);
+  P_ = P0_;
+  out_.innovation.setZero();
+  out_.nis = 0.0;
+  out_.valid = true;
+  outliers_in_row_ = 0;
+}
+
+void BiasEkf::propagate() {
+  const double Ts = config_.Ts_s;
+  const KnownInputs k{prev_.V(), prev_.euler()[0], prev_.euler()[1], prev_.thrust_N};
+  const Vec3 u = prev_.servo();
+  const BiasModelJacobian jac = model_.jacobian(x_, u, k);
+  const MatB Phi = MatB::Identity() + jac.F * Ts;
+  const MatB3 G = jac.Gu * Ts;
+  x_ += Ts * model_.f(x_, u, k);
+  P_ = Phi * P_ * Phi.transpose() + G * Qu_ * G.transpose() + Q_;
+}
+
+const EkfOutput& BiasEkf::step(const SensorSample& meas) {
+  out_.updated = true;
+  out_.outlier = false;
+  if (!out_.valid || outliers_in_row_ >= config_.nis_reset_after) {
+    initialise(meas);
+  } else {
+    propagate();
+    VecBm nu = measured(meas) - H_ * x_;
+    nu[bx::kPsi] = wrapPi(nu[bx::kPsi]);  // heading is an angle: the innovation is the short way round
+    const Eigen::Matrix<double, bx::kCount, bx::kMeas> PHt = P_ * H_.transpose();
+    const MatBm S = H_ * PHt + R_;
+    const Eigen::LLT<MatBm> S_llt(S);
+    // The gate judges the noisy channels alone (chi2 with 5 dof, as the 5-state
+    // filter's): the noise-free channels' pseudo-noise is no sensor statistics.
+    const Mat5 S5 = S.topLeftCorner<5, 5>();
+    const Vec5 nu5 = nu.head<5>();
+    out_.innovation = nu5;
+    out_.nis = nu5.dot(Eigen::LLT<Mat5>(S5).solve(nu5));
+    if (out_.nis > config_.nis_gate) {  // an outlier: keep the prediction
+      out_.updated = false;
+      out_.outlier = true;
+      ++out_.outliers;
+      ++outliers_in_row_;
+    } else {
+      const Eigen::Matrix<double, bx::kCount, bx::kMeas> K = S_llt.solve(PHt.transpose()).transpose();
+      x_ += K * nu;
+      const MatB I_KH = MatB::Identity() - K * H_;
+      P_ = config_.joseph_form ? MatB(I_KH * P_ * I_KH.transpose() + K * R_ * K.transpose()) : MatB(I_KH * P_);
+      outliers_in_row_ = 0;
+    }
+  }
+  out_.since_update_s = out_.updated ? 0.0 : out_.since_update_s + config_.Ts_s;
+  prev_ = meas;
+  publish();
+  return out_;
+}
+
+const EkfOutput& BiasEkf::predict() {
+  out_.updated = false;
+  out_.outlier = false;
+  if (!out_.valid) return out_;
+  out_.since_update_s += config_.Ts_s;
+  if (out_.since_update_s <= config_.max_predict_s + 1e-9) {
+    propagate();
+  } else {
+    out_.valid = false;  // x held; the covariance keeps growing to say so
+    P_ += Q_;
+  }
+  publish();
+  return out_;
+}
+
+void BiasEkf::publish() {
+  out_.x_hat = x_.head<5>();
+  out_.P_diag = P_.diagonal().head<5>();
+  out_.bias_hat << x_[bx::kBAlpha], x_[bx::kBBeta], 0.0, x_[bx::kBQ], x_[bx::kBR];
+  out_.model_error_hat = x_.segment<5>(bx::kDAlpha);
+}
+
+}  // namespace fcs

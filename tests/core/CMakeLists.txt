@@ -6,6 +6,7 @@ add_executable(fcs_core_tests
   test_rk4.cpp
   test_kalman.cpp
   test_ekf.cpp
+  test_bias_ekf.cpp
   test_trim.cpp
   test_rigid_body.cpp
   test_noise.cpp

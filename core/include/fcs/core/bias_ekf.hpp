@@ -21,6 +21,10 @@ class BiasEkf {
   const VecB& state() const { return x_; }
   const MatB& covariance() const { return P_; }
   const BiasModel& model() const { return model_; }
+  /// The covariance a (re)start begins with, and R of the measured channels.
+  const MatB& initialCovariance() const { return P0_; }
+  const MatBm& measurementCovariance() const { return R_; }
+  const MatB& processNoise() const { return Q_; }
 
  private:
   void initialise(const SensorSample& measurement);

@@ -32,15 +32,15 @@ struct EkfConfig {
   EkfAugment augment = EkfAugment::kNone;
   /// Qx of x_F in the augmented filter = bias_qx_factor * R: the model-error
   /// states carry the plant-model mismatch, so x_F needs less process noise.
-  double bias_qx_factor = 0.02;
+  double bias_qx_factor = 0.001;
   /// Pseudo-measurement sigma of the noise-free phi theta psi (rad) and h (m):
   /// the Euler-step error of their kinematics over Ts, not sensor noise.
-  double sigma_attitude_rad = 1e-4;
+  double sigma_attitude_rad = deg2rad(0.005);
   double sigma_h_m = 1e-3;
   /// Random-walk intensity of the model-error states: alpha beta phi (rad/s per
   /// sqrt(s)) and p q r (rad/s^2 per sqrt(s)); Q = walk^2 Ts.
-  double model_error_walk_radps = 0.01;
-  double model_error_walk_radps2 = 0.5;
+  double model_error_walk_radps = deg2rad(0.5);
+  double model_error_walk_radps2 = deg2rad(10.0);
   /// Random-walk intensity of the bias states (rad or rad/s per sqrt(s)) and their initial sigma.
   double bias_walk = deg2rad(0.05);
   double bias_sigma0 = deg2rad(0.5);

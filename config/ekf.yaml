@@ -15,7 +15,7 @@ nis_gate: 30.0              # chi-square gate on the NIS (5 dof): above it a mea
 nis_reset_after: 20         # this many outliers in a row: the filter is wrong, restart from the measurement
 max_predict_s: 0.05         # without measurements: predict this long, then hold the estimate and report it
                             # invalid
-augment: none               # none: the spec's 5-state filter; bias: add model-error and sensor-bias states,
+augment: bias               # none: the spec's 5-state filter; bias: add model-error and sensor-bias states,
                             # measure the noise-free phi theta psi h (docs/estimation.md)
 bias:
   qx_factor: 0.001          # augment bias: process noise of x_F = bias.qx_factor * R

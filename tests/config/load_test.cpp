@@ -28,13 +28,13 @@ static_assert(sizeof(fcs::ActuatorConfig) == 5 * sizeof(double), "ActuatorConfig
 static_assert(sizeof(fcs::PlantConfig) == 448, "PlantConfig changed");
 static_assert(sizeof(fcs::NoiseConfig) == 688, "NoiseConfig changed");
 static_assert(sizeof(fcs::SensorFault) == 56, "SensorFault changed");
-static_assert(sizeof(fcs::EkfConfig) == 96, "EkfConfig changed");
+static_assert(sizeof(fcs::EkfConfig) == 160, "EkfConfig changed");
 static_assert(sizeof(fcs::ValidationConfig) == 12 * sizeof(double), "ValidationConfig changed");
 static_assert(sizeof(fcs::FailsafeConfig) == 7 * sizeof(double), "FailsafeConfig changed");
 static_assert(sizeof(fcs::CommandFilterConfig) == 11 * sizeof(double), "CommandFilterConfig changed");
 static_assert(sizeof(fcs::DtibsConfig) == 43 * sizeof(double), "DtibsConfig changed");
 static_assert(sizeof(fcs::ScenarioConfig) == 800, "ScenarioConfig changed");
-static_assert(sizeof(fcs::ClosedLoopConfig) == 2536, "ClosedLoopConfig changed");
+static_assert(sizeof(fcs::ClosedLoopConfig) == 2600, "ClosedLoopConfig changed");
 
 bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
@@ -180,6 +180,14 @@ TEST(ConfigLoader, ShippedConfigEqualsSpecDefaults) {
   EXPECT_EQ(c.ekf.nis_gate, d.ekf.nis_gate);
   EXPECT_EQ(c.ekf.nis_reset_after, d.ekf.nis_reset_after);
   EXPECT_EQ(c.ekf.max_predict_s, d.ekf.max_predict_s);
+  EXPECT_EQ(c.ekf.augment, d.ekf.augment);
+  EXPECT_EQ(c.ekf.bias_qx_factor, d.ekf.bias_qx_factor);
+  expectRad(c.ekf.sigma_attitude_rad, d.ekf.sigma_attitude_rad, "sigma_attitude");
+  EXPECT_EQ(c.ekf.sigma_h_m, d.ekf.sigma_h_m);
+  expectRad(c.ekf.model_error_walk_radps, d.ekf.model_error_walk_radps, "model_error_walk_radps");
+  expectRad(c.ekf.model_error_walk_radps2, d.ekf.model_error_walk_radps2, "model_error_walk_radps2");
+  expectRad(c.ekf.bias_walk, d.ekf.bias_walk, "bias_walk");
+  expectRad(c.ekf.bias_sigma0, d.ekf.bias_sigma0, "bias_sigma0");
 
   const fcs::ValidationConfig &v = c.validation, &dv = d.validation;
   expectRad(v.alpha_beta_max_rad, dv.alpha_beta_max_rad, "alpha_beta_max");

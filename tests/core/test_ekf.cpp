@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "fcs/core/ekf.hpp"
 #include "fcs/core/sensors.hpp"
@@ -32,12 +33,21 @@ Vec5 trueXF(const PlantTruth& t) {
 struct SpdMonitor {
   double worst_asymmetry = 0.0;
   double min_eigenvalue = 1e300;
-  void check(const Mat5& P) {
+  void check(const Eigen::MatrixXd& P) {
     worst_asymmetry = std::max(worst_asymmetry, (P - P.transpose()).cwiseAbs().maxCoeff() / P.cwiseAbs().maxCoeff());
-    const Vec5 eig = Eigen::SelfAdjointEigenSolver<Mat5>(0.5 * (P + P.transpose())).eigenvalues();
+    const Eigen::VectorXd eig =
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (P + P.transpose())).eigenvalues();
     min_eigenvalue = std::min(min_eigenvalue, eig.minCoeff());
   }
 };
+
+// The spec's 5-state filter (EkfConfig::augment = kNone); the augmented one has
+// tests of its own (test_bias_ekf.cpp) and shares the two at the end of this file.
+EkfConfig specFilter() {
+  EkfConfig c;
+  c.augment = EkfAugment::kNone;
+  return c;
+}
 
 SensorSample sampleWith(const Vec5& xF, double V, double phi, double theta, const Vec3& servo, double thrust) {
   SensorSample m;
@@ -52,7 +62,7 @@ SensorSample sampleWith(const Vec5& xF, double V, double phi, double theta, cons
 
 TEST(Ekf, FirstCallInitialisesWithMeasurementAndR) {
   // GIVEN a fresh EKF WHEN the first measurement arrives
-  const EkfConfig cfg;
+  const EkfConfig cfg = specFilter();
   Ekf ekf(cfg, AirframeConfig{});
   EXPECT_FALSE(ekf.output().valid);
   const SensorSample m = sampleWith((Vec5() << 0.07, -0.02, 0.1, -0.05, 0.02).finished(), 22.0, 0.1, 0.07,
@@ -70,7 +80,7 @@ TEST(Ekf, FirstCallInitialisesWithMeasurementAndR) {
 
 TEST(Ekf, SecondCallPredictsWithPreviousSampleInputsThenUpdates) {
   // GIVEN two measurements with different known inputs and servo positions
-  const EkfConfig cfg;
+  const EkfConfig cfg = specFilter();
   const AirframeConfig af;
   Ekf ekf(cfg, af);
   const SensorSample m0 = sampleWith((Vec5() << 0.07, -0.02, 0.1, -0.05, 0.02).finished(), 22.0, 0.1, 0.07,
@@ -116,7 +126,7 @@ TEST(Ekf, SecondCallPredictsWithPreviousSampleInputsThenUpdates) {
 
 TEST(Ekf, PredictOnlyStepsAreEulerStepsOfTheModelAndGoingInvalidGrowsTheCovarianceByQx) {
   // GIVEN an EKF started off trim (f != 0) by one measurement, and an independently built nominal model
-  const EkfConfig cfg;
+  const EkfConfig cfg = specFilter();
   const AirframeConfig af;
   Ekf ekf(cfg, af);
   const SensorSample m0 = sampleWith((Vec5() << 0.09, 0.03, 0.2, -0.1, 0.05).finished(), 21.5, 0.15, 0.06,
@@ -165,11 +175,25 @@ TEST(Ekf, PredictOnlyStepsAreEulerStepsOfTheModelAndGoingInvalidGrowsTheCovarian
   EXPECT_EQ(ekf.covariance(), P_invalid);
 }
 
-TEST(Ekf, NoiseFreeTrimmedSteadyStateEstimateStaysAtTruth) {
+class EitherFilter : public ::testing::TestWithParam<EkfAugment> {
+ protected:
+  EkfConfig config() const {
+    EkfConfig c;
+    c.augment = GetParam();
+    return c;
+  }
+  /// The whole covariance the filter propagates (the augmented one: all its states).
+  static Eigen::MatrixXd fullCovariance(const Ekf& ekf) {
+    return ekf.config().augment == EkfAugment::kBias ? Eigen::MatrixXd(ekf.bias().covariance())
+                                                     : Eigen::MatrixXd(ekf.covariance());
+  }
+};
+
+TEST_P(EitherFilter, NoiseFreeTrimmedSteadyStateEstimateStaysAtTruth) {
   // GIVEN a trimmed plant identical to the EKF's nominal model, measured without noise or delay
   Plant plant = nominalTrimmedPlant();
   const Vec3 servo0 = plant.truth().servo_rad;
-  Ekf ekf(EkfConfig{}, plant.config().airframe);
+  Ekf ekf(config(), plant.config().airframe);
   double max_err = 0.0, max_nis = 0.0;
   SpdMonitor spd;
   // WHEN the EKF runs for 10 s
@@ -177,7 +201,7 @@ TEST(Ekf, NoiseFreeTrimmedSteadyStateEstimateStaysAtTruth) {
     const EkfOutput& out = ekf.step(measureClean(plant.truth()));
     max_err = std::max(max_err, (out.x_hat - trueXF(plant.truth())).cwiseAbs().maxCoeff());
     max_nis = std::max(max_nis, out.nis);
-    spd.check(ekf.covariance());
+    spd.check(fullCovariance(ekf));
     plant.step(servo0);
   }
   // THEN the estimate stays at the truth (the prediction has nothing to correct)
@@ -189,7 +213,7 @@ TEST(Ekf, NoiseFreeTrimmedSteadyStateEstimateStaysAtTruth) {
   EXPECT_TRUE((ekf.output().P_diag.array() < EkfConfig{}.sigma_meas.cwiseAbs2().array()).all());
 }
 
-TEST(Ekf, CovarianceStaysSymmetricPositiveDefiniteUnderNoiseAndManoeuvre) {
+TEST_P(EitherFilter, CovarianceStaysSymmetricPositiveDefiniteUnderNoiseAndManoeuvre) {
   // GIVEN the default (uncertain, disturbed, biased) plant, noisy delayed measurements and manoeuvring
   // surfaces, for both covariance forms
   for (const bool joseph : {true, false}) {
@@ -199,7 +223,7 @@ TEST(Ekf, CovarianceStaysSymmetricPositiveDefiniteUnderNoiseAndManoeuvre) {
     NoiseConfig nc;
     nc.switch_on_s = 0.0;
     NoiseInjector noise(nc);
-    EkfConfig ec;
+    EkfConfig ec = config();
     ec.joseph_form = joseph;
     Ekf ekf(ec, pc.airframe);
     const Vec3 servo0 = plant.truth().servo_rad;
@@ -208,7 +232,7 @@ TEST(Ekf, CovarianceStaysSymmetricPositiveDefiniteUnderNoiseAndManoeuvre) {
     // WHEN the EKF runs for 4 s
     for (int k = 0; k < 800; ++k) {
       const EkfOutput& out = ekf.step(noise.step(measureClean(plant.truth())));
-      spd.check(ekf.covariance());
+      spd.check(fullCovariance(ekf));
       finite = finite && out.x_hat.allFinite();
       const double s = std::sin(2.0 * kPi * 0.5 * plant.truth().t_s);
       plant.step(servo0 + Vec3(deg2rad(2.0) * s, deg2rad(1.0) * s, deg2rad(1.0) * s));
@@ -219,6 +243,11 @@ TEST(Ekf, CovarianceStaysSymmetricPositiveDefiniteUnderNoiseAndManoeuvre) {
     EXPECT_TRUE(finite);
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Ekf, EitherFilter, ::testing::Values(EkfAugment::kNone, EkfAugment::kBias),
+                         [](const ::testing::TestParamInfo<EkfAugment>& i) {
+                           return std::string(i.param == EkfAugment::kNone ? "Spec5State" : "BiasAugmented");
+                         });
 
 }  // namespace
 }  // namespace fcs

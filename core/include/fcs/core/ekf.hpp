@@ -25,6 +25,7 @@ class Ekf {
   const Mat5& covariance() const { return P_; }
   const AttitudeModel& model() const { return model_; }
   const BiasEkf& bias() const { return bias_; }
+  const EkfConfig& config() const { return config_; }
 
  private:
   EkfConfig config_;

@@ -21,7 +21,7 @@ bias:
   qx_factor: 0.001          # augment bias: process noise of x_F = bias.qx_factor * R
   sigma_attitude_deg: 0.005  # augment bias: pseudo-noise of the noise-free phi theta psi (their Euler-step
                              # error)
-  sigma_h_m: 0.001          # augment bias: pseudo-noise of the noise-free h (its Euler-step error)
+  sigma_h_m: 0.0001         # augment bias: pseudo-noise of the noise-free h (its Euler-step error)
   model_error_walk_degps: 0.5  # augment bias: random walk of the alpha beta phi model-error states
   model_error_walk_degps2: 10.0  # augment bias: random walk of the p q r model-error states
   bias_walk_deg: 0.05       # augment bias: random walk of the sensor-bias states (deg or deg/s)

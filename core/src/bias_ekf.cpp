@@ -120,6 +120,7 @@ void BiasEkf::publish() {
   out_.P_diag = P_.diagonal().head<5>();
   out_.bias_hat << x_[bx::kBAlpha], x_[bx::kBBeta], 0.0, x_[bx::kBQ], x_[bx::kBR];
   out_.model_error_hat = x_.segment<5>(bx::kDAlpha);
+  out_.phi_model_error_hat_radps = x_[bx::kDPhi];
 }
 
 }  // namespace fcs

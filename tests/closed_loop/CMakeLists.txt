@@ -1,6 +1,6 @@
 # Closed-loop behaviour of the in-process wiring, in simulated time.
 add_executable(fcs_closed_loop_tests test_paper_scenario.cpp test_robustness.cpp test_determinism.cpp
-                                     test_sensor_fault_flight.cpp harness.cpp)
+                                     test_sensor_fault_flight.cpp test_bias_ekf_flight.cpp harness.cpp)
 target_link_libraries(fcs_closed_loop_tests PRIVATE fcs::core GTest::gtest_main)
 target_compile_definitions(fcs_closed_loop_tests PRIVATE FCS_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/golden")
 gtest_discover_tests(fcs_closed_loop_tests PROPERTIES LABELS "closed_loop" DISCOVERY_TIMEOUT 30)

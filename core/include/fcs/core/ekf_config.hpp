@@ -36,7 +36,7 @@ struct EkfConfig {
   /// Pseudo-measurement sigma of the noise-free phi theta psi (rad) and h (m):
   /// the Euler-step error of their kinematics over Ts, not sensor noise.
   double sigma_attitude_rad = deg2rad(0.005);
-  double sigma_h_m = 1e-3;
+  double sigma_h_m = 1e-4;
   /// Random-walk intensity of the model-error states: alpha beta phi (rad/s per
   /// sqrt(s)) and p q r (rad/s^2 per sqrt(s)); Q = walk^2 Ts.
   double model_error_walk_radps = deg2rad(0.5);
@@ -60,6 +60,7 @@ struct EkfOutput {
   /// and model-error estimates of their dynamics; zero otherwise.
   Vec5 bias_hat = Vec5::Zero();
   Vec5 model_error_hat = Vec5::Zero();
+  double phi_model_error_hat_radps = 0.0;  ///< model error of the phi kinematics (reads d1 minus the p bias)
 };
 
 }  // namespace fcs

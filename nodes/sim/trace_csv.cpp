@@ -16,7 +16,8 @@ const char* TraceCsvWriter::header() {
          "est_alpha_rad,est_beta_rad,est_p_radps,est_q_radps,est_r_radps,"
          "cmd_da_rad,cmd_de_rad,cmd_dr_rad,"
          "surf_da_rad,surf_de_rad,surf_dr_rad,"
-         "mode,rejected,est_valid\n";
+         "mode,rejected,est_valid,"
+         "est_bias_alpha_rad,est_bias_beta_rad,est_bias_q_radps,est_bias_r_radps,est_dphi_radps\n";
 }
 
 TraceCsvWriter::TraceCsvWriter(const std::filesystem::path& path) : path_(path) {
@@ -47,7 +48,7 @@ class Row {
   }
 
  private:
-  char buf_[1024];  // 39 fields of at most 24 characters (-2.2250738585072014e-308) and a comma each
+  char buf_[1200];  // 44 fields of at most 24 characters (-2.2250738585072014e-308) and a comma each
   char* end_ = buf_;
 };
 
@@ -64,7 +65,9 @@ void TraceCsvWriter::write(const ClosedLoopSample& s) {
       << t.x[rb::kR] << t.V_mps << -t.x[rb::kPd] << y[ch::kAlpha] << y[ch::kBeta] << y[ch::kP] << y[ch::kQ]
       << y[ch::kR] << y[ch::kPhi] << y[ch::kTheta] << y[ch::kV] << e[0] << e[1] << e[2] << e[3] << e[4] << c[0]
       << c[1] << c[2] << t.surface_rad[0] << t.surface_rad[1] << t.surface_rad[2] << static_cast<int>(s.mode)
-      << s.rejected << (s.estimate.valid ? 1 : 0);
+      << s.rejected << (s.estimate.valid ? 1 : 0) << s.estimate.bias_hat[xf::kAlpha]
+      << s.estimate.bias_hat[xf::kBeta] << s.estimate.bias_hat[xf::kQ] << s.estimate.bias_hat[xf::kR]
+      << s.estimate.phi_model_error_hat_radps;
   row.writeTo(file_);
 }
 

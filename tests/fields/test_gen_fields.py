@@ -100,7 +100,8 @@ class AnAddedFieldReachesTheTools(unittest.TestCase):
             before = [f["name"] for f in table(ARGS.idl_dir)["fcs::msg::StateEstimate"]]
             got = {f["name"]: f for f in table(idl)["fcs::msg::StateEstimate"]}
             after = list(got)
-            self.assertEqual(after, before[:-1] + ["extra_m"] + before[-1:])
+            at = before.index("outliers")  # the test inserts extra_m just before it
+            self.assertEqual(after, before[:at] + ["extra_m"] + before[at:])
             self.assertEqual((got["extra_m"]["type"], got["extra_m"]["unit"]), ("double", "m"))
             structs, _ = read_idl(idl)
             self.assertEqual(after, field_names(structs, "fcs::msg::StateEstimate"))

@@ -101,6 +101,9 @@ msg::StateEstimate toMsg(const EkfOutput& e, double t_s, std::int64_t step) {
   m.updated(e.updated);
   m.outlier(e.outlier);
   m.outliers(e.outliers);
+  copyOut<5>(m.bias_hat(), e.bias_hat);
+  copyOut<5>(m.model_error_hat(), e.model_error_hat);
+  m.phi_model_error_hat(e.phi_model_error_hat_radps);
   return m;
 }
 
@@ -114,6 +117,9 @@ EkfOutput fromMsg(const msg::StateEstimate& m) {
   e.updated = m.updated();
   e.outlier = m.outlier();
   e.outliers = m.outliers();
+  copyIn<5>(e.bias_hat, m.bias_hat());
+  copyIn<5>(e.model_error_hat, m.model_error_hat());
+  e.phi_model_error_hat_radps = m.phi_model_error_hat();
   return e;
 }
 

@@ -28,8 +28,8 @@ struct EkfConfig {
   /// reports invalid; the next measurement restarts it.
   double max_predict_s = 0.05;
 
-  // augment = kBias (bias_ekf.hpp, docs/estimation.md "Augmented filter").
-  EkfAugment augment = EkfAugment::kBias;  // default by the measurements (docs/estimation.md)
+  // augment = kBias (bias_ekf.hpp; docs/estimation.md "The augmented model").
+  EkfAugment augment = EkfAugment::kBias;  ///< default by the measurements (docs/estimation.md)
   /// Qx of x_F in the augmented filter = bias_qx_factor * R: the model-error
   /// states carry the plant-model mismatch, so x_F needs less process noise.
   double bias_qx_factor = 0.001;

@@ -30,6 +30,45 @@ bool atRateLimit(const MetricsSample& s, const MetricsConfig& cfg, int surface) 
   return std::abs(s.servo_rate_radps[surface]) >= cfg.rate_limit_radps * (1.0 - 1e-9);
 }
 
+// One pass over the samples of [from_s, to_s) against the band around the level
+// after the step: crossings, peak, last sample outside the band, |error| integral.
+struct BandScan {
+  std::optional<double> t10, t90, t_last_out;
+  double peak = 0.0;  ///< largest progress - 1 (0 at the new level)
+  double iae = 0.0;
+};
+
+BandScan scan(const std::vector<MetricsSample>& trace, const MetricsConfig& cfg, const ReferenceStep& st, double from_s,
+              double to_s) {
+  const double half = 0.5 * cfg.Ts_s;
+  const double magnitude = std::abs(st.delta_rad);
+  const double sign = st.delta_rad >= 0 ? 1.0 : -1.0;
+  const double band = cfg.settle_band * magnitude;
+  BandScan b;
+  std::optional<double> r_after;
+  for (const MetricsSample& s : trace) {
+    if (s.t_s < from_s - half) continue;
+    if (s.t_s >= to_s - half) break;
+    if (!r_after) r_after = s.y_r[st.channel];
+    const double x = s.x1_true[st.channel];
+    const double progress = 1.0 + sign * (x - *r_after) / magnitude;  // 0 at the old level, 1 at the new
+    if (!b.t10 && progress >= 0.1) b.t10 = s.t_s;
+    if (!b.t90 && progress >= 0.9) b.t90 = s.t_s;
+    b.peak = std::max(b.peak, progress - 1.0);
+    b.iae += std::abs(x - *r_after) * cfg.Ts_s;
+    if (std::abs(x - *r_after) > band) b.t_last_out = s.t_s;
+  }
+  return b;
+}
+
+// Settled only if the response is inside the band before [t_step, t_end) ends: at
+// least its last sample.
+std::optional<double> settleTime(const BandScan& b, const MetricsConfig& cfg, double t_step, double t_end) {
+  if (!b.t_last_out) return 0.0;
+  if (*b.t_last_out < t_end - 1.5 * cfg.Ts_s) return *b.t_last_out + cfg.Ts_s - t_step;
+  return std::nullopt;
+}
+
 // Response of the true state to one reference step, from the reference level
 // before the step to the level after it (a steady offset counts as error).
 StepMetrics stepResponse(const std::vector<MetricsSample>& trace, const MetricsConfig& cfg, int index) {
@@ -38,39 +77,29 @@ StepMetrics stepResponse(const std::vector<MetricsSample>& trace, const MetricsC
   m.channel = st.channel;
   m.t_s = st.t_s;
   m.delta_rad = st.delta_rad;
-  // Window: until the next step on the same channel, or the end of the run.
-  double t_end = cfg.scenario.duration_s;
+  // Until the next step on the same channel, or the end of the run.
+  double t_next = cfg.scenario.duration_s;
   for (int j = 0; j < cfg.scenario.n_steps; ++j) {
     const ReferenceStep& o = cfg.scenario.steps[static_cast<std::size_t>(j)];
-    if (o.channel == st.channel && o.t_s > st.t_s) t_end = std::min(t_end, o.t_s);
+    if (o.channel == st.channel && o.t_s > st.t_s) t_next = std::min(t_next, o.t_s);
   }
-  const double half = 0.5 * cfg.Ts_s;
-  const double magnitude = std::abs(st.delta_rad);
-  const double sign = st.delta_rad >= 0 ? 1.0 : -1.0;
-  const double band = cfg.settle_band * magnitude;
+  // The window (StepMetrics): also ends at the noise switch-on and settle_window_s after the step.
+  double t_window = std::min(t_next, st.t_s + cfg.settle_window_s);
+  if (cfg.split_s > st.t_s) t_window = std::min(t_window, cfg.split_s);
+  m.window_s = t_window - st.t_s;
 
-  std::optional<double> r_after;
-  std::optional<double> t10, t90, t_last_out;
-  double peak = 0.0;
-  for (const MetricsSample& s : trace) {
-    if (s.t_s < st.t_s - half) continue;
-    if (s.t_s >= t_end - half) break;
-    if (!r_after) r_after = s.y_r[st.channel];
-    const double x = s.x1_true[st.channel];
-    const double progress = 1.0 + sign * (x - *r_after) / magnitude;  // 0 at the old level, 1 at the new
-    if (!t10 && progress >= 0.1) t10 = s.t_s;
-    if (!t90 && progress >= 0.9) t90 = s.t_s;
-    peak = std::max(peak, progress - 1.0);
-    if (std::abs(x - *r_after) > band) t_last_out = s.t_s;
-  }
-  if (t10 && t90) m.rise_s = *t90 - *t10;
-  // Settled only if the response is inside the band before the window ends.
-  if (!t_last_out) m.settle2_s = 0.0;
-  else if (*t_last_out < t_end - 1.5 * cfg.Ts_s) m.settle2_s = *t_last_out + cfg.Ts_s - st.t_s;
-  m.overshoot_pct = 100.0 * peak;
+  const BandScan w = scan(trace, cfg, st, st.t_s, t_window);
+  if (w.t10 && w.t90) m.rise_s = *w.t90 - *w.t10;
+  m.settle2_s = settleTime(w, cfg, st.t_s, t_window);
+  m.overshoot_pct = 100.0 * w.peak;
+  m.iae_rad_s = w.iae;
+  const BandScan to_next = scan(trace, cfg, st, st.t_s, t_next);
+  m.settle2_before_next_step_s = settleTime(to_next, cfg, st.t_s, t_next);
+  m.overshoot_before_next_step_pct = 100.0 * to_next.peak;
 
   // Servo rate limiting during the transient: from the step until it settles.
-  const double t_transient_end = m.settle2_s ? st.t_s + *m.settle2_s : t_end;
+  const double half = 0.5 * cfg.Ts_s;
+  const double t_transient_end = m.settle2_s ? st.t_s + *m.settle2_s : t_window;
   Vec3 limited_run = Vec3::Zero();
   for (const MetricsSample& s : trace) {
     if (s.t_s < st.t_s - half) continue;
@@ -111,7 +140,7 @@ MetricsConfig metricsConfig(const ClosedLoopConfig& c) {
 
 RunMetrics computeMetrics(const std::vector<MetricsSample>& trace, const MetricsConfig& cfg) {
   RunMetrics r;
-  Moments pre[3], post[3], raw[5], ekf[5], surf[3];
+  Moments pre[3], post[3], raw[5], ekf[5], surf[3], surf_rate[3];
   Vec3 run_s = Vec3::Zero();
   for (const MetricsSample& s : trace) {
     r.finite = r.finite && s.finite;
@@ -123,7 +152,10 @@ RunMetrics computeMetrics(const std::vector<MetricsSample>& trace, const Metrics
         raw[i].add(s.xF_meas[i] - s.xF_true[i]);
         ekf[i].add(s.xF_est[i] - s.xF_true[i]);
       }
-      for (int i = 0; i < 3; ++i) surf[i].add(s.surface_rad[i]);
+      for (int i = 0; i < 3; ++i) {
+        surf[i].add(s.surface_rad[i]);
+        surf_rate[i].add(s.servo_rate_radps[i]);
+      }
     }
     r.max_abs_surface_rad = std::max(r.max_abs_surface_rad, s.surface_rad.cwiseAbs().maxCoeff());
     for (int i = 0; i < 3; ++i) {
@@ -135,6 +167,7 @@ RunMetrics computeMetrics(const std::vector<MetricsSample>& trace, const Metrics
     r.tracking_pre[i] = pre[i].stats();
     r.tracking_post[i] = post[i].stats();
     r.surface_std_post_rad[i] = surf[i].stddev();
+    r.servo_rate_rms_post_radps[i] = surf_rate[i].rms();
   }
   for (int i = 0; i < 5; ++i) {
     r.estimation_rms_raw[i] = raw[i].rms();

@@ -2,7 +2,7 @@
 # fcs::ClosedLoopConfig. yaml-cpp stays private: the API speaks only fcs types.
 find_package(yaml-cpp REQUIRED)
 
-add_library(fcs_config src/load.cpp src/node_files.cpp src/default_dir.cpp
+add_library(fcs_config src/load.cpp src/preset.cpp src/node_files.cpp src/default_dir.cpp
   src/params/params.cpp src/params/airframe.cpp src/params/actuators.cpp src/params/plant.cpp src/params/noise.cpp
   src/params/ekf.cpp src/params/controller.cpp src/params/failsafe.cpp src/params/scenario.cpp)
 add_library(fcs::config ALIAS fcs_config)

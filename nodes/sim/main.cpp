@@ -1,5 +1,6 @@
 // fcs_sim — the in-process wiring of the core components.
 //   fcs_sim run --scenario paper --ekf in|out|both --out DIR [--seed N] [--uncertainty F] [--duration S] [--config DIR]
+//   (every subcommand but merge: [--preset NAME|FILE] [--param FILE.KEY=VALUE]...)
 //   fcs_sim trim --speed V [--uncertainty F] [--config DIR]
 //   fcs_sim linearize --speed V [--uncertainty F] [--config DIR]
 //   fcs_sim run ... --mcap FILE   (one run, --ekf in|out: also as MCAP on the node set's topics)
@@ -39,6 +40,12 @@ int main(int argc, char** argv) {
     sub->add_option("--config", common.config_dir, "config directory")->check(CLI::ExistingDirectory);
     sub->add_option("--uncertainty", uncertainty, "coefficient uncertainty F: plant uses (1+F) x nominal, all groups")
         ->check(CLI::Range(-0.9, 2.0));
+    sub->add_option("--preset", common.preset,
+                    "NAME (<config>/presets/NAME.yaml) or FILE: a set of parameter overrides, e.g. fast_roll");
+    sub->add_option("--param", common.params,
+                    "FILE.KEY=VALUE: override a key of config file FILE (e.g. controller.filter1.wn_radps=10), "
+                    "checked as the file is; after the preset's; repeatable")
+        ->allow_extra_args(false);
   };
 
   RunOptions run;

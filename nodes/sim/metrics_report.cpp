@@ -23,6 +23,14 @@ std::string fmtOpt(const std::optional<double>& v) { return v ? fmt("%.3f", *v) 
 
 }  // namespace
 
+// metrics.json, one run: tracking_deg.{phi,alpha,beta}.{pre12,post12}.{mean_abs,rms};
+// steps[]: channel, t, delta_deg, and over the step's window (fcs/core/metrics.hpp StepMetrics:
+// until the next step on the channel, the noise switch-on or 3 s, whichever is first) window_s,
+// rise_s, settle2_s (null: never inside the 2 % band for the rest of the window), overshoot_pct,
+// iae_deg_s, rate_limited_s (until settled); the former figures, until the next step with the
+// noise, settle2_before_next_step_s (last entry into the band; null: never) and
+// overshoot_before_next_step_pct; estimation_rms_post12, surface_std_post12_deg, servo_rate_rms_post12_degps,
+// rate_limited_longest_s, max_abs_surface_deg, finite.
 nlohmann::json runToJson(const RunMetrics& m) {
   nlohmann::json j;
   for (int i = 0; i < 3; ++i) {
@@ -36,15 +44,20 @@ nlohmann::json runToJson(const RunMetrics& m) {
     j["steps"].push_back({{"channel", kChannel[s.channel]},
                           {"t", s.t_s},
                           {"delta_deg", rad2deg(s.delta_rad)},
+                          {"window_s", s.window_s},
                           {"rise_s", optionalJson(s.rise_s)},
                           {"settle2_s", optionalJson(s.settle2_s)},
                           {"overshoot_pct", s.overshoot_pct},
-                          {"rate_limited_s", s.rate_limited_s}});
+                          {"iae_deg_s", rad2deg(s.iae_rad_s)},
+                          {"rate_limited_s", s.rate_limited_s},
+                          {"settle2_before_next_step_s", optionalJson(s.settle2_before_next_step_s)},
+                          {"overshoot_before_next_step_pct", s.overshoot_before_next_step_pct}});
   for (int i = 0; i < 5; ++i)
     j["estimation_rms_post12"][kState[i]] = {{"raw", rad2deg(m.estimation_rms_raw[i])},
                                              {"ekf", rad2deg(m.estimation_rms_ekf[i])}};
   for (int i = 0; i < 3; ++i) {
     j["surface_std_post12_deg"][kSurface[i]] = rad2deg(m.surface_std_post_rad[i]);
+    j["servo_rate_rms_post12_degps"][kSurface[i]] = rad2deg(m.servo_rate_rms_post_radps[i]);
     j["rate_limited_longest_s"][kSurface[i]] = m.longest_rate_limited_s[i];
   }
   j["max_abs_surface_deg"] = rad2deg(m.max_abs_surface_rad);
@@ -112,8 +125,13 @@ void printTable(std::ostream& out, const ReportHeader& h, const RunSet& runs) {
     row(std::string(name) + "rise 10-90% [s]", [&](const RunMetrics& m) { return fmtOpt(m.steps[s].rise_s); });
     row(std::string(name) + "settle 2% [s]", [&](const RunMetrics& m) { return fmtOpt(m.steps[s].settle2_s); });
     row(std::string(name) + "overshoot [%]", [&](const RunMetrics& m) { return fmt("%.2f", m.steps[s].overshoot_pct); });
+    row(std::string(name) + "IAE [deg s]", [&](const RunMetrics& m) { return fmt("%.3f", rad2deg(m.steps[s].iae_rad_s)); });
     row(std::string(name) + "at servo rate limit [s]",
         [&](const RunMetrics& m) { return fmt("%.3f", m.steps[s].rate_limited_s); });
+    row(std::string(name) + "settle 2% before next step [s]",
+        [&](const RunMetrics& m) { return fmtOpt(m.steps[s].settle2_before_next_step_s); });
+    row(std::string(name) + "overshoot before next step [%]",
+        [&](const RunMetrics& m) { return fmt("%.2f", m.steps[s].overshoot_before_next_step_pct); });
   }
   for (int i = 0; i < 5; ++i) {
     const bool rate = i >= 2;
@@ -125,6 +143,9 @@ void printTable(std::ostream& out, const ReportHeader& h, const RunSet& runs) {
   for (int i = 0; i < 3; ++i)
     row(std::string("surface std t>=12 s, ") + kSurface[i] + " [deg]",
         [&](const RunMetrics& m) { return fmt("%.3f", rad2deg(m.surface_std_post_rad[i])); });
+  for (int i = 0; i < 3; ++i)
+    row(std::string("servo rate RMS t>=12 s, ") + kSurface[i] + " [deg/s]",
+        [&](const RunMetrics& m) { return fmt("%.2f", rad2deg(m.servo_rate_rms_post_radps[i])); });
   row("max |surface| [deg]", [&](const RunMetrics& m) { return fmt("%.2f", rad2deg(m.max_abs_surface_rad)); });
   row("longest run at servo rate limit [s]",
       [&](const RunMetrics& m) { return fmt("%.3f", m.longest_rate_limited_s.maxCoeff()); });

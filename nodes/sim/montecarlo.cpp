@@ -40,19 +40,23 @@ constexpr double kTargetSettleS = 1.0, kTargetOvershootPct = 5.0, kTargetMaxSurf
 constexpr double kStableRmsDeg = 5.0;
 
 /// The summarized metrics: runs.csv column names, in the order of the table and of kTargets.
-constexpr int kMetrics = 6;
+/// The roll step's figures are StepMetrics' (its window); roll_settle_before_next_step_s is the
+/// former settling figure (noise after the window included), kept to compare, with no target.
+constexpr int kMetrics = 8;
 constexpr const char* kMetricNames[kMetrics] = {"rms_post_phi_deg", "rms_post_alpha_deg", "rms_post_beta_deg",
-                                                "roll_settle_s",    "roll_overshoot_pct", "max_surface_deg"};
+                                                "roll_settle_s",    "roll_overshoot_pct", "max_surface_deg",
+                                                "roll_iae_deg_s",   "roll_settle_before_next_step_s"};
 constexpr double kTargets[kMetrics] = {kTargetRmsDeg[0], kTargetRmsDeg[1], kTargetRmsDeg[2],
-                                       kTargetSettleS,   kTargetOvershootPct, kTargetMaxSurfaceDeg};
+                                       kTargetSettleS,   kTargetOvershootPct, kTargetMaxSurfaceDeg,
+                                       std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
 
 constexpr std::string_view kCsvHeader =
     "run,feed,noise_seed,F_CL,F_CD,F_CY,F_Cl,F_Cm,F_Cn,actuator_bias_deg,d1_phi_radps,d1_alpha_radps,"
     "d1_beta_radps,trim_speed_mps,rms_post_phi_deg,rms_post_alpha_deg,rms_post_beta_deg,roll_settle_s,"
-    "roll_overshoot_pct,max_surface_deg,finite,stable,within_targets";
+    "roll_overshoot_pct,max_surface_deg,roll_iae_deg_s,roll_settle_before_next_step_s,finite,stable,within_targets";
 // Columns of kCsvHeader that the summary and merge read.
-constexpr std::size_t kCsvColumns = 23, kColRun = 0, kColFeed = 1, kColFirstMetric = 14, kColStable = 21,
-                      kColWithinTargets = 22;
+constexpr std::size_t kCsvColumns = 25, kColRun = 0, kColFeed = 1, kColFirstMetric = 14, kColStable = 23,
+                      kColWithinTargets = 24;
 
 /// One run with one feed, reduced to the campaign's metrics.
 struct RunResult {
@@ -61,6 +65,7 @@ struct RunResult {
   ControllerFeed feed = ControllerFeed::kEkf;
   double rms_post_deg[3] = {kNaN, kNaN, kNaN};
   double settle_s = kNaN, overshoot_pct = kNaN;  ///< of the first roll step, if the scenario has one
+  double iae_deg_s = kNaN, settle_before_next_step_s = kNaN;
   double max_surface_deg = kNaN;
   bool finite = false, stable = false, within_targets = false;
 };
@@ -83,6 +88,8 @@ RunResult flyOne(const ClosedLoopConfig& base, const CampaignConfig& campaign, s
   if (roll != m.steps.end()) {
     r.settle_s = roll->settle2_s.value_or(std::numeric_limits<double>::infinity());
     r.overshoot_pct = roll->overshoot_pct;
+    r.iae_deg_s = roll->iae_rad_s * kRadToDeg;
+    r.settle_before_next_step_s = roll->settle2_before_next_step_s.value_or(std::numeric_limits<double>::infinity());
   }
   r.finite = m.finite;
   r.stable = m.finite && std::all_of(std::begin(r.rms_post_deg), std::end(r.rms_post_deg),
@@ -156,12 +163,12 @@ std::string csvRow(const RunResult& r) {
   const AeroScale& s = r.draw.scale;
   char line[1024];
   std::snprintf(line, sizeof line,
-                "%llu,%s,%llu,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.4f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%d,%d,%d\n",
+                "%llu,%s,%llu,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.4f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%d,%d,%d\n",
                 static_cast<unsigned long long>(r.index), feedName(r.feed),
                 static_cast<unsigned long long>(r.draw.noise_seed), s.CL - 1, s.CD - 1, s.CY - 1, s.Cl - 1, s.Cm - 1,
                 s.Cn - 1, r.draw.actuator_bias_rad * kRadToDeg, r.draw.disturbance_radps[0], r.draw.disturbance_radps[1],
                 r.draw.disturbance_radps[2], r.draw.trim_speed_mps, r.rms_post_deg[0], r.rms_post_deg[1],
-                r.rms_post_deg[2], r.settle_s, r.overshoot_pct, r.max_surface_deg, r.finite, r.stable,
+                r.rms_post_deg[2], r.settle_s, r.overshoot_pct, r.max_surface_deg, r.iae_deg_s, r.settle_before_next_step_s, r.finite, r.stable,
                 r.within_targets);
   return line;
 }
@@ -209,11 +216,11 @@ Row parseRow(std::string_view line, const std::string& where) {
 }
 
 struct Stat {
-  double mean = kNaN, p95 = kNaN, worst = kNaN;
+  double mean = kNaN, p50 = kNaN, p95 = kNaN, worst = kNaN;
   std::size_t n = 0;  ///< finite values summarized
 };
 
-/// Mean, 95th percentile and worst (largest) of the finite values; an infinite one
+/// Mean, median, 95th percentile and worst (largest) of the finite values; an infinite one
 /// (a step that never settled) makes the worst infinite.
 Stat summarize(std::vector<double> v) {
   Stat s;
@@ -225,6 +232,7 @@ Stat summarize(std::vector<double> v) {
   double sum = 0.0;
   for (double x : v) sum += x;
   s.mean = sum / static_cast<double>(v.size());
+  s.p50 = v[static_cast<std::size_t>(0.50 * static_cast<double>(v.size() - 1))];
   s.p95 = v[static_cast<std::size_t>(0.95 * static_cast<double>(v.size() - 1))];
   s.worst = any_inf ? std::numeric_limits<double>::infinity() : v.back();
   return s;
@@ -240,6 +248,7 @@ struct CampaignId {
   std::string ekf;
   double duration_s = 0.0;
   std::optional<double> uncertainty;
+  std::vector<std::string> params;  ///< --preset's entries then --param, as applied to the config files
   std::string campaign_file;  ///< the ranges file as named on this machine (its content is in the hash)
   std::string hash;
 
@@ -250,6 +259,7 @@ struct CampaignId {
             {"ekf", ekf},
             {"duration_s", duration_s},
             {"uncertainty", uncertainty ? nlohmann::json(*uncertainty) : nlohmann::json(nullptr)},
+            {"params", params},
             {"campaign_file", campaign_file}};
   }
 };
@@ -260,6 +270,7 @@ nlohmann::json summaryOf(const CampaignId& c, const std::vector<Row>& rows, std:
   nlohmann::json summary = {{"scenario", c.scenario},
                             {"runs", c.runs},
                             {"seed", c.seed},
+                            {"params", c.params},
                             {"campaign_file", c.campaign_file},
                             {"campaign_hash", c.hash}};
   char buf[256];
@@ -276,20 +287,23 @@ nlohmann::json summaryOf(const CampaignId& c, const std::vector<Row>& rows, std:
                   feed == ControllerFeed::kEkf ? "EKF in" : "EKF out", mine.size(), 100 * share(&Row::stable),
                   100 * share(&Row::within_targets));
     table << buf;
-    std::snprintf(buf, sizeof buf, "  %-22s %10s %10s %10s %10s\n", "metric", "mean", "p95", "worst", "target");
+    std::snprintf(buf, sizeof buf, "  %-30s %10s %10s %10s %10s %10s\n", "metric", "mean", "p50", "p95", "worst",
+                  "target");
     table << buf;
     for (int k = 0; k < kMetrics; ++k) {
       std::vector<double> v;
       for (const Row* r : mine) v.push_back(r->metric[k]);
       const Stat s = summarize(v);
-      j[kMetricNames[k]] = {{"mean", number(s.mean)}, {"p95", number(s.p95)},
+      j[kMetricNames[k]] = {{"mean", number(s.mean)}, {"p50", number(s.p50)}, {"p95", number(s.p95)},
                             {"worst", std::isinf(s.worst) ? nlohmann::json("never") : number(s.worst)},
-                            {"target", kTargets[k]}, {"n", s.n}};
-      char worst[32];
+                            {"target", number(kTargets[k])}, {"n", s.n}};
+      char worst[32], target[32];
       if (std::isinf(s.worst)) std::snprintf(worst, sizeof worst, "never");
       else std::snprintf(worst, sizeof worst, "%.3f", s.worst);
-      std::snprintf(buf, sizeof buf, "  %-22s %10.3f %10.3f %10s %10.3g\n", kMetricNames[k], s.mean, s.p95, worst,
-                    kTargets[k]);
+      if (std::isnan(kTargets[k])) std::snprintf(target, sizeof target, "-");
+      else std::snprintf(target, sizeof target, "%.3g", kTargets[k]);
+      std::snprintf(buf, sizeof buf, "  %-30s %10.3f %10.3f %10.3f %10s %10s\n", kMetricNames[k], s.mean, s.p50, s.p95,
+                    worst, target);
       table << buf;
     }
     summary[feedName(feed)] = j;
@@ -323,7 +337,7 @@ std::string shortest(double v) {
 }
 
 /// SHA-256 (OpenSSL) of the canonical text of everything that determines the runs: the options
-/// (scenario, seed, total runs, ekf, effective duration, --uncertainty), the bytes of the ranges
+/// (scenario, seed, total runs, ekf, effective duration, --uncertainty, the overrides), the bytes of the ranges
 /// file and of every config file loadConfig reads (by content: a comment edit changes the hash,
 /// the safe side). SHA-256 because its value is fixed by a standard (FIPS 180-4), the same on every
 /// build, compiler and host, which std::hash is not; OpenSSL is already a dependency (DDS security).
@@ -332,6 +346,7 @@ std::string campaignHash(const CampaignId& c, const fs::path& config_dir, const 
   std::string text = "fcs montecarlo campaign v1\nscenario " + c.scenario + "\nseed " + std::to_string(c.seed) +
                      "\nruns " + std::to_string(c.runs) + "\nekf " + c.ekf + "\nduration_s " + shortest(c.duration_s) +
                      "\nuncertainty " + (c.uncertainty ? shortest(*c.uncertainty) : "none") + "\n";
+  for (const std::string& p : c.params) text += "param " + std::to_string(p.size()) + " " + p + "\n";
   const auto add_file = [&](const std::string& name, const fs::path& path) {
     const std::string content = fileText(path);
     text += "file " + name + " " + std::to_string(content.size()) + "\n" + content + "\n";
@@ -419,6 +434,7 @@ ShardDir readShardDir(const fs::path& dir) {
     s.campaign.ekf = c.at("ekf").get<std::string>();
     s.campaign.duration_s = c.at("duration_s").get<double>();
     if (!c.at("uncertainty").is_null()) s.campaign.uncertainty = c.at("uncertainty").get<double>();
+    s.campaign.params = c.value("params", std::vector<std::string>{});  // absent: written before overrides existed
     s.campaign.campaign_file = c.at("campaign_file").get<std::string>();
     s.campaign.hash = j.at("campaign_hash").get<std::string>();
     s.shard = j.at("shard").get<std::uint64_t>();
@@ -453,13 +469,16 @@ int monteCarloCommand(const CommonOptions& common, const MonteCarloOptions& o, s
   // Without --shard the campaign is its one shard, 0/1.
   const bool sharded = o.shard.has_value();
   const Shard shard = sharded ? parseShard(*o.shard, o.runs) : Shard{0, 1, 0, static_cast<std::uint64_t>(o.runs)};
-  ClosedLoopConfig base = config::loadConfig(common.config_dir, o.scenario);
+  // --uncertainty is applied by the campaign's ranges below, not to the base.
+  CommonOptions overrides = common;
+  overrides.uncertainty.reset();
+  ClosedLoopConfig base = loadSimConfig(overrides, o.scenario);
   if (o.duration_s) base.scenario.duration_s = *o.duration_s;
   const fs::path campaign_file = o.campaign_file.empty() ? common.config_dir / "montecarlo.yaml" : o.campaign_file;
   CampaignConfig ranges = loadCampaign(campaign_file.string());
   if (common.uncertainty) ranges.uncertainty_F = {*common.uncertainty, *common.uncertainty};
   CampaignId id{o.scenario, o.seed, o.runs, o.ekf, base.scenario.duration_s, common.uncertainty,
-                campaign_file.string(), ""};
+                configOverrides(common, o.scenario), campaign_file.string(), ""};
   id.hash = campaignHash(id, common.config_dir, campaign_file);
 
   // Before any run flies: a shard whose --out cannot be made fails at once, not after its runs.

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "fcs/config/load.hpp"
+#include "fcs/config/preset.hpp"
 #include "fcs/core/metrics.hpp"
 #include "metrics_report.hpp"
 #include "recording.hpp"
@@ -23,11 +24,6 @@
 namespace fcs::sim {
 namespace {
 
-ClosedLoopConfig loadWithOverrides(const CommonOptions& common, const std::string& scenario) {
-  ClosedLoopConfig c = config::loadConfig(common.config_dir, scenario);
-  if (common.uncertainty) c.plant.scale = AeroScale::uniform(*common.uncertainty);
-  return c;
-}
 
 RunMetrics runOnce(const ClosedLoopConfig& cfg, const std::filesystem::path& trace_path,
                    [[maybe_unused]] const std::filesystem::path& mcap_path) {
@@ -58,10 +54,25 @@ nlohmann::json modeJson(const Mode& m) { return {{"re", m.re}, {"im", m.im}, {"w
 
 }  // namespace
 
+std::vector<std::string> configOverrides(const CommonOptions& common, const std::string& scenario) {
+  std::vector<std::string> params;
+  if (!common.preset.empty())
+    params = config::loadPreset(config::presetPath(common.preset, common.config_dir), common.config_dir, scenario).params;
+  params.insert(params.end(), common.params.begin(), common.params.end());
+  return params;
+}
+
+ClosedLoopConfig loadSimConfig(const CommonOptions& common, const std::string& scenario) {
+  ClosedLoopConfig c =
+      config::loadFiles(common.config_dir, scenario, config::configFiles(), configOverrides(common, scenario));
+  if (common.uncertainty) c.plant.scale = AeroScale::uniform(*common.uncertainty);
+  return c;
+}
+
 int runCommand(const CommonOptions& common, const RunOptions& run, std::ostream& out) {
   if (!run.mcap_path.empty() && run.ekf == "both")
     throw config::ConfigError("--mcap", "", "one MCAP file holds one run: give --ekf in or --ekf out with it");
-  ClosedLoopConfig base = loadWithOverrides(common, run.scenario);
+  ClosedLoopConfig base = loadSimConfig(common, run.scenario);
   if (run.seed) base.noise.seed = *run.seed;
   if (run.duration_s) base.scenario.duration_s = *run.duration_s;
 
@@ -92,7 +103,7 @@ int runCommand(const CommonOptions& common, const RunOptions& run, std::ostream&
 }
 
 int metricsCommand(const CommonOptions& common, const MetricsOptions& o, std::ostream& out) {
-  const ClosedLoopConfig c = loadWithOverrides(common, o.scenario);
+  const ClosedLoopConfig c = loadSimConfig(common, o.scenario);
   RunSet runs;
   std::size_t rows = 0;
   for (const auto& [name, dir] : {std::pair{"ekf_in", o.ekf_in_dir}, std::pair{"ekf_out", o.ekf_out_dir}}) {
@@ -118,7 +129,7 @@ int metricsCommand(const CommonOptions& common, const MetricsOptions& o, std::os
 }
 
 int trimCommand(const CommonOptions& common, double speed_mps, bool with_linearization, std::ostream& out) {
-  const ClosedLoopConfig c = loadWithOverrides(common, "paper");
+  const ClosedLoopConfig c = loadSimConfig(common, "paper");
   const Airframe airframe(c.plant.airframe, c.plant.scale);
   const TrimResult t = trimLevel(airframe, {speed_mps, c.scenario.trim.h_m});
   if (!t.converged) throw std::runtime_error("trim did not converge at " + std::to_string(speed_mps) + " m/s");

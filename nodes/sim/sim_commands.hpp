@@ -5,13 +5,24 @@
 #include <optional>
 #include <ostream>
 #include <string>
+#include <vector>
+
+#include "fcs/core/closed_loop.hpp"
 
 namespace fcs::sim {
 
 struct CommonOptions {
   std::filesystem::path config_dir;
   std::optional<double> uncertainty;  ///< overrides every coefficient group's F
+  std::string preset;                 ///< --preset NAME|FILE (fcs/config/preset.hpp); empty: none
+  std::vector<std::string> params;    ///< --param FILE.KEY=VALUE, after the preset's (a later one wins)
 };
+
+/// The overrides of `common` in the order they apply: the preset's entries, then --param.
+std::vector<std::string> configOverrides(const CommonOptions& common, const std::string& scenario);
+
+/// The config directory with the overrides and --uncertainty applied, as every subcommand flies it.
+ClosedLoopConfig loadSimConfig(const CommonOptions& common, const std::string& scenario);
 
 struct RunOptions {
   std::string scenario = "paper";

@@ -16,7 +16,7 @@ from pathlib import Path
 
 ARGS = None
 METRICS = ("rms_post_phi_deg", "rms_post_alpha_deg", "rms_post_beta_deg", "roll_settle_s", "roll_overshoot_pct",
-           "max_surface_deg")
+           "max_surface_deg", "roll_iae_deg_s", "roll_settle_before_next_step_s")
 
 
 def campaign(tmp, seed, jobs, *extra):

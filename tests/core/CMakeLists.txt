@@ -16,6 +16,7 @@ add_executable(fcs_core_tests
   test_failsafe.cpp
   test_sensor_faults.cpp
   test_writer_arbiter.cpp
+  test_metrics.cpp
 )
 target_include_directories(fcs_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fcs_core_tests PRIVATE fcs::core GTest::gtest_main)

@@ -10,6 +10,7 @@
 
 #include "fcs/config/default_dir.hpp"
 #include "fcs/config/load.hpp"
+#include "fcs/config/preset.hpp"
 #include "fcs/runtime/convert.hpp"
 #include "fcs/runtime/stop_relay.hpp"
 #include "fcs/runtime/teardown_watchdog.hpp"
@@ -104,6 +105,16 @@ class RunTimer {
 /// 0.1 s. start_nodeset.sh's stop grace (5 s) covers the loop's end, the 1 s wait and this.
 constexpr double kTeardownLimitS = 2.0;
 
+/// The node's overrides in the order they apply: its part of --preset, then --param.
+std::vector<std::string> nodeOverrides(const std::string& kind, const NodeOptions& o) {
+  std::vector<std::string> params;
+  if (!o.preset.empty())
+    params = config::presetParamsFor(
+        config::loadPreset(config::presetPath(o.preset, o.config_dir), o.config_dir, o.scenario), config::nodeFiles(kind));
+  params.insert(params.end(), o.params.begin(), o.params.end());
+  return params;
+}
+
 }  // namespace
 
 struct HealthWriter {
@@ -156,6 +167,9 @@ void addNodeOptions(CLI::App& app, NodeOptions& o) {
                  "controller.filter1.wn_radps=6, ekf.sigma_alpha_deg=0.5, plant.disturbance.d1_radps=[0,0,0]); "
                  "checked as the file is; repeatable")
       ->allow_extra_args(false);  // one value per --param
+  app.add_option("--preset", o.preset,
+                 "NAME (<config>/presets/NAME.yaml) or FILE: a set of parameter overrides (e.g. fast_roll); the "
+                 "node takes its entries for its own config files, before --param");
   app.add_option("--secure", o.secure_dir,
                  "DDS-Security: DIR/ca_cert.pem, DIR/governance.smime, DIR/<node>/ identity and permissions "
                  "(launch_scripts/make_security.sh DIR)");
@@ -237,7 +251,7 @@ NodeContext::NodeContext(const std::string& node_name, const std::string& kind, 
     : name(node_name),
       options(node_options),
       config(config::loadFiles(node_options.config_dir, node_options.scenario, config::nodeFiles(kind),
-                               node_options.params)),
+                               nodeOverrides(kind, node_options))),
       mode(node_options.mode == "realtime" ? RunMode::kRealtime : RunMode::kLockstep),
       log(makeLogger(node_name, node_options)),
       participant(ddsOptions(node_name, node_options)),

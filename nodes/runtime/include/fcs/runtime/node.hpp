@@ -47,6 +47,8 @@ struct NodeOptions {
   std::string vehicle;
   /// --param FILE.KEY=VALUE overrides of the node's config files (fcs::config::loadFiles).
   std::vector<std::string> params;
+  /// --preset NAME|FILE (fcs/config/preset.hpp): its entries for the node's files apply before --param.
+  std::string preset;
 };
 
 /// What a node is to a vehicle: a flight node belongs to one vehicle; a monitor may

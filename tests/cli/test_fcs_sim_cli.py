@@ -53,7 +53,9 @@ class RunCommand(unittest.TestCase):
                     self.assertTrue(math.isfinite(stats["mean_abs"]) and math.isfinite(stats["rms"]))
             self.assertGreaterEqual(len(run["steps"]), 1)
             for step in run["steps"]:
-                self.assertEqual(set(step) >= {"channel", "t", "rise_s", "settle2_s", "overshoot_pct"}, True)
+                self.assertEqual(set(step) >= {"channel", "t", "window_s", "rise_s", "settle2_s", "overshoot_pct",
+                                               "iae_deg_s", "rate_limited_s", "settle2_before_next_step_s",
+                                               "overshoot_before_next_step_pct"}, True)
                 self.assertIn(step["channel"], ("phi", "alpha", "beta"))
                 self.assertTrue(step["settle2_s"] is None or step["settle2_s"] >= 0)
             for st in ("alpha", "beta", "p", "q", "r"):
@@ -82,6 +84,22 @@ class RunCommand(unittest.TestCase):
 
 
 class TrimAndLinearize(unittest.TestCase):
+    def test_a_preset_and_a_param_change_the_flight_and_the_param_wins(self):
+        # GIVEN the fast_roll preset, then a --param setting its filter 1 back to the default 8 rad/s
+        def roll_settle(name, *overrides):
+            out = Path(tempfile.mkdtemp(prefix="fcs_cli_preset_")) / name
+            try:
+                fcs_sim("run", "--ekf", "in", "--duration", "8", *overrides, "--out", str(out), "--config", ARGS.config)
+                return json.loads((out / "metrics.json").read_text())["runs"]["ekf_in"]["steps"][0]["settle2_s"]
+            finally:
+                shutil.rmtree(out.parent)
+        plain = roll_settle("plain")
+        fast = roll_settle("fast", "--preset", "fast_roll")
+        back = roll_settle("back", "--preset", "fast_roll", "--param", "controller.filter1.wn_radps=8")
+        # THEN the preset settles the roll step faster, and the later --param changes it again
+        self.assertLess(fast, plain)
+        self.assertNotEqual(back, fast)
+
     def test_trim_prints_the_documented_json(self):
         j = json.loads(fcs_sim("trim", "--speed", "22", "--config", ARGS.config).stdout)
         for key in ("V", "alpha_deg", "de_deg", "T_N"):
@@ -150,6 +168,19 @@ class BadInput(unittest.TestCase):
         proc = fcs_sim("run", "--ekf", "sideways", "--out", str(self.tmp / "o"), check=False)
         self.assertEqual(proc.returncode, 2)
         self.assertIn("--ekf", proc.stderr)
+
+    def test_bad_param_or_preset_exits_2_naming_it(self):
+        proc = fcs_sim("run", "--param", "controller.c1=2", "--duration", "1", "--out", str(self.tmp / "o"),
+                       "--config", str(self.cfg), check=False)
+        self.assertEqual(proc.returncode, 2, proc.stderr)
+        self.assertIn("--param controller.c1=2", proc.stderr)
+        self.assertIn("must be in (0, 1)", proc.stderr)
+        (self.cfg / "presets" / "bad.yaml").write_text("description: x\nparams: [controller.c2=7]\n")
+        proc = fcs_sim("run", "--preset", "bad", "--duration", "1", "--out", str(self.tmp / "o"),
+                       "--config", str(self.cfg), check=False)
+        self.assertEqual(proc.returncode, 2, proc.stderr)
+        self.assertIn("bad.yaml: params[0]", proc.stderr)
+        self.assertFalse((self.tmp / "o" / "metrics.json").exists(), "a bad override must produce no results")
 
     def test_unknown_scenario_exits_2_and_lists_the_known_ones(self):
         proc = fcs_sim("run", "--scenario", "loop_the_loop", "--out", str(self.tmp / "o"), "--config", str(self.cfg),

@@ -6,5 +6,6 @@
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME slurm_montecarlo
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_montecarlo_slurm.py
-                 --fcs-sim $<TARGET_FILE:fcs_sim> --script ${PROJECT_SOURCE_DIR}/launch_scripts/montecarlo_slurm.sh)
+                 --fcs-sim $<TARGET_FILE:fcs_sim> --script ${PROJECT_SOURCE_DIR}/launch_scripts/montecarlo_slurm.sh
+                 --throughput-runs 80)  # (the figure only: 80 runs of the augmented EKF take as long as 200 did before it)
 set_tests_properties(slurm_montecarlo PROPERTIES LABELS "slurm" TIMEOUT 300 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)

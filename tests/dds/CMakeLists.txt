@@ -98,7 +98,7 @@ set_tests_properties(dds_respawn PROPERTIES LABELS "dds" TIMEOUT 400 RUN_SERIAL 
 add_test(NAME dds_bad_config
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_bad_config.py --bin-dir ${CMAKE_BINARY_DIR}/nodes)
 # Serial: it asserts that /dev/shm gains no Fast DDS file while a bad node runs, which a DDS test
-# beside it would add (seen in CI: dds_participant_topics' files on domain 231 taken for the noise node's).
+# beside it would add (seen in CI: files of a domain-231 participant taken for the noise node's).
 set_tests_properties(dds_bad_config PROPERTIES LABELS "dds" TIMEOUT 300 RUN_SERIAL TRUE)
 # Process faults (kill -9 of EKF, controller, noise under --respawn) and a runtime sensor fault (fcs_fault), realtime.
 add_test(NAME dds_process_faults

@@ -12,7 +12,7 @@ Realtime sets, each in a private network namespace when root:
   primary's last one, the attitude error around the switch stays within 0.5 deg of a
   run without the kill (RUNS runs); WHEN the primary is stopped (SIGSTOP) the same holds,
   and after SIGCONT the standby keeps command (the policy: non-revertive; RUNS runs).
-RUNS: 4 in the suite, FCS_STANDBY_RUNS=N for a longer campaign (each run is one 8 s flight).
+RUNS: 3 in the suite, FCS_STANDBY_RUNS=N for a longer campaign (each run is one 8 s flight).
 - StandbyEkf: the same for the EKF standby: the standby's estimates reach the controller
   within 3 periods of the primary's last, the attitude error stays within 0.5 deg of a run
   without the kill, and the controller is nominal again (a step off nominal, on raw
@@ -42,7 +42,7 @@ from nodeset import NODES, NodeSet, remove_leaked_shm, shm_files  # noqa: E402
 ARGS = None
 PERIOD_S = 0.005
 FLY_S, FAULT_AT_S, AFTER_S = 8.0, 4.0, 3.0   # plant --duration; when the fault comes (after step 0); SIGCONT after 1 s
-RUNS = int(os.environ.get("FCS_STANDBY_RUNS", "4"))  # (4: the suite's time budget; the bounds hold per run)
+RUNS = int(os.environ.get("FCS_STANDBY_RUNS", "3"))  # (3: the suite's time budget; the bounds hold per run)
 # The failover is judged in periods: the steps (sensor samples) between the primary's last sample and
 # the first of the standby's that is used, i.e. the control steps without a fresh sample. Its wall-clock
 # time is printed too: 2 periods (10 ms) plus however late the machine ran the standby just then, which

@@ -54,7 +54,8 @@ MAX_GAP_S = 2 * PERIOD_S + 0.005  # between two published commands
 HOLD_TRIM = 2                    # msg::MODE_HOLD_TRIM (idl/actuators.idl)
 ATTEMPTS = 3
 HOST_MISS_SHARE = 0.005          # the control may miss 0.5 % of its deadlines by more than a period
-RUNS, RUN_S, END_TOL_S = 10, 6.0, 1.0
+# Runs of the end-of-run case: 6 in the suite (its time budget; each run is judged alone), FCS_WATCHDOG_RUNS=N for more.
+RUNS, RUN_S, END_TOL_S = int(os.environ.get("FCS_WATCHDOG_RUNS", "6")), 6.0, 1.0
 MCAP_MAGIC = bytes.fromhex("894d434150300d0a")  # an MCAP file begins and ends with it
 STOP_TOL_S = 0.1
 

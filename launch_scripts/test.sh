@@ -81,10 +81,17 @@ stage_build() {
   esac
 }
 
+# Closed-loop tests that fly the paper scenario again only to check another of
+# its figures: under ASan they repeat code that PaperScenario.EveryValueIsFinite...,
+# AugmentedEkfFlight.LearnsThe..., Determinism and GoldenTrace already run, at
+# ~7 s each. The normal stage runs them all.
+asan_figure_flights='^(PaperScenario\.(RunsTheWhole|EkfInTracks|RollStep|RemovingTheEkf|EkfCuts)|AugmentedEkfFlight\.(AlphaEstimate|MeetsThe|CutsEvery)|BiasEkfObservability\.)'
+
 stage_run() {
   case "$1" in
     normal) ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" "${ctest_args[@]}" ;;
-    asan) ctest --test-dir "$asan_dir" --output-on-failure --no-tests=error -j "$jobs" -L 'unit|closed_loop|runtime' ;;
+    asan) ctest --test-dir "$asan_dir" --output-on-failure --no-tests=error -j "$jobs" -L 'unit|closed_loop|runtime' \
+            -E "$asan_figure_flights" ;;
     tsan) ctest --test-dir "$tsan_dir" --output-on-failure --no-tests=error -j "$jobs" -L runtime ;;
     fuzz) local rc=0
           ctest --test-dir "$asan_dir" --output-on-failure --no-tests=error -j "$jobs" -L fuzz || rc=$?

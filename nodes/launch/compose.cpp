@@ -9,6 +9,8 @@
 #include <sstream>
 #include <vector>
 
+#include "set_vars.hpp"
+
 namespace fcs::launch {
 namespace {
 
@@ -439,7 +441,7 @@ class Generator {
         uses_expect_ = true;
         continue;
       }
-      args.push_back({expand(a, d, a, 0)});
+      args.push_back({expand(a, d)});
     }
     cmd.push_back(args);
     return cmd;
@@ -448,58 +450,44 @@ class Generator {
   /// TEXT with ${NAME} filled in as fcs_launch run does, in Compose's syntax: the launcher's
   /// own variables become FCS_* interpolations, the set's vars: their defaults, and every
   /// other $ is escaped ($$).
-  std::string expand(const std::string& text, const NodeDecl& d, const std::string& arg, int depth) {
-    if (depth > 64)
-      throw SetError(set_.file, d.line, "node " + d.name + ": argument '" + arg + "': the vars name each other in a loop");
-    std::string out;
-    for (std::size_t i = 0; i < text.size();) {
-      if (text.compare(i, 2, "${") != 0) {
-        out += text[i] == '$' ? "$$" : std::string(1, text[i]);
-        ++i;
-        continue;
-      }
-      const std::size_t end = text.find('}', i);
-      const std::string name = text.substr(i + 2, end == std::string::npos ? std::string::npos : end - i - 2);
-      if (end == std::string::npos)
-        throw SetError(set_.file, d.line, "node " + d.name + ": argument '" + arg + "': ${ without }");
-      i = end + 1;
-      if (name == "ekf") {
-        out += kEkf;
-        if (std::find(ekf_nodes_.begin(), ekf_nodes_.end(), d.name) == ekf_nodes_.end()) ekf_nodes_.push_back(d.name);
-      } else if (name == "mode") {
-        out += kMode;
-      } else if (name == "domain") {
-        out += kDomain;
-      } else if (name == "record") {
-        out += kRecord;
-        record_nodes_.insert(d.name);
-        uses_record_ = true;
-      } else if (name == "record_format") {
-        out += kRecordFormat;
-        uses_record_format_ = true;
-      } else if (name == "set_dir") {
-        out += kSetDirInImage;
-      } else if (name == "expect_csv") {
-        out += joined(expect_, ",");  // (FCS_EXPECT_EXTRA does not reach it: Compose v1 has no ${VAR:+...})
-      } else if (name == "expect") {
-        throw SetError(set_.file, d.line, "node " + d.name + ": argument '" + arg +
-                                              "': ${expect} is a whole argument (allowed: \"${expect}\" alone)");
-      } else if (name == "vehicle") {
-        throw SetError(set_.file, d.line, "node " + d.name + ": argument '" + arg +
-                                              "' names ${vehicle}: a compose project flies one vehicle, in its domain "
-                                              "FCS_DOMAIN (allowed in compose: ${ekf} ${mode} ${domain} ${record} ${record_format} "
-                                              "${expect} ${expect_csv} ${set_dir} and the set's vars)");
-      } else if (const auto var = o_.vars.find(name); var != o_.vars.end()) {
-        out += expand(var->second, d, arg, depth + 1);
-      } else if (const auto it = set_.vars.find(name); it != set_.vars.end()) {
-        out += expand(it->second, d, arg, depth + 1);
-      } else {
-        throw SetError(set_.file, d.line, "node " + d.name + ": argument '" + arg + "' names ${" + name +
-                                              "}, which has no value: give fcs_launch compose --var " + name +
-                                              "=VALUE (a path in the image), or a default under vars:");
-      }
-    }
-    return out;
+  std::string expand(const std::string& text, const NodeDecl& d) {
+    const std::string what = "argument '" + text + "'";
+    const auto refuse = [&](const std::string& why) { throw SetError(set_.file, d.line, "node " + d.name + ": " + what + why); };
+    const VarExpansion how{
+        set_, d,
+        [&](const std::string& name) -> std::optional<VarValue> {
+          if (name == "ekf") {
+            if (std::find(ekf_nodes_.begin(), ekf_nodes_.end(), d.name) == ekf_nodes_.end()) ekf_nodes_.push_back(d.name);
+            return VarValue{kEkf, false};
+          }
+          if (name == "mode") return VarValue{kMode, false};
+          if (name == "domain") return VarValue{kDomain, false};
+          if (name == "record") {
+            record_nodes_.insert(d.name);
+            uses_record_ = true;
+            return VarValue{kRecord, false};
+          }
+          if (name == "record_format") {
+            uses_record_format_ = true;
+            return VarValue{kRecordFormat, false};
+          }
+          if (name == "set_dir") return VarValue{kSetDirInImage, false};
+          // (FCS_EXPECT_EXTRA does not reach it: Compose v1 has no ${VAR:+...})
+          if (name == "expect_csv") return VarValue{joined(expect_, ","), false};
+          if (name == "expect") refuse(": ${expect} is a whole argument (allowed: \"${expect}\" alone)");
+          if (name == "vehicle")
+            refuse(" names ${vehicle}: a compose project flies one vehicle, in its domain FCS_DOMAIN (allowed in "
+                   "compose: ${ekf} ${mode} ${domain} ${record} ${record_format} ${expect} ${expect_csv} "
+                   "${set_dir} and the set's vars)");
+          if (const auto var = o_.vars.find(name); var != o_.vars.end()) return VarValue{var->second};
+          if (const auto it = set_.vars.find(name); it != set_.vars.end()) return VarValue{it->second};
+          return std::nullopt;
+        },
+        [](const std::string& name) {
+          return "give fcs_launch compose --var " + name + "=VALUE (a path in the image), or a default under vars:";
+        },
+        true};
+    return expandVars(text, how, what);
   }
 
   const NodeSet& set_;

@@ -8,6 +8,7 @@
 
 #include "fcs/config/load.hpp"
 #include "fcs/runtime/topics.hpp"
+#include "set_vars.hpp"
 
 namespace fcs::launch {
 namespace {
@@ -253,15 +254,14 @@ std::string scenarioOf(const NodeSet& set, const NodeDecl& d) {
     if (d.args[i] == "--scenario" && i + 1 < d.args.size()) name = d.args[i + 1];
     if (d.args[i].rfind("--scenario=", 0) == 0) name = d.args[i].substr(11);
   }
-  for (std::size_t at; (at = name.find("${")) != std::string::npos;) {
-    const std::size_t end = name.find('}', at);
-    const auto it = end == std::string::npos ? set.vars.end() : set.vars.find(name.substr(at + 2, end - at - 2));
-    if (it == set.vars.end())
-      throw SetError(set.file, d.line, "node " + d.name + ": --scenario '" + name +
-                                           "' names a var with no default under vars:, which the check needs");
-    name.replace(at, end - at + 1, it->second);
-  }
-  return name;
+  const VarExpansion how{
+      set, d,
+      [&](const std::string& var) -> std::optional<VarValue> {
+        if (const auto it = set.vars.find(var); it != set.vars.end()) return VarValue{it->second};
+        return std::nullopt;
+      },
+      [](const std::string&) { return std::string("the check needs a default under vars:"); }};
+  return expandVars(name, how, "--scenario '" + name + "'");
 }
 
 }  // namespace

@@ -19,6 +19,7 @@
 #include "fcs/config/default_dir.hpp"
 #include "fcs/runtime/clock.hpp"
 #include "health_watch.hpp"
+#include "set_vars.hpp"
 
 namespace fcs::launch {
 namespace {
@@ -205,34 +206,27 @@ class Launcher {
   }
 
   /// ${NAME} filled in: the launcher's own (ekf mode record record_format domain vehicle
-  /// expect_csv set_dir),
-  /// then --var NAME=VALUE, then the set's vars: defaults. One left over is an error.
-  std::string substitute(std::string a, const std::string& expect_csv, const NodeDecl& d) const {
-    std::map<std::string, std::string> vars = set_.vars;
-    for (const auto& [k, v] : o_.vars) vars[k] = v;
-    vars["ekf"] = o_.ekf;
-    vars["mode"] = o_.mode;
-    vars["record"] = o_.record_dir.string();
-    vars["record_format"] = o_.record_format;
-    vars["domain"] = std::to_string(o_.domain);
-    vars["vehicle"] = o_.vehicle;
-    vars["expect_csv"] = expect_csv;
-    vars["set_dir"] = fs::absolute(set_.file).parent_path().string();
-    // (a value may name another: a vars: default of ${set_dir}/...; 64 expansions at most)
-    int expansions = 0;
-    for (std::size_t at = 0; (at = a.find("${", at)) != std::string::npos;) {
-      if (++expansions > 64)
-        throw SetError(set_.file, d.line, "node " + d.name + ": argument '" + a + "': the vars name each other in a loop");
-      const std::size_t end = a.find('}', at);
-      const std::string name = a.substr(at + 2, end == std::string::npos ? std::string::npos : end - at - 2);
-      const auto it = vars.find(name);
-      if (end == std::string::npos || it == vars.end())
-        throw SetError(set_.file, d.line, "node " + d.name + ": argument '" + a + "' names ${" + name +
-                                              "}, which has no value: give fcs_launch --var " + name +
-                                              "=VALUE, or a default under vars:");
-      a.replace(at, end - at + 1, it->second);
-    }
-    return a;
+  /// expect_csv set_dir), then --var NAME=VALUE, then the set's vars: defaults.
+  std::string substitute(const std::string& a, const std::string& expect_csv, const NodeDecl& d) const {
+    const std::map<std::string, std::string> own = {
+        {"ekf", o_.ekf},
+        {"mode", o_.mode},
+        {"record", o_.record_dir.string()},
+        {"record_format", o_.record_format},
+        {"domain", std::to_string(o_.domain)},
+        {"vehicle", o_.vehicle},
+        {"expect_csv", expect_csv},
+        {"set_dir", fs::absolute(set_.file).parent_path().string()}};
+    const VarExpansion how{
+        set_, d,
+        [&](const std::string& name) -> std::optional<VarValue> {
+          if (const auto it = own.find(name); it != own.end()) return VarValue{it->second, false};
+          if (const auto it = o_.vars.find(name); it != o_.vars.end()) return VarValue{it->second};
+          if (const auto it = set_.vars.find(name); it != set_.vars.end()) return VarValue{it->second};
+          return std::nullopt;
+        },
+        [](const std::string& name) { return "give fcs_launch --var " + name + "=VALUE, or a default under vars:"; }};
+    return expandVars(a, how, "argument '" + a + "'");
   }
 
   /// Starts p; a restart (p.restarts > 0) keeps the old log as NAME.log.N and runs for what is

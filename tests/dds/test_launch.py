@@ -231,6 +231,31 @@ class CheckRefusesBadSets(unittest.TestCase):
         self.assertRefused(text, self.line_of(text, "    when: always"), "bad when 'always'",
                            "allowed record (started only with --record) or view (started only with --view)")
 
+    def refused_by_run(self, text, *words):
+        """text as a set file: fcs_launch run exits 2 naming words, and starts nothing."""
+        tmp = Path(tempfile.mkdtemp(prefix="fcs_launch_check_"))
+        try:
+            f = tmp / "bad.yaml"
+            f.write_text(text)
+            r = subprocess.run([launch_exe(), "run", "--set", str(f), "--run-dir", str(tmp / "run")],
+                               capture_output=True, text=True, timeout=30)
+            self.assertEqual(r.returncode, 2, r.stderr)
+            for w in words:
+                self.assertIn(w, r.stderr)
+            self.assertFalse((tmp / "run").exists(), "nothing started")
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+
+    def test_vars_that_name_each_other_and_an_unclosed_var_are_refused_naming_the_argument(self):
+        # GIVEN a controller argument whose var names a var that names it back, WHEN the set is run,
+        # THEN the launcher refuses it naming the node, the argument and the loop; likewise a ${ without }
+        self.assertIn(self.CONTROLLER, self.BASE)
+        looped = self.BASE.replace(self.CONTROLLER, '    args: [--ekf, "${a}"]\n', 1) + \
+            'vars:\n  a: "${b}"\n  b: "x${a}"\n'
+        self.refused_by_run(looped, "node fcs_controller_node: argument '${a}': the vars name each other in a loop")
+        unclosed = self.BASE.replace(self.CONTROLLER, '    args: [--ekf, "${ekf"]\n', 1)
+        self.refused_by_run(unclosed, "node fcs_controller_node: argument '${ekf': ${ without }")
+
     def test_an_argument_without_a_value_is_refused_before_anything_starts(self):
         tmp = Path(tempfile.mkdtemp(prefix="fcs_launch_check_"))
         try:

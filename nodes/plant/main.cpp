@@ -26,7 +26,7 @@ struct CommandIn {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<std::string> expect{"fcs_noise_node", "fcs_ekf_node", "fcs_controller_node", "fcs_reference_node"};
+  std::vector<std::string> expect = runtime::defaultExpect();
   const auto options = [&](CLI::App& app) {
     app.add_option("--expect", expect, "nodes that must report READY before step 0");
   };

@@ -92,7 +92,7 @@ int main(int argc, char** argv) {
   std::vector<msg::SensorSample> rows;
   std::string file;
   double rate_hz = 200.0;
-  std::vector<std::string> expect{"fcs_noise_node", "fcs_ekf_node", "fcs_controller_node", "fcs_reference_node"};
+  std::vector<std::string> expect = runtime::defaultExpect();
   const auto options = [&](CLI::App& app) {
     // The file is read and checked while the command line is parsed, so a bad
     // file exits 2 with its line and column before any DDS entity exists.

@@ -14,6 +14,12 @@
 
 namespace fcs::runtime {
 
+/// The nodes a hand-started time source waits for by default (its --expect): the set's
+/// other flight nodes (config/nodesets/sim.yaml; fcs_launch passes the set's own list).
+inline std::vector<std::string> defaultExpect() {
+  return {"fcs_noise_node", "fcs_ekf_node", "fcs_controller_node", "fcs_reference_node"};
+}
+
 class StartGate {
  public:
   StartGate(NodeContext& ctx, std::vector<std::string> expect);

@@ -23,6 +23,16 @@ if(FCS_BUILD_DDS)
   target_compile_definitions(fcs_dds_pingpong PRIVATE FCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 
+# Floor of the node set's whole exchange: one bare Fast DDS process per node of a set file
+# (config/nodesets/sim.yaml, read by the launcher's own loader), the set's topics, types and
+# profiles, lockstep or paced at 200 Hz, no work (bench/exchange_floor.cpp).
+if(FCS_BUILD_DDS)
+  find_package(yaml-cpp REQUIRED)
+  add_executable(fcs_exchange_floor exchange_floor.cpp ${PROJECT_SOURCE_DIR}/nodes/launch/node_set.cpp)
+  target_include_directories(fcs_exchange_floor PRIVATE ${PROJECT_SOURCE_DIR}/nodes/launch)
+  target_link_libraries(fcs_exchange_floor PRIVATE fcs::runtime yaml-cpp)
+endif()
+
 # One hop of the running node set (measurement -> EKF -> estimate), seen by a probe.
 if(FCS_BUILD_DDS)
   add_executable(fcs_hop_probe hop_probe.cpp)
@@ -38,10 +48,10 @@ if(FCS_BUILD_DDS)
             --out ${CMAKE_BINARY_DIR}/perf --docs ${PROJECT_SOURCE_DIR}/docs/PERFORMANCE.md
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_histograms.py ${CMAKE_BINARY_DIR}/perf/samples
             ${PROJECT_SOURCE_DIR}/docs/perf
-    DEPENDS fcs_core_bench fcs_dds_pingpong fcs_hop_probe fcs_bare_sleep_loop fcs_plant_node fcs_noise_node
+    DEPENDS fcs_core_bench fcs_dds_pingpong fcs_hop_probe fcs_bare_sleep_loop fcs_exchange_floor fcs_plant_node fcs_noise_node
             fcs_ekf_node fcs_controller_node fcs_reference_node
     USES_TERMINAL
-    COMMENT "performance harness (about 3 minutes)")
+    COMMENT "performance harness (about 10 minutes)")
   # Smoke test: the harness runs in --quick mode and every figure comes out (nothing timed is asserted).
   if(FCS_BUILD_TESTS)
     add_test(NAME bench_harness_quick

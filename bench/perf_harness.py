@@ -97,6 +97,17 @@ def pingpong(bench_dir, domain, samples, work, variant):
     return figures
 
 
+def exchange_floor(bench_dir, work, domain, *args, mode="lockstep"):
+    """bench/fcs_exchange_floor: one bare Fast DDS process per node of config/nodesets/sim.yaml,
+    exchanging per step what the set exchanges and doing nothing else; its JSON figures."""
+    r = subprocess.run([str(bench_dir / "fcs_exchange_floor"), "--mode", mode, "--domain", str(domain), "--json",
+                        *map(str, args)], capture_output=True, text=True, timeout=600)
+    if r.returncode != 0:
+        raise RuntimeError(f"fcs_exchange_floor --mode {mode} failed: {r.stderr.strip()}")
+    (work / f"exchange_floor_{mode}.json").write_text(r.stdout)
+    return json.loads(r.stdout)
+
+
 def lockstep_run(bin_dir, work, domain):
     peaks = {}
     with NodeProcesses(bin_dir, work / "lockstep", domain) as ns:
@@ -183,6 +194,9 @@ def inner(build, work, quick):
                 {"reliability": "reliable", "transport": "shm", "receive": "listener", "depth": 1}]
     result["bare_hop_us"] = [pingpong(bench_dir, 70 + i, samples if i else max(samples // 5, 200), work, v)
                              for i, v in enumerate(variants)]
+    print("exchange floor: bare processes exchanging what the set exchanges, lockstep and paced ...", flush=True)
+    result["exchange_floor"] = {"lockstep": exchange_floor(bench_dir, work, 84, "--steps", 2000 if quick else PAPER_STEPS),
+                                "realtime": exchange_floor(bench_dir, work, 85, "--seconds", rt_s, mode="realtime")}
     print("lockstep paper scenario through the node set ...", flush=True)
     result["lockstep"] = lockstep_run(bin_dir, work, 80)
     for sched in ("fifo", "other"):
@@ -211,6 +225,7 @@ def summarize(r):
                  ratio(c["paper_both_runs_ms"], c["paper_both_runs_floor_ms"]), ""))
     bare = r["bare_hop_us"][0]  # paced at 200 Hz
     b2b = bare_variant(r)       # back to back
+    rows += floor_rows(r, bare, b2b)
     for key, tag in (("realtime_fifo", "SCHED_FIFO"), ("realtime_other", "SCHED_OTHER"),
                      ("realtime_fifo_publish_thread", "SCHED_FIFO, --publish thread")):
         rt = r[key]
@@ -239,6 +254,11 @@ def summarize(r):
     rows.append(("lockstep", "paper scenario through the node set, simulated s per wall s", f"{speed:.1f}x",
                  f"{60.0 / floor_wall:.1f}x (4 back-to-back bare hops per step)", ratio(floor_wall, ls["wall_s"]),
                  ">= 15x"))
+    xf = r["exchange_floor"]["lockstep"]
+    per_step = ls["wall_s"] / PAPER_STEPS * 1e6
+    rows.append(("lockstep", "paper scenario: wall per lockstep step", f"{per_step:.1f} us",
+                 f"{xf['wall_us_per_step']:.1f} us (exchange floor, lockstep)", ratio(xf["wall_us_per_step"], per_step),
+                 ">= 0.8x (throughput, floor / set)"))
     per_hop = ls["wall_s"] / PAPER_STEPS / HOPS_PER_STEP * 1e6
     rows.append(("lockstep", "wall time per hop", f"{per_hop:.1f} us", f"{b2b['p50']:.1f} us (back-to-back bare hop p50)",
                  ratio(per_hop, b2b["p50"]), ""))
@@ -253,15 +273,52 @@ def summarize(r):
     for name in NODE_NAMES:
         rss = max(ls["rss_mb"].get(name, 0), r["realtime_fifo"]["rss_mb"].get(name, 0))
         rows.append(("memory", f"{name} peak RSS", f"{rss:.1f} MB", "", float("nan"), "<= 40 MB"))
-    if "scale" in r:
-        s = r["scale"]
-        for row in s.get("rows", []):
-            rows.append(("scale", f"N = {row['n']} vehicles: plant rate min / worst p99 lateness / CPU per vehicle-step",
-                         f"{row.get('rate_hz_min', float('nan')):.1f} Hz / {row.get('lateness_p99_us_max', float('nan')):.0f} us"
-                         f" / {row.get('cpu_us_per_vehicle_step', float('nan')):.0f} us",
-                         "200 Hz / 5000 us", float("nan"), "holds" if row.get("holds") else "does not hold"))
-        rows.append(("scale", "largest N holding 200 Hz with p99 lateness < 1 period", str(s.get("largest_n_holding")),
-                     "", float("nan"), ""))
+    rows += scale_rows(r)
+    return rows
+
+
+def floor_rows(r, paced, b2b):
+    """The floors, each measured in this run: the exchange floor (lockstep and paced), the bare hop and the bare loop."""
+    rows = []
+    for mode, how in (("lockstep", "lockstep, back to back"), ("realtime", "paced at 200 Hz")):
+        xf = r["exchange_floor"][mode]
+        rows.append(("floors", f"exchange floor ({how}): {xf['processes']} processes, {xf['deliveries_per_step']} "
+                     "deliveries per step + health at 10 Hz: CPU per step (stepping window / whole lives)",
+                     f"{xf['cpu_us_per_step']:.1f} / {xf['cpu_total_us_per_step']:.1f} us", "", float("nan"), ""))
+        if mode == "lockstep":
+            rows.append(("floors", f"exchange floor ({how}): wall per lockstep step", f"{xf['wall_us_per_step']:.1f} us",
+                         "", float("nan"), ""))
+        else:
+            rows.append(("floors", f"exchange floor ({how}): deadline misses of its 200 Hz source",
+                         f"{xf['misses']} of {xf['steps']}", "", float("nan"), ""))
+    rows.append(("floors", "bare hop, one way p50 (back to back / paced at 200 Hz)",
+                 f"{b2b['p50']:.1f} / {paced['p50']:.1f} us", "", float("nan"), ""))
+    bl = r["realtime_fifo"]["bare_loop_lateness_us"]
+    rows.append(("floors", "bare clock_nanosleep loop at 200 Hz (SCHED_FIFO) lateness p50 / p99 / max",
+                 f"{bl['p50']:.1f} / {bl['p99']:.1f} / {bl['max']:.1f} us", "", float("nan"), ""))
+    return rows
+
+
+def scale_rows(r):
+    rows = []
+    s = r.get("scale", {})
+    for row in s.get("rows", []):
+        n = row["n"]
+        rows.append(("scale", f"N = {n}: CPU per vehicle-step over the stepping (whole lives "
+                     f"{row.get('cpu_us_per_vehicle_step') or float('nan'):.0f} us)",
+                     f"{row.get('cpu_us_per_vehicle_step_window') or float('nan'):.0f} us",
+                     f"{row.get('floor_cpu_us_per_vehicle_step') or float('nan'):.0f} us (exchange floor, N = {n}, paced)",
+                     row.get("cpu_ratio_to_floor") or float("nan"), "<= 1.5x"))
+        rows.append(("scale", f"N = {n}: plant rate min / worst p99 lateness / deadline misses (steal "
+                     f"{row.get('steal_percent', float('nan')):.0f} %)",
+                     f"{row.get('rate_hz_min') or float('nan'):.1f} Hz / {row.get('lateness_p99_us_max') or float('nan'):.0f} us"
+                     f" / {row.get('overruns_total')}",
+                     f"bare loop misses {row.get('bare_loop_misses')} of {row.get('bare_loop_wakeups')}; "
+                     f"exchange floor misses {row.get('floor_misses')}", float("nan"),
+                     "holds" if row.get("holds") else "does not hold"))
+    if s:
+        rows.append(("scale", "largest N holding 200 Hz (every plant within 1 %, p99 lateness < 1 period)",
+                     str(s.get("largest_n_holding")), "", float("nan"), ">= 16 on 2 vCPUs"))
     return rows
 
 
@@ -323,6 +380,8 @@ def write_markdown(r, rows, path):
         "![chain](perf/chain_fifo.png)",
         "![lateness](perf/lateness_fifo.png)",
         "",
+        *floors_markdown(r),
+        *scale_markdown(r),
         "## What is measured, and how",
         "",
         "- **Bare hop** (`bench/fcs_dds_pingpong`): two processes, our `SensorSample` type and our XML profiles,",
@@ -379,13 +438,78 @@ def write_markdown(r, rows, path):
     Path(path).write_text("\n".join(lines))
 
 
+def floors_markdown(r):
+    lx, rx = r["exchange_floor"]["lockstep"], r["exchange_floor"]["realtime"]
+    topics = ", ".join(f"`{t['topic']}` ({t['type'].split('::')[-1]}, {t['serialized_bytes']} B, "
+                       f"{t['readers']} reader{'s' if t['readers'] != 1 else ''})" for t in lx["topics"])
+    return [
+        "## Floors",
+        "",
+        "Each measured in the same run as the figures above (`bench/run_all.sh`).",
+        "",
+        "- **Exchange floor** (`bench/fcs_exchange_floor`): one bare Fast DDS process per node of",
+        f"  `{Path(lx['set']).name}`, exchanging per step exactly what the set exchanges and doing no work: the",
+        "  topics, who publishes and who reads them, come from the set file (read by the launcher's own loader),",
+        "  the types from the topic table (`topic_names.hpp`, default-constructed samples of the generated IDL",
+        "  types, so the same serialized sizes), the QoS from `config/dds/profiles.xml`; a node writes step k once",
+        "  it has step k of each input published in the set (the data dependencies plant -> noise -> EKF ->",
+        "  controller -> plant, clock -> reference -> controller), from the DDS listener thread, and every node",
+        f"  writes `fcs/health` at 10 Hz, read by the source as its start gate does. Per step: {topics}.",
+        f"  Lockstep ({lx['steps']} steps): wall {lx['wall_us_per_step']:.1f} us per step, CPU (sum of the"
+        f" {lx['processes']} processes, every thread) {lx['cpu_us_per_step']:.1f} us per step over the stepping,"
+        f" {lx['cpu_total_us_per_step']:.1f} us over their whole lives.",
+        f"  Paced at 200 Hz ({rx['steps']} steps, the source on SCHED_FIFO absolute deadlines): CPU"
+        f" {rx['cpu_us_per_step']:.1f} us per step over the stepping ({rx['cpu_total_us_per_step']:.1f} us over"
+        f" the whole lives), {rx['misses']} deadline misses.",
+        "- **Bare hop** (`bench/fcs_dds_pingpong`), back to back and paced at 200 Hz, and the **bare",
+        "  clock_nanosleep loop** (`bench/fcs_bare_sleep_loop`): below.",
+        "",
+    ]
+
+
+def scale_markdown(r):
+    s = r.get("scale")
+    if not s:
+        return []
+    f = lambda x, spec: "-" if x is None else format(x, spec)  # noqa: E731
+    lines = [
+        "## Scaling: N vehicles",
+        "",
+        f"`bench/scale_bench.py`: N complete realtime node sets, one DDS domain each, about {s['seconds']:g} s of steps",
+        f"per N, on {s['cpus']} CPUs (load average at the start {s['load_average'][0]:.2f}). Beside each N, in the same run:",
+        "a bare `clock_nanosleep` loop (SCHED_FIFO 80, as the executors) while the sets step, and the exchange floor",
+        "of N vehicles paced at 200 Hz. Misses: the plants' overruns (a step that ended past the next deadline),",
+        "the bare loop's wake-ups a period or more late. CPU per vehicle-step: sum of the 5N processes' user+sys",
+        "(/proc) over each vehicle's stepping window, over its steps; 'whole' is over the processes' whole lives",
+        "(start-up and teardown included). Holds: every plant within 1 % of 200 Hz and its p99 lateness below a",
+        "period. Steal: the hypervisor's share of the machine during that N.",
+        "",
+        "| N | plant rate min..max (Hz) | p99 lateness worst (us) | plant misses | bare-loop misses | chain p99 worst (us) "
+        "| CPU us/vehicle-step | whole | exchange floor | ratio | floor misses | steal | holds |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for row in s["rows"]:
+        lines.append(
+            f"| {row['n']} | {f(row['rate_hz_min'], '.1f')}..{f(row['rate_hz_max'], '.1f')} "
+            f"| {f(row['lateness_p99_us_max'], '.0f')} | {row['overruns_total']} "
+            f"| {f(row['bare_loop_misses'], 'd')} of {row['bare_loop_wakeups']} | {f(row['chain_p99_us_max'], '.0f')} "
+            f"| {f(row['cpu_us_per_vehicle_step_window'], '.0f')} | {f(row['cpu_us_per_vehicle_step'], '.0f')} "
+            f"| {f(row.get('floor_cpu_us_per_vehicle_step'), '.0f')} | {f(row.get('cpu_ratio_to_floor'), '.2f')}x "
+            f"| {f(row.get('floor_misses'), 'd')} | {row['steal_percent']:.0f} % | {'yes' if row['holds'] else 'no'} |")
+    lines += ["", f"Largest N holding 200 Hz: **{s['largest_n_holding']}**.", ""]
+    errs = [f"N = {row['n']}: {e}" for row in s["rows"] for e in row["errors"]]
+    if errs:
+        lines += ["What went wrong at some N (that N does not hold):", ""] + [f"- {e}" for e in errs] + [""]
+    return lines
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--build", default=str(REPO / "build"))
     ap.add_argument("--out", required=True)
     ap.add_argument("--quick", action="store_true", help="short runs: checks that every figure comes out")
     ap.add_argument("--inner", action="store_true", help=argparse.SUPPRESS)
-    ap.add_argument("--scale-n", nargs="+", type=int, default=None, help="vehicle counts (default 1 2 4 8; quick 1 2)")
+    ap.add_argument("--scale-n", nargs="+", type=int, default=None, help="vehicle counts (default 1 2 4 8 16 24; quick 1 2)")
     ap.add_argument("--docs", default=None, help="also write this markdown file (docs/PERFORMANCE.md)")
     a = ap.parse_args()
     build, out = Path(a.build).resolve(), Path(a.out).resolve()
@@ -393,6 +517,7 @@ def main():
         inner(build, out, a.quick)
         return 0
     for exe in ("bench/fcs_core_bench", "bench/fcs_dds_pingpong", "bench/fcs_hop_probe", "bench/fcs_bare_sleep_loop",
+                "bench/fcs_exchange_floor",
                 *[f"nodes/{n}" for n in NODE_NAMES]):
         if not (build / exe).exists():
             print(f"perf_harness: missing {build / exe} (build with launch_scripts/build.sh)", file=sys.stderr)
@@ -407,12 +532,12 @@ def main():
     result = json.loads((out / "inner.json").read_text())
     steal1, _, total1 = cpu_ticks()
     result["machine"]["steal_percent"] = 100.0 * (steal1 - steal0) / max(total1 - total0, 1)
-    scale_n = a.scale_n or ([1, 2] if a.quick else [1, 2, 4, 8])
+    scale_n = a.scale_n or ([1, 2] if a.quick else [1, 2, 4, 8, 16, 24])
     print(f"scale: N = {' '.join(map(str, scale_n))} vehicles ...", flush=True)
     scale_json = out / "scale.json"
     rc = subprocess.run([sys.executable, str(REPO / "bench" / "scale_bench.py"), "--build", str(build), "--n",
                          *map(str, scale_n), "--seconds", "3" if a.quick else "10", "--json", str(scale_json)],
-                        timeout=1800).returncode
+                        timeout=3600).returncode
     if rc != 0:
         print("perf_harness: scale_bench.py failed", file=sys.stderr)
         return 1

@@ -1,9 +1,13 @@
 #!/usr/bin/env bash
 # The performance harness in one command:
-#   bench/run_all.sh           full run (about 3 minutes on 2 cores): build/perf/perf.json,
+#   bench/run_all.sh           full run (about 10 minutes on 2 cores): build/perf/perf.json,
 #                              build/perf/samples/, docs/perf/*.png, docs/PERFORMANCE.md
 #   bench/run_all.sh --quick   short runs into build/perf-quick (docs untouched): checks that
 #                              every figure comes out
+# Every figure beside its floor from the same run: the exchange floor (bench/fcs_exchange_floor,
+# lockstep and paced at 200 Hz), the bare hop (back to back and paced), the bare clock_nanosleep
+# loop; then the N-vehicle scaling (bench/scale_bench.py, N = 1 2 4 8 16 24, with the bare loop's
+# misses and the exchange floor at each N).
 # Installs what it needs (launch_scripts/install_deps.sh, python3-matplotlib included), builds
 # in Release, then runs bench/perf_harness.py, whose DDS runs stay in a private network
 # namespace when root. Also a CMake target: cmake --build build --target bench_all.

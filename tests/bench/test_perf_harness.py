@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """The performance harness runs (--quick) and produces every figure it promises:
 finite core, hop, chain, lateness, lockstep, allocation, RSS and scale figures,
-every sample file the histograms need, and the histograms themselves when
-matplotlib is there. No timing is asserted: these machines are noisy."""
+the exchange floor's (which exchanges every sample of every step), every sample
+file the histograms need, and the histograms themselves when matplotlib is there.
+No timing is asserted: these machines are noisy."""
 import argparse
 import json
 import math
@@ -77,12 +78,44 @@ class PerfHarness(unittest.TestCase):
         rows = self.result["scale"]["rows"]
         self.assertEqual([r["n"] for r in rows], [1, 2])
         for r in rows:
-            self.assertTrue(finite(r["rate_hz_min"]) and finite(r["cpu_us_per_vehicle_step"]), r)
+            self.assertEqual(r["errors"], [], r)
+            for k in ("rate_hz_min", "cpu_us_per_vehicle_step", "cpu_us_per_vehicle_step_window",
+                      "floor_cpu_us_per_vehicle_step", "cpu_ratio_to_floor", "steal_percent"):
+                self.assertTrue(finite(r[k]), f"N={r['n']} {k}: {r.get(k)}")
+            # The bare loop ran beside the sets, and the floor of the same N came out.
+            self.assertGreater(r["bare_loop_wakeups"], 0, r)
+            self.assertIsNotNone(r["bare_loop_misses"], r)
+            self.assertTrue(r["floor_ok"], r)
+            self.assertIsNotNone(r["floor_misses"], r)
+
+    def test_exchange_floor_exchanges_every_sample_of_every_step(self):
+        # Counts, not timings: every node of the set wrote each of its topics once per step and took
+        # each input published in the set once per step, and health went out beside.
+        for mode in ("lockstep", "realtime"):
+            xf = self.result["exchange_floor"][mode]
+            self.assertTrue(xf["ok"], mode)
+            self.assertEqual(xf["processes"], len(NODES), mode)
+            self.assertEqual(sorted(n["node"] for n in xf["nodes"]), sorted(NODES), mode)
+            published = {t["topic"] for t in xf["topics"]}
+            self.assertEqual(xf["deliveries_per_step"], sum(t["readers"] for t in xf["topics"]), mode)
+            for n in xf["nodes"]:
+                self.assertEqual((n["rc"], n["steps"]), (0, xf["steps"]), f"{mode} {n['node']}")
+                for topic, count in n["outputs"].items():
+                    if topic == "fcs/health":
+                        self.assertGreater(count, 0, f"{mode} {n['node']} health")
+                    else:
+                        self.assertEqual(count, xf["steps"], f"{mode} {n['node']} wrote {topic}")
+                for topic, count in n["taken"].items():
+                    if topic in published:
+                        self.assertEqual(count, xf["steps"], f"{mode} {n['node']} took {topic}")
+            for k in ("wall_us_per_step", "cpu_us_per_step", "cpu_total_us_per_step"):
+                self.assertTrue(finite(xf[k]) and xf[k] > 0, f"{mode} {k}")
 
     def test_table_and_markdown_are_written(self):
         self.assertGreater(len(self.result["rows"]), 30)
         md = (self.out / "PERFORMANCE.md").read_text()
-        for heading in ("| group | figure |", "## QoS and transport choices", "RELIABLE", "Listener", "KEEP_LAST"):
+        for heading in ("| group | figure |", "## Floors", "## Scaling: N vehicles", "## QoS and transport choices",
+                        "RELIABLE", "Listener", "KEEP_LAST"):
             self.assertIn(heading, md)
 
     def test_histograms_are_drawn(self):

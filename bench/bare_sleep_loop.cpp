@@ -4,7 +4,10 @@
 //   fcs_bare_sleep_loop SECONDS [fifo|other] [SAMPLES_FILE]
 //   -> "bare loop lateness: p50 .. us, p99 .. us, max .. us (n .., SCHED_..)";
 //      SAMPLES_FILE gets every lateness in us, one per line.
+// SIGTERM/SIGINT end the loop early; what was measured until then is reported
+// (bench/scale_bench.py stops it when the sets it runs beside are done).
 #include <sched.h>
+#include <signal.h>
 #include <sys/mman.h>
 #include <time.h>
 
@@ -13,6 +16,11 @@
 #include <cstdlib>
 #include <cstring>
 #include <vector>
+
+namespace {
+volatile sig_atomic_t g_stop = 0;
+void onSignal(int) { g_stop = 1; }
+}  // namespace
 
 int main(int argc, char** argv) {
   const double seconds = argc > 1 ? std::atof(argv[1]) : 20.0;
@@ -28,8 +36,13 @@ int main(int argc, char** argv) {
     fifo = sched_setscheduler(0, SCHED_FIFO, &p) == 0;
     mlockall(MCL_CURRENT | MCL_FUTURE | MCL_ONFAULT);
   }
+  struct sigaction sa{};
+  sa.sa_handler = onSignal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
   const long period = 5000000;
-  const auto n = static_cast<std::size_t>(seconds * 200.0);
+  std::size_t n = static_cast<std::size_t>(seconds * 200.0);
   std::vector<long> lateness(n);
   timespec next{};
   clock_gettime(CLOCK_MONOTONIC, &next);
@@ -39,7 +52,11 @@ int main(int argc, char** argv) {
       next.tv_nsec -= 1000000000L;
       ++next.tv_sec;
     }
-    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
+    if (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr) != 0 || g_stop) {
+      n = i;  // interrupted: this deadline was not waited for
+      lateness.resize(n);
+      break;
+    }
     timespec now{};
     clock_gettime(CLOCK_MONOTONIC, &now);
     lateness[i] = (now.tv_sec - next.tv_sec) * 1000000000L + (now.tv_nsec - next.tv_nsec);
@@ -52,6 +69,10 @@ int main(int argc, char** argv) {
     }
     for (long v : lateness) std::fprintf(f, "%.3f\n", static_cast<double>(v) * 1e-3);
     std::fclose(f);
+  }
+  if (n == 0) {
+    std::printf("bare loop lateness: no wake-up (stopped before the first deadline)\n");
+    return 0;
   }
   std::sort(lateness.begin(), lateness.end());
   const auto at = [&](double q) { return static_cast<double>(lateness[static_cast<std::size_t>(q * static_cast<double>(n - 1))]) * 1e-3; };

@@ -48,10 +48,11 @@ LATENESS_LIMIT_US = 5000.0  # ... and the worst p99 wake-up lateness below one p
 # steps; they are stopped by PID as soon as their plant has ended.
 OTHERS_MARGIN_S = 4.0
 # The plant's --duration counts from its start, its start gate's wait (discovery, READY
-# from every node) included, which grows with the processes on the machine: the plant
-# gets this much more per vehicle, so that it still steps about --seconds.
-START_S = 3.0
-START_S_PER_VEHICLE = 0.75
+# from every node) included, which grows with the processes on the machine. So each plant
+# is stopped by SIGTERM (a realtime node's normal end) --seconds after its step 0, and its
+# --duration is only a bound, with this much room for the start per vehicle.
+START_S = 5.0
+START_S_PER_VEHICLE = 1.0
 SLACK_S = 60.0           # per N: at most duration + this, then whatever still runs is killed
 POLL_S = 0.2             # CPU sampling and end-of-plant polling period
 MAX_DOMAIN = 232         # the nodes' --domain range
@@ -204,21 +205,29 @@ def run_n(bin_dir, bench_dir, work, n, seconds, domain_base):
         for ns in sets:
             start_vehicle(ns, duration, ledger)
         procs = [p for ns in sets for p in ns.procs.values()]
-        # The bare loop starts with the first plant's step 0 and runs as long as a plant can step.
+        # The bare loop runs from the first plant's step 0 until every plant is done.
         bare, bare_t = None, None
-        released = set()
+        ready, stopped, released = {}, set(), set()
         while time.monotonic() < end and any(p.returncode is None for p in procs):
             for p in procs:
                 if p.returncode is None:
                     ledger.sample(p)  # before poll(): an exited process is still readable as a zombie
                     p.poll()
-            if bare is None and any(plant_ready(ns) is not None for ns in sets):
-                # Until the last plant's --duration is over (it writes its samples at its end).
-                bare_s = max(1.0, duration - (time.monotonic() - t0) + 1.0)
+            now = time.time()
+            for i, ns in enumerate(sets):
+                if i not in ready and (t := plant_ready(ns)) is not None:
+                    ready[i] = t
+                if i in ready and i not in stopped and now >= ready[i] + seconds:
+                    stopped.add(i)
+                    if ns.procs[PLANT].returncode is None:
+                        ns.procs[PLANT].send_signal(signal.SIGTERM)  # its steps are done
+            if bare is None and ready:
                 bare_t = time.time()
-                bare = subprocess.Popen([str(bench_dir / "fcs_bare_sleep_loop"), f"{bare_s:.2f}", "fifo",
+                bare = subprocess.Popen([str(bench_dir / "fcs_bare_sleep_loop"), f"{duration:.2f}", "fifo",
                                          str(bare_file)], stdout=subprocess.DEVNULL)
                 procs.append(bare)
+            if bare is not None and len(released) == n and bare.returncode is None:
+                bare.send_signal(signal.SIGTERM)  # it writes what it measured and ends
             for i, ns in enumerate(sets):
                 if i not in released and ns.procs[PLANT].returncode is not None:
                     # The vehicle's run is over: stop its other nodes now, by PID, so the

@@ -157,6 +157,15 @@ def parse_plant(log):
     return v
 
 
+def log_tail(ns, name, lines=3):
+    """The last lines of a node's log, for an error message that outlives the run directory."""
+    try:
+        tail = (ns.run_dir / f"{name}.log").read_text(errors="replace").strip().splitlines()[-lines:]
+    except FileNotFoundError:
+        return "(no log)"
+    return " | ".join(tail) if tail else "(empty)"
+
+
 def plant_duration(n, seconds):
     return seconds + START_S + START_S_PER_VEHICLE * n
 
@@ -253,7 +262,7 @@ def run_n(bin_dir, bench_dir, work, n, seconds, domain_base):
     for i, ns in enumerate(sets):
         for name, p in ns.procs.items():
             if p.returncode != 0:
-                errors.append(f"vehicle {i}: {name} exited {p.returncode} (log {ns.run_dir / (name + '.log')})")
+                errors.append(f"vehicle {i}: {name} exited {p.returncode}; its log ends: {log_tail(ns, name)}")
         v = parse_plant(ns.log(PLANT))
         v["pids"] = {p.pid for p in ns.procs.values()}
         if v["ready"] is not None and v["end"] is not None:

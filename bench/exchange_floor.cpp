@@ -246,7 +246,7 @@ class FloorNode {
     }
     // Readers last: a listener may fire (and write) as soon as its reader exists.
     const std::string reader_profile = lockstep_ ? "fcs_lockstep_reader" : "fcs_state_reader";
-    for (std::size_t i = 0; i < plan.inputs.size(); ++i) ins_.emplace_back(new In(*this, i, plan.inputs[i]));
+    for (const Use& u : plan.inputs) ins_.emplace_back(new In(*this, u));
     for (auto& in : ins_) {
       in->reader = subscriber_->create_datareader_with_profile(topic(in->use.topic), reader_profile, in.get());
       if (!in->reader) throw std::runtime_error("cannot create a reader for " + in->use.topic);
@@ -285,7 +285,7 @@ class FloorNode {
     std::uint64_t seq = 0;
   };
   struct In : dds::DataReaderListener {
-    In(FloorNode& n, std::size_t i, Use u) : node(n), index(i), use(std::move(u)), kind(n.kindFor(use.topic)) {
+    In(FloorNode& n, Use u) : node(n), use(std::move(u)), kind(n.kindFor(use.topic)) {
       buffer = n.type(use.topic).create_data();
     }
     ~In() override { node.type(use.topic).delete_data(buffer); }
@@ -295,7 +295,6 @@ class FloorNode {
         if (info.valid_data) node.taken(*this, buffer);
     }
     FloorNode& node;
-    std::size_t index;
     Use use;
     const Kind* kind;
     dds::DataReader* reader = nullptr;

@@ -28,6 +28,7 @@ from fcs_harness.nodes import NODES, NodeProcesses  # noqa: E402
 
 NODE_NAMES = [f"fcs_{n}_node" for n in NODES] + ["fcs_plant_node"]
 PAPER_STEPS = 12000
+RATE_HZ = 200.0  # the set's step rate (config/plant.yaml Ts_s = 0.005)
 HOPS_PER_STEP = 4  # plant -> noise -> EKF -> controller -> plant
 
 
@@ -497,6 +498,13 @@ def scale_markdown(r):
             f"| {f(row.get('floor_cpu_us_per_vehicle_step'), '.0f')} | {f(row.get('cpu_ratio_to_floor'), '.2f')}x "
             f"| {f(row.get('floor_misses'), 'd')} | {row['steal_percent']:.0f} % | {'yes' if row['holds'] else 'no'} |")
     lines += ["", f"Largest N holding 200 Hz: **{s['largest_n_holding']}**.", ""]
+    # What the CPU alone allows: N vehicles at 200 Hz leave cpus / (200 N) of CPU per vehicle-step.
+    for row in s["rows"]:
+        if row["n"] >= 16 and row.get("floor_cpu_us_per_vehicle_step") and row.get("cpu_us_per_vehicle_step_window"):
+            lines += [f"CPU budget at N = {row['n']}: {s['cpus']} CPUs / ({RATE_HZ:.0f} Hz x {row['n']}) = "
+                      f"{s['cpus'] / (RATE_HZ * row['n']) * 1e6:.0f} us per vehicle-step; the set took "
+                      f"{row['cpu_us_per_vehicle_step_window']:.0f} us, the bare exchange alone (exchange floor) "
+                      f"{row['floor_cpu_us_per_vehicle_step']:.0f} us.", ""]
     errs = [f"N = {row['n']}: {e}" for row in s["rows"] for e in row["errors"]]
     if errs:
         lines += ["What went wrong at some N (that N does not hold):", ""] + [f"- {e}" for e in errs] + [""]

@@ -495,7 +495,8 @@ def scale_markdown(r):
             f"| {f(row['lateness_p99_us_max'], '.0f')} | {row['overruns_total']} "
             f"| {f(row['bare_loop_misses'], 'd')} of {row['bare_loop_wakeups']} | {f(row['chain_p99_us_max'], '.0f')} "
             f"| {f(row['cpu_us_per_vehicle_step_window'], '.0f')} | {f(row['cpu_us_per_vehicle_step'], '.0f')} "
-            f"| {f(row.get('floor_cpu_us_per_vehicle_step'), '.0f')} | {f(row.get('cpu_ratio_to_floor'), '.2f')}x "
+            f"| {f(row.get('floor_cpu_us_per_vehicle_step'), '.0f')}{'' if row.get('floor_ok', True) else ' (failed run)'} "
+            f"| {f(row.get('cpu_ratio_to_floor'), '.2f')}x "
             f"| {f(row.get('floor_misses'), 'd')} | {row['steal_percent']:.0f} % | {'yes' if row['holds'] else 'no'} |")
     lines += ["", f"Largest N holding 200 Hz: **{s['largest_n_holding']}**.", ""]
     # What the CPU alone allows: N vehicles at 200 Hz leave cpus / (200 N) of CPU per vehicle-step.

@@ -298,7 +298,8 @@ def run_floor(bench_dir, work, n, seconds, domain_base):
     except json.JSONDecodeError:
         return None, f"the exchange floor wrote no result (exit {r.returncode}, log {out.parent / 'exchange_floor.log'})"
     if r.returncode != 0 or not floor.get("ok"):
-        return floor, f"the exchange floor failed (exit {r.returncode}, log {out.parent / 'exchange_floor.log'})"
+        lines = (out.parent / "exchange_floor.log").read_text(errors="replace").strip().splitlines()
+        return floor, f"the exchange floor failed (exit {r.returncode}); its stderr ends: {' | '.join(lines[-3:])}"
     return floor, None
 
 

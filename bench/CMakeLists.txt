@@ -28,9 +28,8 @@ endif()
 # profiles, lockstep or paced at 200 Hz, no work (bench/exchange_floor.cpp).
 if(FCS_BUILD_DDS)
   find_package(yaml-cpp REQUIRED)
-  add_executable(fcs_exchange_floor exchange_floor.cpp ${PROJECT_SOURCE_DIR}/nodes/launch/node_set.cpp)
-  target_include_directories(fcs_exchange_floor PRIVATE ${PROJECT_SOURCE_DIR}/nodes/launch)
-  target_link_libraries(fcs_exchange_floor PRIVATE fcs::runtime yaml-cpp)
+  add_executable(fcs_exchange_floor exchange_floor.cpp)
+  target_link_libraries(fcs_exchange_floor PRIVATE fcs_node_set)
 endif()
 
 # One hop of the running node set (measurement -> EKF -> estimate), seen by a probe.

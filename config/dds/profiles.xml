@@ -195,6 +195,12 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
         <data_sharing><kind>OFF</kind></data_sharing>
+        <!-- No heartbeat on every sample: Fast DDS 2.9 piggybacks one on each write once the
+             history is full (after 1000 samples), and every reader then answers each sample
+             with an ACKNACK through its timed-event thread. The 100 ms periodic heartbeat
+             still repairs a lost sample. Lockstep 1.12x faster, CPU per step 0.85x
+             (docs/perf/profile.md). -->
+        <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
       </qos>
     </data_writer>
     <data_reader profile_name="fcs_state_reader">

@@ -189,6 +189,14 @@
            waits (at most 1 s) for acknowledgements before it exits -->
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+        <!-- NACKs for a sample sent less than 20 ms ago are ignored (default 0): with 0, every
+             sample to every reader restarted the reader's nack-suppression timer and woke
+             Fast DDS's timed-event thread (17 to 25 % of each node's CPU). A timer already
+             running is not restarted, so the thread now wakes at most once per 20 ms per
+             reader. A lost sample is still asked for on the next heartbeat (100 ms) and
+             sent again. Lockstep 1.39x faster, CPU per step 0.62x; realtime CPU per
+             vehicle-step 0.90x, chain p99 0.91x (docs/perf/profile.md). -->
+        <nackSupressionDuration><sec>0</sec><nanosec>20000000</nanosec></nackSupressionDuration>
       </times>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>

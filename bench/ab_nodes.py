@@ -144,9 +144,22 @@ def fly(bin_dir, bench_dir, work, domain, what, seconds, perf_dir=None, tag=""):
     return r
 
 
+def bare_hop_p50_us(bench_dir, work, domain, profiles):
+    """One way, back to back: the floor of a lockstep hop (fcs_dds_pingpong, as perf_harness.py's)."""
+    f = work / f"bare_hop_{domain}.txt"
+    args = [str(bench_dir / "fcs_dds_pingpong"), "--samples", "5000", "--domain", str(domain), "--samples-out", str(f)]
+    subprocess.run(args + (["--profiles-file", str(profiles)] if profiles else []), check=True,
+                   capture_output=True, timeout=300)
+    return pct([float(x) for x in f.read_text().split()], 0.5)
+
+
 def inner(a):
     out = Path(a.out)
     results = {"A": [], "B": []}
+    if a.floor:  # before and after the runs; with each side's profiles when it has its own
+        results["floor"] = [{side: bare_hop_p50_us(Path(a.bench), out, a.domain + 5,
+                                                   p if (p := Path(d) / "profiles.xml").exists() else None)
+                             for side, d in (("A", a.a), ("B", a.b))}]
     order = []
     for i in range(a.rounds):
         order += ["A", "B"] if i % 2 == 0 else ["B", "A"]
@@ -162,10 +175,22 @@ def inner(a):
             results[side].append(r)
             print("  " + json.dumps({k: (round(v, 2) if isinstance(v, float) else v) for k, v in r.items()
                                       if k != "exit"}), flush=True)
+    if a.floor:
+        results["floor"].append({side: bare_hop_p50_us(Path(a.bench), out, a.domain + 5,
+                                                       p if (p := Path(d) / "profiles.xml").exists() else None)
+                                 for side, d in (("A", a.a), ("B", a.b))})
     (out / "ab.json").write_text(json.dumps(results, indent=1))
 
 
 def report(results):
+    if "floor" in results:
+        for side in "AB":
+            hops = [f[side] for f in results["floor"]]
+            floor_x = 60.0 / (12000 * 4 * statistics.median(hops) * 1e-6)
+            speeds = [r["speed_x"] for r in results[side] if r["what"] == "lockstep"]
+            ratio = f", lockstep / floor {statistics.median(speeds) / floor_x:.2f}x" if speeds else ""
+            print(f"{side}: bare back-to-back hop p50 {' / '.join(f'{h:.1f}' for h in hops)} us: 4 hops per step "
+                  f"allow {floor_x:.1f}x{ratio}")
     keys = {"lockstep": ["speed_x", "wall_s", "cpu_us_per_step", "steal_pct", "load1"],
             "realtime": ["cpu_us_per_step", "chain_p50_us", "chain_p99_us", "late_p99_us", "bare_p99_us",
                          "late_ratio", "steal_pct", "load1"]}
@@ -191,6 +216,8 @@ def main():
     ap.add_argument("--what", nargs="+", default=["lockstep", "realtime"], choices=["lockstep", "realtime"])
     ap.add_argument("--seconds", type=float, default=20.0, help="realtime run length")
     ap.add_argument("--domain", type=int, default=90)
+    ap.add_argument("--floor", action="store_true", help="also the bare back-to-back hop (fcs_dds_pingpong), "
+                                                         "before and after the runs, with each side's profiles")
     ap.add_argument("--out", default="/tmp/fcs-ab")
     ap.add_argument("--perf", default=None, help="profile every node (perf stat + record, 10 s) in the first A and B "
                                                  "run of each kind into this directory")

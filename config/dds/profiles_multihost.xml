@@ -56,12 +56,14 @@
            waits (at most 1 s) for acknowledgements before it exits -->
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>0</sec><nanosec>20000000</nanosec></nackSupressionDuration>
       </times>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
         <data_sharing><kind>OFF</kind></data_sharing>
+        <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
       </qos>
     </data_writer>
     <data_reader profile_name="fcs_state_reader">

@@ -7,6 +7,7 @@ add_library(fcs_core
   src/trim.cpp
   src/sensors.cpp
   src/sensor_faults.cpp
+  src/fdi.cpp
   src/attitude_model.cpp
   src/kalman.cpp
   src/ekf.cpp

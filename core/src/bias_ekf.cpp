@@ -43,10 +43,15 @@ BiasEkf::BiasEkf(const EkfConfig& c, const AirframeConfig& nominal) : config_(c)
 }
 
 void BiasEkf::initialise(const SensorSample& m) {
+  // An isolated channel's reading is not to be believed: its state keeps the last estimate (0 at the first start).
+  const VecB before = x_;
   x_.setZero();
   x_.head<bx::kMeas>() = measured(m);
+  for (int i = 0; i < 5; ++i)
+    if (isolated_ >> i & 1u) x_[i] = before[i];
   P_ = P0_;
   out_.innovation.setZero();
+  out_.innovation_sd.setZero();
   out_.nis = 0.0;
   out_.valid = true;
   outliers_in_row_ = 0;
@@ -72,14 +77,23 @@ const EkfOutput& BiasEkf::step(const SensorSample& meas) {
     propagate();
     VecBm nu = measured(meas) - H_ * x_;
     nu[bx::kPsi] = wrapPi(nu[bx::kPsi]);  // heading is an angle: the innovation is the short way round
-    const Eigen::Matrix<double, bx::kCount, bx::kMeas> PHt = P_ * H_.transpose();
-    const MatBm S = H_ * PHt + R_;
+    out_.innovation = nu.head<5>();
+    for (int i = 0; i < 5; ++i)
+      out_.innovation_sd[i] = std::sqrt((H_.row(i) * P_ * H_.row(i).transpose()).value() + R_(i, i));
+    // An isolated channel: no H row, no innovation; S keeps its R on the diagonal, so K has no column for it.
+    MatBmB H = H_;
+    for (int i = 0; i < 5; ++i) {
+      if (!(isolated_ >> i & 1u)) continue;
+      H.row(i).setZero();
+      nu[i] = 0.0;
+    }
+    const Eigen::Matrix<double, bx::kCount, bx::kMeas> PHt = P_ * H.transpose();
+    const MatBm S = H * PHt + R_;
     const Eigen::LLT<MatBm> S_llt(S);
     // The gate judges the noisy channels alone (chi2 with 5 dof, as the 5-state
     // filter's): the noise-free channels' pseudo-noise is no sensor statistics.
     const Mat5 S5 = S.topLeftCorner<5, 5>();
     const Vec5 nu5 = nu.head<5>();
-    out_.innovation = nu5;
     out_.nis = nu5.dot(Eigen::LLT<Mat5>(S5).solve(nu5));
     if (out_.nis > config_.nis_gate) {  // an outlier: keep the prediction
       out_.updated = false;
@@ -89,7 +103,7 @@ const EkfOutput& BiasEkf::step(const SensorSample& meas) {
     } else {
       const Eigen::Matrix<double, bx::kCount, bx::kMeas> K = S_llt.solve(PHt.transpose()).transpose();
       x_ += K * nu;
-      const MatB I_KH = MatB::Identity() - K * H_;
+      const MatB I_KH = MatB::Identity() - K * H;
       P_ = config_.joseph_form ? MatB(I_KH * P_ * I_KH.transpose() + K * R_ * K.transpose()) : MatB(I_KH * P_);
       outliers_in_row_ = 0;
     }

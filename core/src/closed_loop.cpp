@@ -27,7 +27,7 @@ ClosedLoop::ClosedLoop(const ClosedLoopConfig& config)
       trim_(trimActualPlant(config.plant, config.scenario.trim)),
       plant_(config.plant, trimPlantState(trim_, config.plant.actuator), trim_.thrust_N),
       noise_(config.noise),
-      ekf_(config.ekf, config.plant.airframe, config.validation),
+      ekf_(config.ekf, config.plant.airframe, config.validation, config.failsafe.fdi),
       controller_(config.controller, config.plant.airframe, config.feed == ControllerFeed::kEkf,
                   nominalTrimSurfaces(config), config.validation, config.failsafe),
       surfaces_(config.plant.Ts_s, plant_.truth().servo_rad, config.validation, config.failsafe) {}
@@ -60,6 +60,8 @@ const ClosedLoopSample& ClosedLoop::step() {
   const SupervisorOutput& c = controller_.step(in);
   sample_.rejected += c.rejected;
   sample_.mode = c.mode;
+  sample_.isolated = c.isolated;
+  sample_.isolation_cause = c.isolation_cause;
   sample_.delta_cmd = c.delta_cmd;
   if (c.control) {
     sample_.controller_input = controller_.lastInput();

@@ -14,6 +14,7 @@ const char* modeName(ControllerMode mode) {
     case ControllerMode::kNominal: return "nominal";
     case ControllerMode::kDegradedRaw: return "degraded (raw measurements)";
     case ControllerMode::kHoldTrim: return "hold trim";
+    case ControllerMode::kDegradedSensor: return "degraded (sensor channel isolated)";
   }
   return "unknown";
 }
@@ -27,9 +28,26 @@ const char* surfaceStateName(SurfaceState state) {
   return "unknown";
 }
 
+GuardedEkf::GuardedEkf(const EkfConfig& ekf, const AirframeConfig& nominal, const ValidationConfig& validation,
+                       const FdiConfig& fdi)
+    : ekf_(ekf, nominal),
+      validation_(validation),
+      fdi_(fdi, ekf.Ts_s, ekf.sigma_meas),
+      fdi_on_(fdi.enabled && ekf.augment == EkfAugment::kBias) {}
+
 const EkfOutput& GuardedEkf::step(const SensorSample* m) {
   verdict_ = m ? checkSensor(*m, validation_) : Verdict{};
-  return m && verdict_.ok() ? ekf_.step(*m) : ekf_.predict();
+  const bool measured = m && verdict_.ok();
+  out_ = measured ? ekf_.step(*m) : ekf_.predict();
+  // The FDI judges innovations against the prediction: a (re)start has none (its sigma is 0).
+  if (fdi_on_ && measured && (out_.innovation_sd.array() > 0.0).all()) {
+    const Vec5 z = out_.innovation.cwiseQuotient(out_.innovation_sd);
+    const FdiOutput& f = fdi_.step(z, out_.x_hat, m->xF());
+    ekf_.setIsolated(f.isolated);
+  }
+  out_.isolated = fdi_.output().isolated;
+  out_.isolation_cause = fdi_.output().cause;
+  return out_;
 }
 
 ControllerSupervisor::ControllerSupervisor(const DtibsConfig& controller, const AirframeConfig& nominal, bool ekf_in,
@@ -52,7 +70,7 @@ ControllerMode ControllerSupervisor::target(double now_s) {
 
   if (!measurement_good || !reference_.any) return ControllerMode::kHoldTrim;
   if (ekf_in_ && !estimate_good) return ControllerMode::kDegradedRaw;
-  return ControllerMode::kNominal;
+  return ControllerMode::kNominal;  // kDegradedSensor is decided in step (it needs no recovery time of its own)
 }
 
 const SupervisorOutput& ControllerSupervisor::step(const SupervisorInput& in) {
@@ -81,17 +99,22 @@ const SupervisorOutput& ControllerSupervisor::step(const SupervisorInput& in) {
 
   ControllerMode mode = target(in.now_s);
   // Down at once; up only after the inputs of the better mode were good for recover_s.
-  if (started_ && mode < out_.mode) {
+  if (started_ && mode < base_mode_) {
     const double since = mode == ControllerMode::kNominal && ekf_in_
                              ? std::max(estimate_good_since_s_, measurement_good_since_s_)
                              : measurement_good_since_s_;
     if (in.now_s - since + kTimeEps < failsafe_.recover_s) {
-      mode = out_.mode == ControllerMode::kHoldTrim && ekf_in_ && mode == ControllerMode::kNominal &&
+      mode = base_mode_ == ControllerMode::kHoldTrim && ekf_in_ && mode == ControllerMode::kNominal &&
                      in.now_s - measurement_good_since_s_ + kTimeEps >= failsafe_.recover_s
                  ? ControllerMode::kDegradedRaw
-                 : out_.mode;
+                 : base_mode_;
     }
   }
+  base_mode_ = mode;
+  // The EKF's estimate, one channel short: still the feed, reported as degraded (the FDI decides its return).
+  out_.isolated = ekf_in_ ? estimate_.value.isolated : 0;
+  out_.isolation_cause = ekf_in_ ? estimate_.value.isolation_cause : std::array<FdiTest, 5>{};
+  if (mode == ControllerMode::kNominal && out_.isolated != 0) mode = ControllerMode::kDegradedSensor;
   out_.mode_changed = !started_ || mode != out_.mode;
   out_.mode = mode;
   started_ = true;
@@ -101,7 +124,8 @@ const SupervisorOutput& ControllerSupervisor::step(const SupervisorInput& in) {
     out_.delta_cmd = trim_;
     out_.control = nullptr;
   } else {
-    const ControllerFeed feed = mode == ControllerMode::kNominal && ekf_in_ ? ControllerFeed::kEkf : ControllerFeed::kRaw;
+    const bool nominal_inputs = mode == ControllerMode::kNominal || mode == ControllerMode::kDegradedSensor;
+    const ControllerFeed feed = nominal_inputs && ekf_in_ ? ControllerFeed::kEkf : ControllerFeed::kRaw;
     input_ = controllerInput(measurement_.value, estimate_.value, feed, reference_.value);
     const DtibsOutput& control = controller_.step(input_);
     out_.delta_cmd = control.delta_cmd;

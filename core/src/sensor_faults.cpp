@@ -13,14 +13,17 @@ const char* faultKindName(FaultKind kind) {
     case FaultKind::kSpike: return "spike";
     case FaultKind::kDelay: return "delay";
     case FaultKind::kBias: return "bias";
+    case FaultKind::kDrift: return "drift";
+    case FaultKind::kNoise: return "noise";
   }
   return "unknown";
 }
 
-const char* faultKindNames() { return "dropout, stuck, spike, delay, bias"; }
+const char* faultKindNames() { return "dropout, stuck, spike, delay, bias, drift, noise"; }
 
 const char* faultProblem(const SensorFault& f, int channel_count, int max_delay_samples) {
-  if (static_cast<int>(f.kind) > static_cast<int>(FaultKind::kBias)) return "kind: allowed dropout, stuck, spike, delay, bias";
+  if (static_cast<int>(f.kind) > static_cast<int>(FaultKind::kNoise))
+    return "kind: allowed dropout, stuck, spike, delay, bias, drift, noise";
   if (f.channels == 0) return "channels: at least one channel";
   if (channel_count < 32 && (f.channels >> channel_count) != 0) return "channels: a channel index beyond the sample";
   if (!std::isfinite(f.start_s) || std::isnan(f.end_s) || !(f.end_s > f.start_s))
@@ -28,6 +31,7 @@ const char* faultProblem(const SensorFault& f, int channel_count, int max_delay_
   if (!(f.probability >= 0.0 && f.probability <= 1.0)) return "probability: a number in [0, 1]";
   if (f.kind == FaultKind::kDropout && f.burst_samples < 1) return "burst_samples: an integer >= 1";
   if (!std::isfinite(f.magnitude)) return "magnitude: a finite number";
+  if (f.kind == FaultKind::kNoise && f.magnitude < 0.0) return "magnitude: the added noise std, a number >= 0";
   if (f.kind == FaultKind::kDelay && (f.delay_samples < 1 || f.delay_samples > max_delay_samples))
     return "delay_samples: an integer from 1 to the delay line's room (64 minus noise delay_samples)";
   return nullptr;

@@ -96,6 +96,11 @@ Verdict checkEstimate(const EkfOutput& e, double t_s, const ValidationConfig& c)
     if (e.P_diag[i] < 0) return {Rejection::kOutOfRange, 5 + i};
   if (e.nis < 0) return {Rejection::kOutOfRange, 15};
   if (t_s < 0) return {Rejection::kOutOfRange, 16};
+  // The FDI's fields (a message from elsewhere may carry anything): 5 channels, causes 0..kDelay.
+  if (e.isolated >> 5) return {Rejection::kOutOfRange, 17};
+  for (int i = 0; i < 5; ++i)
+    if (static_cast<int>(e.isolation_cause[static_cast<std::size_t>(i)]) > static_cast<int>(FdiTest::kDelay))
+      return {Rejection::kOutOfRange, 18 + i};
   return {};
 }
 
@@ -103,8 +108,10 @@ const char* estimateFieldName(int field) {
   static const char* const names[] = {
       "x_hat[0] (alpha)", "x_hat[1] (beta)", "x_hat[2] (p)", "x_hat[3] (q)", "x_hat[4] (r)", "P_diag[0]",
       "P_diag[1]",        "P_diag[2]",       "P_diag[3]",    "P_diag[4]",    "innovation[0]", "innovation[1]",
-      "innovation[2]",    "innovation[3]",   "innovation[4]", "nis",          "t_s"};
-  return field >= 0 && field < 17 ? names[field] : "header";
+      "innovation[2]",    "innovation[3]",   "innovation[4]", "nis",          "t_s",
+      "isolated (bits 0-4: alpha beta p q r)", "isolation_cause[0] (0..4)", "isolation_cause[1] (0..4)",
+      "isolation_cause[2] (0..4)", "isolation_cause[3] (0..4)", "isolation_cause[4] (0..4)"};
+  return field >= 0 && field < 23 ? names[field] : "header";
 }
 
 Verdict checkCommand(const Vec3& d, const ValidationConfig& c) {

@@ -62,6 +62,7 @@ int main(int argc, char** argv) {
     std::int64_t next_step = 0;  // lockstep: the step to compute next
     std::uint64_t seen_m = 0, seen_e = 0, seen_r = 0;
     std::int64_t last_k = -1, last_step_ns = 0;
+    std::uint16_t isolation_before = 0;  // isolationCode of the last step
     ctx.waiting_for = [&] {
       return "measurement, estimate and reference of step " + std::to_string(next_step);
     };
@@ -95,7 +96,9 @@ int main(int argc, char** argv) {
         // The first step waits for every input, as in lockstep; from then on the failsafes take over.
         if (last_k < 0 && (m.count == 0 || r.count == 0 || (ekf_in && e.count == 0))) return true;
         const std::int64_t now_ns = monotonicNs();
-        const bool driven_by_estimate = ekf_in && supervisor.output().mode == ControllerMode::kNominal;
+        const ControllerMode mode_now = supervisor.output().mode;
+        const bool driven_by_estimate =
+            ekf_in && (mode_now == ControllerMode::kNominal || mode_now == ControllerMode::kDegradedSensor);
         const bool driver = driven_by_estimate ? new_e : new_m;
         // A watchdog step when the driver is overdue: on the executor's watchdog (no input at
         // all for 1.5 periods, then once a period), or on another input once 1.5 periods passed.
@@ -132,12 +135,26 @@ int main(int argc, char** argv) {
       }
       if (out.mode_changed && ctx.counters().steps > 0)
         ctx.events().changed("controller mode", modeName(before), modeName(out.mode), now_s);
-      if (out.mode != ControllerMode::kNominal || out.reference_stale) ctx.counters().stale_inputs++;
+      const std::uint16_t code = isolationCode(out.isolated, out.isolation_cause);
+      if (code != isolation_before) {
+        // Which channel and why: the event log per channel (static names), fcs/health's detail from the code.
+        static const char* const kWhat[5] = {"EKF channel alpha", "EKF channel beta", "EKF channel p", "EKF channel q",
+                                             "EKF channel r"};
+        for (int i = 0; i < 5; ++i) {
+          const unsigned was = isolation_before >> (3 * i) & 7u, is = code >> (3 * i) & 7u;
+          if (was != is)
+            ctx.events().changed(kWhat[i], was ? fdiTestName(static_cast<FdiTest>(was)) : "used",
+                                 is ? fdiTestName(static_cast<FdiTest>(is)) : "used", now_s);
+        }
+        isolation_before = code;
+        ctx.counters().isolation.store(code);
+      }
       const auto mode = static_cast<msg::ControllerMode>(static_cast<std::uint8_t>(out.mode));
       const double t_sample = lockstep || new_m ? m.value.t_s : static_cast<double>(k) * Ts;
       msg::ActuatorCommand cmd = toCommandMsg(out.delta_cmd, mode, simStampNs(t_sample), k);
       command.write(cmd);
-      msg::ControllerStatus st = toStatusMsg(supervisor.controller().output(), t_sample, k, mode);
+      msg::ControllerStatus st =
+          toStatusMsg(supervisor.controller().output(), t_sample, k, mode, out.isolated, out.isolation_cause);
       status.write(st);
       ctx.counters().state = out.mode == ControllerMode::kNominal ? msg::NODE_RUNNING : msg::NODE_DEGRADED;
       ctx.counters().steps++;

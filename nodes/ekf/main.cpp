@@ -10,7 +10,7 @@ using namespace fcs::runtime;
 
 int main(int argc, char** argv) {
   return runNode("fcs_ekf_node", "EKF on [alpha beta p q r]", argc, argv, {}, [](NodeContext& ctx) {
-    GuardedEkf ekf(ctx.config.ekf, ctx.config.plant.airframe, ctx.config.validation);
+    GuardedEkf ekf(ctx.config.ekf, ctx.config.plant.airframe, ctx.config.validation, ctx.config.failsafe.fdi);
     LatestBox<SensorSample> measured_box;
     EstimateWriter estimate(ctx.participant, kTopicEstimate);
     SensorReader measured(ctx.participant, kTopicSensorsMeasured,

@@ -5,9 +5,8 @@ find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # SHA-256 of a Monte Carlo cam
 find_package(Threads REQUIRED)
 find_package(yaml-cpp REQUIRED)
 
-add_executable(fcs_sim main.cpp sim_commands.cpp metrics_report.cpp trace_csv.cpp recording.cpp campaign.cpp
-                       montecarlo.cpp)
-target_link_libraries(fcs_sim PRIVATE fcs::core fcs::config fcs::fields CLI11::CLI11 nlohmann_json::nlohmann_json yaml-cpp Threads::Threads
+add_executable(fcs_sim main.cpp sim_commands.cpp metrics_report.cpp trace_csv.cpp recording.cpp montecarlo.cpp)
+target_link_libraries(fcs_sim PRIVATE fcs_fdi_campaign fcs::core fcs::config fcs::fields CLI11::CLI11 nlohmann_json::nlohmann_json yaml-cpp Threads::Threads
                       OpenSSL::Crypto)
 # With the DDS types: run --mcap writes the node set's topics (the fastddsgen serialization,
 # convert.cpp's conversions) and metrics reads MCAP recordings. The types alone (fcs::idl_types,
@@ -22,3 +21,10 @@ endif()
 target_compile_definitions(fcs_sim PRIVATE FCS_VERSION="${PROJECT_VERSION}")
 # Default --config: fcs::config::defaultConfigDir() (installed share/fcs/config, else the source tree's).
 install(TARGETS fcs_sim)
+
+# The FDI's campaign figures (docs/fault-tolerance.md): fault-free false alarms and margins, isolation per fault kind.
+add_library(fcs_fdi_campaign STATIC campaign.cpp fdi_campaign.cpp)
+target_include_directories(fcs_fdi_campaign PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fcs_fdi_campaign PUBLIC fcs::core PRIVATE fcs::config yaml-cpp)
+add_executable(fcs_fdi_bench fdi_bench.cpp)
+target_link_libraries(fcs_fdi_bench PRIVATE fcs_fdi_campaign fcs::config CLI11::CLI11 Threads::Threads)

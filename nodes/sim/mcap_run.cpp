@@ -71,7 +71,7 @@ void McapRunWriter::write(const ClosedLoopSample& s) {
   const auto mode = static_cast<msg::ControllerMode>(static_cast<std::uint8_t>(s.mode));
   msg::ActuatorCommand command = toCommandMsg(s.delta_cmd, mode, simStampNs(s.measured.t_s), k);
   w.put(kTopicCommand, command, k);
-  msg::ControllerStatus status = toStatusMsg(s.control, s.measured.t_s, k, mode);
+  msg::ControllerStatus status = toStatusMsg(s.control, s.measured.t_s, k, mode, s.isolated, s.isolation_cause);
   w.put(kTopicControllerStatus, status, k);
   w.flown_rad = s.delta_applied;
   w.first = false;

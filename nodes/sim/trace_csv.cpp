@@ -17,7 +17,8 @@ const char* TraceCsvWriter::header() {
          "cmd_da_rad,cmd_de_rad,cmd_dr_rad,"
          "surf_da_rad,surf_de_rad,surf_dr_rad,"
          "mode,rejected,est_valid,"
-         "est_bias_alpha_rad,est_bias_beta_rad,est_bias_q_radps,est_bias_r_radps,est_dphi_radps\n";
+         "est_bias_alpha_rad,est_bias_beta_rad,est_bias_q_radps,est_bias_r_radps,est_dphi_radps,"
+         "fdi_isolated,fdi_code\n";
 }
 
 TraceCsvWriter::TraceCsvWriter(const std::filesystem::path& path) : path_(path) {
@@ -51,7 +52,7 @@ class Row {
   }
 
  private:
-  char buf_[1200];  // 44 fields of at most 24 characters (-2.2250738585072014e-308) and a comma each
+  char buf_[1300];  // 46 fields of at most 24 characters (-2.2250738585072014e-308) and a comma each
   char* end_ = buf_;
 };
 
@@ -70,7 +71,8 @@ void TraceCsvWriter::write(const ClosedLoopSample& s) {
       << c[1] << c[2] << t.surface_rad[0] << t.surface_rad[1] << t.surface_rad[2] << static_cast<int>(s.mode)
       << s.rejected << (s.estimate.valid ? 1 : 0) << s.estimate.bias_hat[xf::kAlpha]
       << s.estimate.bias_hat[xf::kBeta] << s.estimate.bias_hat[xf::kQ] << s.estimate.bias_hat[xf::kR]
-      << s.estimate.phi_model_error_hat_radps;
+      << s.estimate.phi_model_error_hat_radps << static_cast<int>(s.estimate.isolated)
+      << isolationCode(s.estimate.isolated, s.estimate.isolation_cause);
   row.writeTo(file_);
 }
 

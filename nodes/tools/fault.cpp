@@ -26,7 +26,7 @@ namespace {
 
 const std::vector<std::string> kChannels = {"alpha", "beta", "p",       "q",       "r",      "phi",   "theta",
                                             "psi",   "V",    "h",       "servo_a", "servo_e", "servo_r"};
-const std::vector<std::string> kKinds = {"dropout", "stuck", "spike", "delay", "bias"};
+const std::vector<std::string> kKinds = {"dropout", "stuck", "spike", "delay", "bias", "drift", "noise"};
 
 using FaultCommandWriter = Writer<msg::FaultCommand, msg::FaultCommandPubSubType>;
 
@@ -57,7 +57,8 @@ SensorFault faultOf(const Args& a) {
     (i == ch::kV || i == ch::kH ? si : degrees) = true;
   }
   if (f.channels == 0) throw CLI::ValidationError("--channels", "at least one channel (comma-separated)");
-  if (si && degrees && (f.kind == FaultKind::kSpike || f.kind == FaultKind::kBias))
+  if (si && degrees && (f.kind == FaultKind::kSpike || f.kind == FaultKind::kBias ||
+                          f.kind == FaultKind::kDrift || f.kind == FaultKind::kNoise))
     throw CLI::ValidationError("--magnitude", "the channels of one fault must share a unit: angles/rates or V/h");
   f.start_s = a.start_s;
   f.end_s = a.start_s + a.for_s;
@@ -77,7 +78,7 @@ int main(int argc, char** argv) {
   const auto options = [&](CLI::App& app) {
     app.add_option("action", a.action, "set, clear or clear-all")->required()->check(CLI::IsMember({"set", "clear", "clear-all"}));
     app.add_option("--slot", a.slot, "fault slot 0..7")->check(CLI::Range(0, FaultTable::kSlots - 1));
-    app.add_option("--kind", a.kind, "dropout, stuck, spike, delay or bias")->check(CLI::IsMember(kKinds));
+    app.add_option("--kind", a.kind, "dropout, stuck, spike, delay, bias, drift (magnitude per s) or noise (magnitude: added std)")->check(CLI::IsMember(kKinds));
     app.add_option("--channels", a.channels, "comma-separated: alpha beta p q r phi theta psi V h servo_a servo_e servo_r");
     app.add_option("--start", a.start_s, "start, s after the command (sample time with --absolute)")->check(CLI::Range(0.0, 86400.0));
     app.add_option("--for", a.for_s, "duration, s (default: until cleared)")->check(CLI::PositiveNumber);

@@ -30,11 +30,12 @@ static_assert(sizeof(fcs::NoiseConfig) == 688, "NoiseConfig changed");
 static_assert(sizeof(fcs::SensorFault) == 56, "SensorFault changed");
 static_assert(sizeof(fcs::EkfConfig) == 160, "EkfConfig changed");
 static_assert(sizeof(fcs::ValidationConfig) == 12 * sizeof(double), "ValidationConfig changed");
-static_assert(sizeof(fcs::FailsafeConfig) == 7 * sizeof(double), "FailsafeConfig changed");
+static_assert(sizeof(fcs::FdiConfig) == 12 * sizeof(double), "FdiConfig changed");
+static_assert(sizeof(fcs::FailsafeConfig) == 7 * sizeof(double) + sizeof(fcs::FdiConfig), "FailsafeConfig changed");
 static_assert(sizeof(fcs::CommandFilterConfig) == 11 * sizeof(double), "CommandFilterConfig changed");
 static_assert(sizeof(fcs::DtibsConfig) == 43 * sizeof(double), "DtibsConfig changed");
 static_assert(sizeof(fcs::ScenarioConfig) == 800, "ScenarioConfig changed");
-static_assert(sizeof(fcs::ClosedLoopConfig) == 2600, "ClosedLoopConfig changed");
+static_assert(sizeof(fcs::ClosedLoopConfig) == 2696, "ClosedLoopConfig changed");
 
 bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
@@ -210,6 +211,19 @@ TEST(ConfigLoader, ShippedConfigEqualsSpecDefaults) {
   EXPECT_EQ(f.recover_s, df.recover_s);
   EXPECT_EQ(f.hold_s, df.hold_s);
   expectRad(f.ramp_rate_radps, df.ramp_rate_radps, "ramp_rate");
+  const FdiConfig &g = f.fdi, &dg = df.fdi;
+  EXPECT_EQ(g.enabled, dg.enabled);
+  EXPECT_EQ(g.cusum_slack, dg.cusum_slack);
+  EXPECT_EQ(g.cusum_threshold, dg.cusum_threshold);
+  EXPECT_EQ(g.chi2_window_s, dg.chi2_window_s);
+  EXPECT_EQ(g.chi2_threshold, dg.chi2_threshold);
+  EXPECT_EQ(g.clip_sigma, dg.clip_sigma);
+  EXPECT_EQ(g.stuck_samples, dg.stuck_samples);
+  EXPECT_EQ(g.stuck_live_fraction, dg.stuck_live_fraction);
+  EXPECT_EQ(g.delay_window_s, dg.delay_window_s);
+  EXPECT_EQ(g.delay_threshold, dg.delay_threshold);
+  EXPECT_EQ(g.recover_s, dg.recover_s);
+  EXPECT_EQ(g.recover_fraction, dg.recover_fraction);
 
   const fcs::DtibsConfig &t = c.controller, &dt = d.controller;
   EXPECT_EQ(t.Ts_s, dt.Ts_s);

@@ -16,6 +16,7 @@ add_executable(fcs_core_tests
   test_validation.cpp
   test_failsafe.cpp
   test_sensor_faults.cpp
+  test_fdi.cpp
   test_writer_arbiter.cpp
   test_metrics.cpp
 )

@@ -67,6 +67,36 @@ TEST(BiasModel, MeasurementAddsEachBiasToItsChannelOnly) {
   for (int i = bx::kPhi; i <= bx::kH; ++i) EXPECT_DOUBLE_EQ(y[i], x[i]);
 }
 
+TEST(BiasEkf, AnIsolatedChannelNeverMovesTheEstimate) {
+  // GIVEN two filters on the same level samples, one told q is isolated
+  const EkfConfig cfg;
+  BiasEkf used(cfg, AirframeConfig{}), isolated(cfg, AirframeConfig{});
+  isolated.setIsolated(1u << xf::kQ);
+  SensorSample m;
+  m.y[ch::kAlpha] = m.y[ch::kTheta] = deg2rad(3);
+  m.y[ch::kV] = 22;
+  m.y[ch::kH] = 100;
+  m.thrust_N = 5;
+  BiasEkf isolated_bad = isolated;
+  for (int k = 0; k < 200; ++k) {
+    m.t_s = k * cfg.Ts_s;
+    used.step(m);
+    isolated.step(m);
+    // WHEN a third reads q 30 deg/s off (a stuck or biased gyro) with q isolated
+    SensorSample bad = m;
+    bad.y[ch::kQ] += deg2rad(30);
+    isolated_bad.step(bad);
+  }
+  // THEN the isolated filter's state does not depend on the q reading at all, bit for bit
+  EXPECT_EQ(isolated.state(), isolated_bad.state());
+  EXPECT_EQ(isolated_bad.output().outliers, 0u);
+  // and its innovation of q still reports the reading against the prediction (for the FDI)
+  EXPECT_NEAR(isolated_bad.output().innovation[xf::kQ] - isolated.output().innovation[xf::kQ], deg2rad(30), 1e-9);
+  EXPECT_GT(isolated_bad.output().innovation_sd[xf::kQ], 0.0);
+  // while a filter that uses q differs (it is informative)
+  EXPECT_NE(used.state(), isolated.state());
+}
+
 // ---- Observability along the paper scenario --------------------------------
 //
 // The candidate model adds a p-gyro bias b_p (state 19) to the filter's 19

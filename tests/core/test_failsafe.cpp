@@ -174,6 +174,30 @@ TEST(ControllerSupervisor, StaleReferenceIsHeldAndReported) {
   EXPECT_EQ(out.mode, ControllerMode::kNominal);  // the last reference is flown
 }
 
+TEST(ControllerSupervisor, AnEstimateWithAnIsolatedChannelFliesItInDegradedSensorMode) {
+  SupervisorHarness h;
+  ASSERT_EQ(h.runSeconds(0.5, true, true), ControllerMode::kNominal);
+  // GIVEN the EKF isolates q (stuck)
+  h.estimate_.isolated = 1u << xf::kQ;
+  h.estimate_.isolation_cause[xf::kQ] = FdiTest::kStuck;
+  const SupervisorOutput& out = h.step(true, true);
+  // THEN the mode says so at once, names the channel and its cause, and the estimate stays the feed
+  EXPECT_EQ(out.mode, ControllerMode::kDegradedSensor);
+  EXPECT_TRUE(out.mode_changed);
+  EXPECT_EQ(out.isolated, 1u << xf::kQ);
+  EXPECT_EQ(out.isolation_cause[xf::kQ], FdiTest::kStuck);
+  EXPECT_NE(out.control, nullptr);
+  char text[64];
+  EXPECT_STREQ(isolationText(isolationCode(out.isolated, out.isolation_cause), text, sizeof text), "q stuck");
+  // WHEN the channel returns THEN nominal at once (the FDI's recover_s was the wait)
+  h.estimate_.isolated = 0;
+  h.estimate_.isolation_cause[xf::kQ] = FdiTest::kNone;
+  EXPECT_EQ(h.step(true, true).mode, ControllerMode::kNominal);
+  // and a stale estimate still degrades to raw measurements, isolated channel or not
+  h.estimate_.isolated = 1u << xf::kAlpha;
+  EXPECT_EQ(h.runSeconds(0.05, true, false), ControllerMode::kDegradedRaw);
+}
+
 TEST(SurfaceFailsafe, HoldsTheLastCommandThenRampsToTrimAtTheRate) {
   const FailsafeConfig f;
   const Vec3 trim(0.0, -0.07, 0.0);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "fcs/core/closed_loop.hpp"
 #include "fcs/core/sensors.hpp"
@@ -94,6 +95,60 @@ TEST(SensorFaults, BiasStepDelayAndSpikesChangeOnlyTheirChannels) {
   }
   EXPECT_GT(spikes, 70);
   EXPECT_LT(spikes, 130);
+}
+
+TEST(SensorFaults, DriftRampsFromItsStartAndNoiseAddsItsStd) {
+  NoiseConfig c = quiet();
+  SensorFault drift = fault(FaultKind::kDrift, 1u << ch::kBeta, 0.5, 10.0);
+  drift.magnitude = 0.02;  // rad/s
+  SensorFault noise = fault(FaultKind::kNoise, 1u << ch::kQ, 0.0, 100.0);
+  noise.magnitude = 0.1;
+  c.faults.fault[0] = drift;
+  c.faults.fault[4] = noise;
+  c.faults.used[0] = c.faults.used[4] = true;
+  NoiseInjector n(c);
+  double sum = 0, sum2 = 0;
+  const int kN = 20000;
+  for (int k = 0; k < kN; ++k) {
+    const SensorSample out = n.step(rampSample(k));
+    const double t = rampSample(k).t_s;
+    const double ramp = t >= 0.5 && t < 10.0 ? 0.02 * (t - 0.5) : 0.0;
+    EXPECT_NEAR(out.y[ch::kBeta], rampSample(k).y[ch::kBeta] + ramp, 1e-12) << k;
+    EXPECT_EQ(out.y[ch::kAlpha], rampSample(k).y[ch::kAlpha]);
+    const double d = out.y[ch::kQ] - rampSample(k).y[ch::kQ];
+    sum += d;
+    sum2 += d * d;
+  }
+  const double mean = sum / kN, sd = std::sqrt(sum2 / kN - mean * mean);
+  EXPECT_NEAR(mean, 0.0, 4 * 0.1 / std::sqrt(kN));
+  EXPECT_NEAR(sd, 0.1, 0.1 * 0.03);
+}
+
+TEST(SensorFaults, ADelayedChannelKeepsItsNoise) {
+  // GIVEN noise on alpha and 4 more samples of delay on it
+  NoiseConfig c = quiet();
+  c.switch_on_s = 0.0;
+  SensorFault delay = fault(FaultKind::kDelay, 1u << ch::kAlpha, 0.0, 100.0);
+  delay.delay_samples = 4;
+  NoiseConfig d = c;
+  d.faults.fault[0] = delay;
+  d.faults.used[0] = true;
+  NoiseInjector plain(c), late(d);
+  for (int k = 0; k < 100; ++k) {
+    const SensorSample a = plain.step(rampSample(k)), b = late.step(rampSample(k));
+    // THEN it reads the clean value 4 samples older plus this sample's noise and bias (the same draw)
+    const double shift = rampSample(std::max(0, k - 4)).y[ch::kAlpha] - rampSample(k).y[ch::kAlpha];
+    EXPECT_NEAR(b.y[ch::kAlpha], a.y[ch::kAlpha] + shift, 1e-12) << k;
+  }
+}
+
+TEST(SensorFaults, NegativeNoiseStdIsRefused) {
+  SensorFault f = fault(FaultKind::kNoise, 1u << ch::kAlpha, 0, 1);
+  f.magnitude = -0.1;
+  ASSERT_NE(faultProblem(f, ch::kCount, 63), nullptr);
+  EXPECT_NE(std::string(faultProblem(f, ch::kCount, 63)).find("magnitude"), std::string::npos);
+  f.kind = FaultKind::kDrift;
+  EXPECT_EQ(faultProblem(f, ch::kCount, 63), nullptr);  // a drift may go either way
 }
 
 TEST(SensorFaults, FaultsNeverChangeTheNoiseSequence) {

@@ -121,6 +121,16 @@ TEST(SampleValidation, EstimateCommandReferenceAndTimeChecks) {
   e.nis = kNaN;
   EXPECT_EQ(checkEstimate(e, 0.0, c).why, Rejection::kNotFinite);
   EXPECT_STREQ(estimateFieldName(15), "nis");
+  // the FDI's fields: five channels, causes up to kDelay
+  e.nis = 0;
+  e.isolated = 1u << 5;
+  EXPECT_EQ(checkEstimate(e, 0.0, c).field, 17);
+  e.isolated = 0x1f;
+  e.isolation_cause[2] = static_cast<FdiTest>(9);
+  EXPECT_EQ(checkEstimate(e, 0.0, c).field, 20);
+  EXPECT_STREQ(estimateFieldName(20), "isolation_cause[2] (0..4)");
+  e.isolation_cause[2] = FdiTest::kDelay;
+  EXPECT_TRUE(checkEstimate(e, 0.0, c).ok());
 
   EXPECT_TRUE(checkCommand(Vec3(0.1, -0.4, 0.2), c).ok());
   EXPECT_EQ(checkCommand(Vec3(0.1, -0.5, 0.2), c).field, 1);

@@ -44,6 +44,16 @@ FAULTS = """faults:
 """
 
 
+# Faults the FDI isolates (failsafe.yaml fdi, docs/fault-tolerance.md): q stuck, an alpha
+# bias step and a beta drift, each returning after the fault; the isolation changes the
+# EKF's updates and the controller's mode, so lockstep must follow it bit for bit.
+FDI_FAULTS = """faults:
+  - {kind: stuck, channels: [q], start_s: 30, end_s: 33}
+  - {kind: bias, channels: [alpha], start_s: 36, end_s: 40, magnitude: 2}
+  - {kind: drift, channels: [beta], start_s: 44, end_s: 50, magnitude: 1}
+"""
+
+
 STANDBYS = ("ekf", "controller")
 
 
@@ -73,16 +83,24 @@ class LockstepMatchesSim(unittest.TestCase):
         noise.write_text(noise.read_text().replace("faults: []\n", FAULTS))
         subprocess.run([ARGS.fcs_sim, "run", "--ekf", "in", "--config", str(cls.faults), "--out",
                         str(cls.tmp / "sim_faults")], check=True, stdout=subprocess.DEVNULL)
+        cls.fdi_faults = cls.tmp / "config_fdi_faults"
+        shutil.copytree(Path(__file__).resolve().parents[2] / "config", cls.fdi_faults)
+        noise = cls.fdi_faults / "noise.yaml"
+        noise.write_text(noise.read_text().replace("faults: []\n", FDI_FAULTS))
+        subprocess.run([ARGS.fcs_sim, "run", "--ekf", "in", "--config", str(cls.fdi_faults), "--out",
+                        str(cls.tmp / "sim_fdi_faults")], check=True, stdout=subprocess.DEVNULL)
 
     @classmethod
     def tearDownClass(cls):
         if not os.environ.get("FCS_KEEP_TEST_DIRS"):
             shutil.rmtree(cls.tmp)
 
-    def check(self, ekf, domain, faults=False, standby=False):
-        run_dir = self.tmp / f"nodeset_{ekf}{'_faults' if faults else ''}{'_standby' if standby else ''}"
+    def check(self, ekf, domain, faults=False, standby=False, fdi_faults=False):
+        run_dir = self.tmp / (f"nodeset_{ekf}{'_faults' if faults else ''}{'_fdi_faults' if fdi_faults else ''}"
+                              f"{'_standby' if standby else ''}")
+        config = self.faults if faults else self.fdi_faults if fdi_faults else None
         rc = run_isolated([sys.executable, __file__, "--inner", str(run_dir), ekf, str(domain), "--bin-dir",
-                           ARGS.bin_dir, "--fcs-sim", ARGS.fcs_sim, *(["--config", str(self.faults)] if faults else []),
+                           ARGS.bin_dir, "--fcs-sim", ARGS.fcs_sim, *(["--config", str(config)] if config else []),
                            *(["--standby"] if standby else [])],
                           timeout=300)
         self.assertEqual(rc, 0, "node set run failed")
@@ -97,7 +115,8 @@ class LockstepMatchesSim(unittest.TestCase):
             if not node.endswith("_standby"):  # (nothing waits for a standby in lockstep)
                 self.assertEqual(int(m.group(1)), STEPS, node)
         self.assertTrue((run_dir / "fcs_launch" / "result").read_text().startswith("0 "))
-        sim = read_csv(self.tmp / ("sim_faults" if faults else "sim") / f"trace_ekf_{ekf}.csv")
+        sim_dir = "sim_faults" if faults else "sim_fdi_faults" if fdi_faults else "sim"
+        sim = read_csv(self.tmp / sim_dir / f"trace_ekf_{ekf}.csv")
         truth = read_csv(run_dir / "rec" / "plant_truth.csv")
         every_cmd = read_csv(run_dir / "rec" / "actuators_command.csv")
         cmd = [c for c in every_cmd if c["header.strength"] == "2"]  # the primary's (the recorder keeps every writer's)
@@ -114,6 +133,19 @@ class LockstepMatchesSim(unittest.TestCase):
             flown = [truth[k][f"delta_cmd_rad[{i}]"] for i in range(3)]
             self.assertEqual([float(v).hex() for v in flown], [float(cmd[k - 1][c]).hex() for _, c in CMD_COLUMNS],
                              f"the plant's command at step {k}")
+        if fdi_faults:
+            # The estimate's isolated channels and the controller's mode, step for step as fcs_sim's.
+            est = read_csv(run_dir / "rec" / "estimate.csv")
+            status = read_csv(run_dir / "rec" / "controller_status.csv")
+            self.assertEqual((len(est), len(status)), (STEPS, STEPS))
+            isolated = [int(s["fdi_isolated"]) for s in sim]
+            self.assertEqual([int(e["isolated"]) for e in est], isolated)
+            self.assertEqual([int(float(c["mode"])) for c in status], [int(s["mode"]) for s in sim])
+            self.assertEqual({isolated[k] for k in range(STEPS)} >= {0, 1 << 0, 1 << 1, 1 << 3}, True,
+                             "q, alpha and beta were each isolated")
+            health = read_csv(run_dir / "rec" / "health.csv")
+            details = {h["detail"] for h in health if h["node"] == "fcs_controller_node"}
+            self.assertIn("isolated: q stuck", details)
         if standby:
             standby_rows = [c for c in every_cmd if c["header.strength"] == "1"]
             self.assertGreater(len(standby_rows), STEPS // 2, "the standby controller commanded along")
@@ -131,6 +163,9 @@ class LockstepMatchesSim(unittest.TestCase):
 
     def test_with_sensor_faults_is_bit_identical(self):
         self.check("in", 160 + os.getpid() % 50, faults=True)
+
+    def test_with_channels_the_fdi_isolates_is_bit_identical(self):
+        self.check("in", 20 + os.getpid() % 20, fdi_faults=True)
 
     def test_with_a_standby_controller_and_ekf_is_bit_identical(self):
         self.check("in", 210 + os.getpid() % 20, standby=True)

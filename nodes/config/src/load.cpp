@@ -276,11 +276,12 @@ const std::vector<std::string>& faultChannelNames() {
 
 /// One entry of noise.yaml "faults" (sensor_faults.hpp). Keys: kind, channels,
 /// start_s, end_s, and those of the kind: dropout probability + burst_samples,
-/// spike probability + magnitude, bias magnitude, delay delay_samples, stuck none.
+/// spike probability + magnitude, bias magnitude, drift magnitude (per second),
+/// noise magnitude (std, >= 0), delay delay_samples, stuck none.
 /// magnitude is in the channels' file units (deg, deg/s, m/s, m).
 SensorFault readFault(Map m, int max_delay_samples) {
   SensorFault f;
-  f.kind = static_cast<FaultKind>(m.choice("kind", {"dropout", "stuck", "spike", "delay", "bias"}));
+  f.kind = static_cast<FaultKind>(m.choice("kind", {"dropout", "stuck", "spike", "delay", "bias", "drift", "noise"}));
   const Value channels = m.at("channels");
   if (!channels.node.IsSequence() || channels.node.size() == 0)
     channels.fail("expected a non-empty sequence of channel names (" + joined(faultChannelNames()) + "), got " +
@@ -302,11 +303,12 @@ SensorFault readFault(Map m, int max_delay_samples) {
   if (f.kind == FaultKind::kDropout || f.kind == FaultKind::kSpike)
     f.probability = m.get<double>("probability", closed(0, 1));
   if (f.kind == FaultKind::kDropout) f.burst_samples = m.get<int>("burst_samples", closed(1, 100000));
-  if (f.kind == FaultKind::kSpike || f.kind == FaultKind::kBias) {
+  if (f.kind == FaultKind::kSpike || f.kind == FaultKind::kBias || f.kind == FaultKind::kDrift ||
+      f.kind == FaultKind::kNoise) {
     if (si_units && degree_units)
       m.fail("magnitude", "the channels of one fault must share a unit: angles and rates (deg, deg/s) or V and h "
                           "(m/s, m); split the fault in two");
-    const double v = m.get<double>("magnitude", closed(-1e4, 1e4));
+    const double v = m.get<double>("magnitude", f.kind == FaultKind::kNoise ? closed(0, 1e4) : closed(-1e4, 1e4));
     f.magnitude = degree_units ? deg2rad(v) : v;
   }
   if (f.kind == FaultKind::kDelay)
@@ -442,6 +444,21 @@ void readFailsafe(Map m, ValidationConfig& v, FailsafeConfig& f) {
   f.hold_s = act.param<double>("hold_s");
   f.ramp_rate_radps = deg2rad(act.param<double>("ramp_rate_degps"));
   act.finish();
+  Map fdi = m.map("fdi");
+  FdiConfig& d = f.fdi;
+  d.enabled = fdi.param<bool>("enabled");
+  d.cusum_slack = fdi.param<double>("cusum_slack");
+  d.cusum_threshold = fdi.param<double>("cusum_threshold");
+  d.chi2_window_s = fdi.param<double>("chi2_window_s");
+  d.chi2_threshold = fdi.param<double>("chi2_threshold");
+  d.clip_sigma = fdi.param<double>("clip_sigma");
+  d.stuck_samples = fdi.param<int>("stuck_samples");
+  d.stuck_live_fraction = fdi.param<double>("stuck_live_fraction");
+  d.delay_window_s = fdi.param<double>("delay_window_s");
+  d.delay_threshold = fdi.param<double>("delay_threshold");
+  d.recover_s = fdi.param<double>("recover_s");
+  d.recover_fraction = fdi.param<double>("recover_fraction");
+  fdi.finish();
   m.finish();
 }
 

@@ -104,6 +104,9 @@ msg::StateEstimate toMsg(const EkfOutput& e, double t_s, std::int64_t step) {
   copyOut<5>(m.bias_hat(), e.bias_hat);
   copyOut<5>(m.model_error_hat(), e.model_error_hat);
   m.phi_model_error_hat(e.phi_model_error_hat_radps);
+  copyOut<5>(m.innovation_sd(), e.innovation_sd);
+  m.isolated(e.isolated);
+  for (std::size_t i = 0; i < 5; ++i) m.isolation_cause()[i] = static_cast<std::uint8_t>(e.isolation_cause[i]);
   return m;
 }
 
@@ -120,6 +123,9 @@ EkfOutput fromMsg(const msg::StateEstimate& m) {
   copyIn<5>(e.bias_hat, m.bias_hat());
   copyIn<5>(e.model_error_hat, m.model_error_hat());
   e.phi_model_error_hat_radps = m.phi_model_error_hat();
+  copyIn<5>(e.innovation_sd, m.innovation_sd());
+  e.isolated = m.isolated();
+  for (std::size_t i = 0; i < 5; ++i) e.isolation_cause[i] = static_cast<FdiTest>(m.isolation_cause()[i]);
   return e;
 }
 
@@ -150,7 +156,8 @@ Vec3 fromMsg(const msg::ActuatorCommand& m) {
   return v;
 }
 
-msg::ControllerStatus toStatusMsg(const DtibsOutput& o, double t_s, std::int64_t step, msg::ControllerMode mode) {
+msg::ControllerStatus toStatusMsg(const DtibsOutput& o, double t_s, std::int64_t step, msg::ControllerMode mode,
+                                  std::uint8_t isolated, const std::array<FdiTest, 5>& cause) {
   msg::ControllerStatus m;
   stampHeader(m.header(), msg::CONTROLLER_STATUS_VERSION, simStampNs(t_s), step);
   m.t_s(t_s);
@@ -163,6 +170,8 @@ msg::ControllerStatus toStatusMsg(const DtibsOutput& o, double t_s, std::int64_t
   copyOut<3>(m.zeta2(), o.zeta2);
   m.saturated(o.saturated);
   m.mode(mode);
+  m.isolated(isolated);
+  for (std::size_t i = 0; i < 5; ++i) m.isolation_cause()[i] = static_cast<std::uint8_t>(cause[i]);
   return m;
 }
 

@@ -240,6 +240,9 @@ void HealthReporter::loop() {
                         ? static_cast<double>(now - last_t) * 1e-9 / static_cast<double>(steps - last_steps)
                         : 0.0);
     m.lateness_max_s(static_cast<double>(executor_.takeMaxLateness()) * 1e-9);
+    char isolated[64];
+    isolationText(counters_.isolation.load(), isolated, sizeof isolated);
+    m.detail(isolated[0] ? std::string("isolated: ") + isolated : std::string());
     writer_->writer.write(m);
     events_.flush(log_, now, name_of_);
     last_steps = steps;

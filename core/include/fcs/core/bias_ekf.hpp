@@ -16,6 +16,9 @@ class BiasEkf {
 
   const EkfOutput& step(const SensorSample& measurement);
   const EkfOutput& predict();
+  /// Channels of x_F (bit i: alpha beta p q r) left out of the updates: their H row and
+  /// innovation are zeroed, so the kinematic relations and the model carry those states.
+  void setIsolated(std::uint8_t mask) { isolated_ = mask; }
 
   const EkfOutput& output() const { return out_; }
   const VecB& state() const { return x_; }
@@ -43,6 +46,7 @@ class BiasEkf {
   SensorSample prev_;
   EkfOutput out_;
   int outliers_in_row_ = 0;
+  std::uint8_t isolated_ = 0;
 };
 
 }  // namespace fcs

@@ -38,6 +38,8 @@ struct ClosedLoopSample {
   DtibsInput controller_input;
   DtibsOutput control;       ///< the controller's last output (not stepped in hold trim)
   ControllerMode mode = ControllerMode::kNominal;
+  std::uint8_t isolated = 0;  ///< the controller's view of the FDI: isolated channels of the estimate it held
+  std::array<FdiTest, 5> isolation_cause{};
   Vec3 delta_cmd = Vec3::Zero();   ///< the controller's command (trim in hold trim)
   SurfaceState surfaces = SurfaceState::kCommanded;
   Vec3 delta_applied = Vec3::Zero();  ///< what the servos were given, held over [t_k, t_k+1)
@@ -75,6 +77,7 @@ class ClosedLoop {
   const Plant& plant() const { return plant_; }
   const NoiseInjector& noise() const { return noise_; }
   const Ekf& ekf() const { return ekf_.ekf(); }
+  const ChannelFdi& fdi() const { return ekf_.fdi(); }
   const DtibsController& controller() const { return controller_.controller(); }
   /// Faults switched while running (as the noise node's control topic does).
   NoiseInjector& noise() { return noise_; }

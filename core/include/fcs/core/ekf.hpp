@@ -20,6 +20,9 @@ class Ekf {
   /// inputs, the covariance grows; after max_predict_s, x is held and invalid.
   const EkfOutput& predict();
 
+  /// Channels of x_F (bit i) the updates leave out (augment = kBias; the 5-state filter ignores it).
+  void setIsolated(std::uint8_t mask) { bias_.setIsolated(mask); }
+
   const EkfOutput& output() const { return out_; }
   /// Covariance of x_F (augmented: its block of the full covariance).
   const Mat5& covariance() const { return P_; }

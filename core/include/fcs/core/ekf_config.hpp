@@ -1,8 +1,10 @@
 #pragma once
 // Configuration and output of the EKF (ekf.hpp), shared by the 5-state filter and
 // the augmented one (bias_ekf.hpp).
+#include <array>
 #include <cstdint>
 
+#include "fcs/core/fdi.hpp"
 #include "fcs/core/types.hpp"
 
 namespace fcs {
@@ -61,6 +63,12 @@ struct EkfOutput {
   Vec5 bias_hat = Vec5::Zero();
   Vec5 model_error_hat = Vec5::Zero();
   double phi_model_error_hat_radps = 0.0;  ///< model error of the phi kinematics (reads d1 minus the p bias)
+  /// augment = kBias: sqrt of the innovation covariance S_ii of alpha beta p q r (from the
+  /// prediction, with every channel: what the FDI normalises by); 0 at a (re)start and otherwise.
+  Vec5 innovation_sd = Vec5::Zero();
+  /// The FDI (fdi.hpp, GuardedEkf): bit i: channel i of x_F left out of the updates, and why.
+  std::uint8_t isolated = 0;
+  std::array<FdiTest, 5> isolation_cause{};
 };
 
 }  // namespace fcs

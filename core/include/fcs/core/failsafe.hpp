@@ -9,6 +9,7 @@
 
 #include "fcs/core/dtibs_controller.hpp"
 #include "fcs/core/ekf.hpp"
+#include "fcs/core/fdi.hpp"
 #include "fcs/core/validation.hpp"
 
 namespace fcs {
@@ -22,10 +23,13 @@ struct FailsafeConfig {
   double command_max_age_s = 0.025;     ///< plant: older command -> hold the last one ...
   double hold_s = 0.2;                  ///< ... for this long, then ...
   double ramp_rate_radps = deg2rad(20); ///< ... ramp every surface to trim at this rate
+  FdiConfig fdi;                        ///< fault detection and isolation in the EKF (fdi.hpp)
 };
 
-/// The controller's mode (msg::ControllerMode has the same order).
-enum class ControllerMode : std::uint8_t { kNominal = 0, kDegradedRaw, kHoldTrim };
+/// The controller's mode (msg::ControllerMode has the same order). kDegradedSensor:
+/// nominal inputs, but the EKF has isolated a channel (EkfOutput::isolated names it);
+/// it is last so the older modes keep their numbers, and ranks between nominal and raw.
+enum class ControllerMode : std::uint8_t { kNominal = 0, kDegradedRaw, kHoldTrim, kDegradedSensor };
 const char* modeName(ControllerMode mode);
 
 /// One input of a consumer: the last accepted sample and when it came.
@@ -38,23 +42,30 @@ struct HeldInput {
 };
 
 /// The EKF behind its input check: a measurement that fails validation never
-/// reaches the filter, which predicts instead.
+/// reaches the filter, which predicts instead. With the augmented filter the
+/// FDI (fdi.hpp) watches every update's innovations; a channel it isolates is
+/// left out of the filter's updates from the next sample until it returns.
 class GuardedEkf {
  public:
-  GuardedEkf(const EkfConfig& ekf, const AirframeConfig& nominal, const ValidationConfig& validation)
-      : ekf_(ekf, nominal), validation_(validation) {}
+  GuardedEkf(const EkfConfig& ekf, const AirframeConfig& nominal, const ValidationConfig& validation,
+             const FdiConfig& fdi = FdiConfig{});
 
   /// measurement: the sample of this period, or null when none came.
   const EkfOutput& step(const SensorSample* measurement);
   /// Why the last measurement was rejected (kNone: used or none came).
   const Verdict& lastVerdict() const { return verdict_; }
   const Ekf& ekf() const { return ekf_; }
+  const ChannelFdi& fdi() const { return fdi_; }
 
  private:
   Ekf ekf_;
   ValidationConfig validation_;
+  ChannelFdi fdi_;
+  bool fdi_on_;
   Verdict verdict_;
+  EkfOutput out_;
 };
+
 
 struct SupervisorInput {
   double now_s = 0.0;
@@ -74,6 +85,9 @@ struct SupervisorOutput {
   int rejected = 0;                ///< inputs of this step that failed validation
   Verdict last_rejection;          ///< the last of them
   int last_rejected_input = -1;    ///< 0 measurement, 1 estimate, 2 reference
+  /// EKF in: the isolated channels of the estimate held (EkfOutput::isolated); 0 with EKF out.
+  std::uint8_t isolated = 0;
+  std::array<FdiTest, 5> isolation_cause{};
 };
 
 /// The controller with its failsafe modes: nominal (the configured feed),
@@ -105,6 +119,7 @@ class ControllerSupervisor {
   HeldInput<Vec3> reference_;
   double measurement_good_since_s_ = 1e300, estimate_good_since_s_ = 1e300;
   bool started_ = false;
+  ControllerMode base_mode_ = ControllerMode::kHoldTrim;  ///< the mode before kDegradedSensor is applied
   DtibsInput input_;
   SupervisorOutput out_;
 };

@@ -1,7 +1,8 @@
 #pragma once
 // Sensor fault modes of the noise injector (issue "fault tolerance" item 3):
-// dropouts (probability and bursts), stuck sensor, spikes, extra delay and a
-// bias step, each on a set of channels over [start_s, end_s) of sample time.
+// dropouts (probability and bursts), stuck sensor, spikes, extra delay, a
+// bias step, a drift (ramp) and a noise increase (issue 15), each on a set of
+// channels over [start_s, end_s) of sample time.
 // A dropped channel reads NaN: the sample is "not there" for every consumer,
 // which rejects it (validation.hpp) and falls back, in lockstep too, where a
 // sample that never came could not be told from a slow one.
@@ -14,9 +15,9 @@
 
 namespace fcs {
 
-enum class FaultKind : std::uint8_t { kDropout = 0, kStuck, kSpike, kDelay, kBias };
+enum class FaultKind : std::uint8_t { kDropout = 0, kStuck, kSpike, kDelay, kBias, kDrift, kNoise };
 const char* faultKindName(FaultKind kind);
-/// Names of the kinds, for messages: "dropout, stuck, spike, delay, bias".
+/// Names of the kinds, for messages: "dropout, stuck, spike, delay, bias, drift, noise".
 const char* faultKindNames();
 
 struct SensorFault {
@@ -26,7 +27,9 @@ struct SensorFault {
   double end_s = std::numeric_limits<double>::infinity();
   double probability = 1.0;    ///< dropout: chance a burst starts at a sample; spike: chance per sample
   int burst_samples = 1;       ///< dropout: samples lost per burst (>= 1)
-  double magnitude = 0.0;      ///< spike: amplitude (random sign); bias: step added (SI: rad, rad/s, m/s, m)
+  /// SI by channel (rad, rad/s, m/s, m): spike: amplitude (random sign); bias: step added;
+  /// drift: rate of the ramp added, per second from start_s; noise: std of the white noise added.
+  double magnitude = 0.0;
   int delay_samples = 0;       ///< delay: samples of delay added to the channel
 
   bool activeAt(double t_s) const { return t_s >= start_s && t_s < end_s; }
@@ -92,6 +95,7 @@ void SensorFaults::apply(double t_s, Eigen::Ref<Eigen::VectorXd> y, Older older)
         break;
       default: break;
     }
+    const double since_start_s = t_s - f.start_s;
     const double spike_sign = f.kind == FaultKind::kSpike && rng_.uniform() < f.probability
                                   ? (rng_.uniform() < 0.5 ? -1.0 : 1.0)
                                   : 0.0;
@@ -103,8 +107,11 @@ void SensorFaults::apply(double t_s, Eigen::Ref<Eigen::VectorXd> y, Older older)
           break;
         case FaultKind::kStuck: y[c] = stuck_value_[idx][static_cast<std::size_t>(c)]; break;
         case FaultKind::kSpike: y[c] += spike_sign * f.magnitude; break;
-        case FaultKind::kDelay: y[c] = older(f.delay_samples, c); break;
+        // The channel's clean reading from delay_samples earlier; its noise and bias stay (a late sensor is still noisy).
+        case FaultKind::kDelay: y[c] += older(f.delay_samples, c) - older(0, c); break;
         case FaultKind::kBias: y[c] += f.magnitude; break;
+        case FaultKind::kDrift: y[c] += f.magnitude * since_start_s; break;
+        case FaultKind::kNoise: y[c] += f.magnitude * rng_.normal(); break;
       }
     }
     if (f.kind == FaultKind::kDropout && burst_left_[idx] > 0) --burst_left_[idx];

@@ -6,6 +6,7 @@ namespace fcs::config {
 FileDecl failsafeParams(const ClosedLoopConfig& d) {
   const ValidationConfig& v = d.validation;
   const FailsafeConfig& f = d.failsafe;
+  const FdiConfig& fdi = f.fdi;
   const Range kAge = leftOpen(0, 10);
   return {"failsafe",
           "input validation of every sample a node reads, and the staleness failsafes",
@@ -39,6 +40,28 @@ FileDecl failsafeParams(const ClosedLoopConfig& d) {
               number("actuators.hold_s", "s", closed(0, 60), f.hold_s, "hold the last command this long after it went stale"),
               number("actuators.ramp_rate_degps", "deg/s", leftOpen(0, 2000), degrees(f.ramp_rate_radps),
                      "then ramp every surface to trim at this rate"),
+              boolean("fdi.enabled", fdi.enabled, "EKF (augment bias): isolate a channel whose innovations fail a test"),
+              number("fdi.cusum_slack", "sigma", closed(0, 10), fdi.cusum_slack,
+                     "CUSUM k: innovation (in sigmas) a sample may carry without adding"),
+              number("fdi.cusum_threshold", "sigma", leftOpen(0, 1e6), fdi.cusum_threshold,
+                     "CUSUM h: bias step or drift"),
+              number("fdi.chi2_window_s", "s", leftOpen(0, 100), fdi.chi2_window_s,
+                     "time constant of the mean of squared normalised innovations"),
+              number("fdi.chi2_threshold", "", leftOpen(1, 1e6), fdi.chi2_threshold,
+                     "that mean above this: noise increase (1 when consistent)"),
+              number("fdi.clip_sigma", "sigma", leftOpen(0, 1e3), fdi.clip_sigma,
+                     "an innovation enters that mean clipped to this (a gated spike weighs little)"),
+              integer("fdi.stuck_samples", closed(2, 100000), fdi.stuck_samples,
+                      "a noisy reading repeating exactly this many samples in a row: stuck"),
+              number("fdi.stuck_live_fraction", "", leftOpen(0, 10), fdi.stuck_live_fraction,
+                     "noisy: its sample-to-sample variance was at least this x 2 sigma_meas^2"),
+              number("fdi.delay_window_s", "s", leftOpen(0, 100), fdi.delay_window_s,
+                     "time constant of the delay test's sums"),
+              number("fdi.delay_threshold", "", leftOpen(0, 1e6), fdi.delay_threshold,
+                     "delay GLR (innovation against minus the estimate's rate; chi2, 1 dof, fault-free)"),
+              number("fdi.recover_s", "s", closed(0, 3600), fdi.recover_s,
+                     "an isolated channel returns after every test stayed this long below ..."),
+              number("fdi.recover_fraction", "", leftOpen(0, 1), fdi.recover_fraction, "... this x its threshold"),
           },
           {},
           {"Loaded into fcs::ValidationConfig and fcs::FailsafeConfig (core/include/fcs/core/{validation,failsafe}.hpp;",
@@ -47,6 +70,8 @@ FileDecl failsafeParams(const ClosedLoopConfig& d) {
               {"validation", {"A sample outside these is rejected, counted on fcs/health, never used."}},
               {"staleness", {"An input older than its max age (or rejected that long) is stale."}},
               {"actuators", {"The plant (actuator side) when the command is stale."}},
+              {"fdi", {"Fault detection and isolation on the EKF's alpha beta p q r (core/include/fcs/core/fdi.hpp);",
+                       "thresholds from the fault-free Monte Carlo (docs/fault-tolerance.md)."}},
           }};
 }
 

@@ -40,7 +40,9 @@ msg::ActuatorCommand toCommandMsg(const Vec3& delta_cmd_rad, msg::ControllerMode
                                   std::int64_t step);
 Vec3 fromMsg(const msg::ActuatorCommand& m);
 
-msg::ControllerStatus toStatusMsg(const DtibsOutput& o, double t_s, std::int64_t step, msg::ControllerMode mode);
+/// isolated, cause: the FDI's isolated channels of the estimate the controller used (EkfOutput::isolated).
+msg::ControllerStatus toStatusMsg(const DtibsOutput& o, double t_s, std::int64_t step, msg::ControllerMode mode,
+                                  std::uint8_t isolated = 0, const std::array<FdiTest, 5>& cause = {});
 
 /// Fault modes of the noise injector (fcs/noise/faults). fromMsg leaves
 /// checking to faultProblem (sensor_faults.hpp): an unknown kind stays out of range.

@@ -100,6 +100,8 @@ class HealthReporter {
   struct Counters {
     std::atomic<std::uint64_t> steps{0}, stale_inputs{0}, rejected_samples{0}, foreign_samples{0};
     std::atomic<int> state{0};  ///< msg::NodeState
+    /// The controller: isolationCode (fdi.hpp) of the channels its estimate has isolated; fcs/health's detail.
+    std::atomic<std::uint16_t> isolation{0};
   };
   HealthReporter(Participant& participant, const std::string& node, ExecutorStats& executor, EventLog& events,
                  spdlog::logger& log);

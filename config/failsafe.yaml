@@ -37,13 +37,13 @@ fdi:
   enabled: true             # EKF (augment bias): isolate a channel whose innovations fail a test
   cusum_slack: 0.5          # CUSUM k: innovation (in sigmas) a sample may carry without adding
   cusum_threshold: 40.0     # CUSUM h: bias step or drift
-  chi2_window_s: 0.5        # time constant of the mean of squared normalised innovations
-  chi2_threshold: 3.0       # that mean above this: noise increase (1 when consistent)
+  chi2_window_s: 1.0        # time constant of the mean of squared normalised innovations
+  chi2_threshold: 2.0       # that mean above this: noise increase (1 when consistent)
   clip_sigma: 4.0           # an innovation enters that mean clipped to this (a gated spike weighs little)
   stuck_samples: 10         # a noisy reading repeating exactly this many samples in a row: stuck
   stuck_live_fraction: 0.25  # noisy: its sample-to-sample variance was at least this x 2 sigma_meas^2
   delay_window_s: 0.5       # time constant of the delay test's sums
-  delay_threshold: 40.0     # delay GLR (innovation against minus the estimate's rate; chi2, 1 dof,
+  delay_threshold: 80.0     # delay GLR (innovation against minus the estimate's rate; chi2, 1 dof,
                             # fault-free)
   recover_s: 2.0            # an isolated channel returns after every test stayed this long below ...
   recover_fraction: 0.5     # ... this x its threshold

@@ -56,7 +56,8 @@ FdiTest ChannelFdi::firing(const FdiChannelState& s, double f) const {
   // f = 1: detection; f = recover_fraction: what a returning channel must stay below.
   if (s.repeats >= (f < 1.0 ? 1 : config_.stuck_samples)) return FdiTest::kStuck;
   if (std::max(s.cusum_hi, s.cusum_lo) >= f * config_.cusum_threshold) return FdiTest::kCusum;
-  if (s.chi2_mean > std::max(1.0, f * config_.chi2_threshold)) return FdiTest::kChi2;
+  // The chi^2 mean is 1 when consistent: the fraction applies to its excess over 1.
+  if (s.chi2_mean > 1.0 + f * (config_.chi2_threshold - 1.0)) return FdiTest::kChi2;
   if (s.delay_glr > f * config_.delay_threshold) return FdiTest::kDelay;
   return FdiTest::kNone;
 }

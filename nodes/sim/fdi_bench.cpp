@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
+#include <string>
 #include <cstdio>
 #include <thread>
 #include <vector>
@@ -50,6 +51,9 @@ int main(int argc, char** argv) {
   app.add_option("--faults", fault_runs, "fault runs per kind")->check(CLI::Range(0, 100000));
   app.add_option("--seed", seed, "campaign seed");
   app.add_option("--jobs", jobs, "threads")->check(CLI::Range(1, 256));
+  std::vector<std::string> kinds = {"stuck", "bias", "drift", "delay", "noise"};
+  app.add_option("--kinds", kinds, "fault kinds of the fault runs")
+      ->check(CLI::IsMember({"stuck", "bias", "drift", "delay", "noise"}));
   CLI11_PARSE(app, argc, argv);
 
   const ClosedLoopConfig base = config::loadConfig(config_dir);
@@ -76,10 +80,16 @@ int main(int argc, char** argv) {
   std::printf("\n| fault | runs | detected | channel named right | detect p50 / p95 / max (s) | worst error ratio "
               "FDI/off p50 / p95 / max | worst error FDI / off, max (deg) | false alarms before start |\n"
               "|---|---|---|---|---|---|---|---|\n");
-  for (FaultKind kind : {FaultKind::kStuck, FaultKind::kBias, FaultKind::kDrift, FaultKind::kDelay, FaultKind::kNoise}) {
+  for (const std::string& name : kinds) {
+    const FaultKind kind = name == "stuck"   ? FaultKind::kStuck
+                           : name == "bias"  ? FaultKind::kBias
+                           : name == "drift" ? FaultKind::kDrift
+                           : name == "delay" ? FaultKind::kDelay
+                                             : FaultKind::kNoise;
     std::vector<FdiFaultRun> runs(static_cast<std::size_t>(fault_runs));
     parallelFor(runs.size(), jobs, [&](std::uint64_t i) { runs[i] = flyFault(base, ranges, kind, seed, i); });
     int detected = 0, right = 0, early = 0;
+    int per_runs[5] = {}, per_right[5] = {};
     std::vector<double> detect, ratio;
     double worst_fdi = 0, worst_off = 0;
     for (const FdiFaultRun& r : runs) {
@@ -89,6 +99,8 @@ int main(int argc, char** argv) {
         detect.push_back(r.detect_s);
       }
       right += !r.false_alarm && r.named_channel == r.channel;
+      ++per_runs[r.channel];
+      per_right[r.channel] += !r.false_alarm && r.named_channel == r.channel;
       ratio.push_back(r.worst_err_fdi_deg / std::max(1e-9, r.worst_err_off_deg));
       worst_fdi = std::max(worst_fdi, r.worst_err_fdi_deg);
       worst_off = std::max(worst_off, r.worst_err_off_deg);
@@ -97,6 +109,9 @@ int main(int argc, char** argv) {
                 faultKindName(kind), fault_runs, detected, 100.0 * right / fault_runs, percentile(detect, 0.5),
                 percentile(detect, 0.95), percentile(detect, 1.0), percentile(ratio, 0.5), percentile(ratio, 0.95),
                 percentile(ratio, 1.0), worst_fdi, worst_off, early);
+    std::printf("|   per channel (named right / runs) | alpha %d/%d | beta %d/%d | p %d/%d | q %d/%d | r %d/%d |\n",
+                per_right[0], per_runs[0], per_right[1], per_runs[1], per_right[2], per_runs[2], per_right[3],
+                per_runs[3], per_right[4], per_runs[4]);
   }
   return 0;
 }

@@ -211,7 +211,7 @@ TEST(ConfigLoader, ShippedConfigEqualsSpecDefaults) {
   EXPECT_EQ(f.recover_s, df.recover_s);
   EXPECT_EQ(f.hold_s, df.hold_s);
   expectRad(f.ramp_rate_radps, df.ramp_rate_radps, "ramp_rate");
-  const FdiConfig &g = f.fdi, &dg = df.fdi;
+  const fcs::FdiConfig &g = f.fdi, &dg = df.fdi;
   EXPECT_EQ(g.enabled, dg.enabled);
   EXPECT_EQ(g.cusum_slack, dg.cusum_slack);
   EXPECT_EQ(g.cusum_threshold, dg.cusum_threshold);

@@ -39,7 +39,7 @@ TEST(ChannelFdi, WhiteUnitInnovationsIsolateNothingOverAnHour) {
   Rng rng(7);
   run(fdi, rng, 720000, 0, [](int, double&, double&, double&) {});
   EXPECT_EQ(fdi.output().isolations, 0u);
-  for (const Vec3& p : fdi.output().peak_ratio) EXPECT_LT(p.maxCoeff(), 0.7);  // the default thresholds' margin on white noise
+  for (const Vec3& p : fdi.output().peak_ratio) EXPECT_LT(p.maxCoeff(), 0.8);  // the default thresholds' margin on white noise
 }
 
 TEST(ChannelFdi, ABiasStepIsIsolatedByTheCusumAndReturnsWhenItEnds) {

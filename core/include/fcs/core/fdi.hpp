@@ -11,7 +11,7 @@
 //                                    minus the estimate's rate (nu ~ -tau dy/dt)
 // A test above its threshold isolates the channel (the EKF stops using it);
 // it returns once every test stayed below recover_fraction x its threshold
-// for recover_s. Thresholds: config/failsafe.yaml, chosen from the fault-free
+// (the chi^2 mean: x its excess over 1) for recover_s. Thresholds: config/failsafe.yaml, chosen from the fault-free
 // Monte Carlo (docs/fault-tolerance.md "Fault detection and isolation").
 #include <array>
 #include <cstddef>
@@ -25,13 +25,13 @@ struct FdiConfig {
   bool enabled = true;
   double cusum_slack = 0.5;        ///< k of the CUSUM, in innovation sigmas per sample
   double cusum_threshold = 40.0;   ///< h of the CUSUM (sigmas)
-  double chi2_window_s = 0.5;      ///< time constant of the exponential mean of z^2
-  double chi2_threshold = 3.0;     ///< that mean above this: noise increase (1 when consistent)
+  double chi2_window_s = 1.0;      ///< time constant of the exponential mean of z^2
+  double chi2_threshold = 2.0;     ///< that mean above this: noise increase (1 when consistent)
   double clip_sigma = 4.0;         ///< z^2 enters the chi^2 mean clipped to clip_sigma^2 (a gated spike weighs little)
   int stuck_samples = 10;          ///< the reading repeating this many samples in a row ...
   double stuck_live_fraction = 0.25;  ///< ... after its sample-to-sample variance was >= this x 2 sigma^2
   double delay_window_s = 0.5;     ///< time constant of the delay GLR's sums
-  double delay_threshold = 40.0;   ///< GLR statistic (chi^2 with 1 dof under no fault)
+  double delay_threshold = 80.0;   ///< GLR statistic (chi^2 with 1 dof for white innovations; the model's error makes it larger)
   double recover_s = 2.0;          ///< every test this long below recover_fraction x threshold: the channel returns
   double recover_fraction = 0.5;
 };

@@ -36,7 +36,7 @@ actuators:
 fdi:
   enabled: true             # EKF (augment bias): isolate a channel whose innovations fail a test
   cusum_slack: 0.5          # CUSUM k: innovation (in sigmas) a sample may carry without adding
-  cusum_threshold: 40.0     # CUSUM h: bias step or drift
+  cusum_threshold: 50.0     # CUSUM h: bias step or drift
   chi2_window_s: 1.0        # time constant of the mean of squared normalised innovations
   chi2_threshold: 2.0       # that mean above this: noise increase (1 when consistent)
   clip_sigma: 4.0           # an innovation enters that mean clipped to this (a gated spike weighs little)

@@ -50,7 +50,9 @@ ChannelFdi::ChannelFdi(const FdiConfig& config, double Ts_s, const Vec5& sigma_m
       live_var_(config.stuck_live_fraction * 2.0 * sigma_meas.cwiseAbs2()),
       chi2_gain_(std::min(1.0, Ts_s / config.chi2_window_s)),
       delay_forget_(std::max(0.0, 1.0 - Ts_s / config.delay_window_s)),
-      diff_gain_(std::min(1.0, Ts_s / config.chi2_window_s)) {}
+      diff_gain_(std::min(1.0, Ts_s / config.chi2_window_s)) {
+  for (Vec3& p : out_.peak_ratio) p.setZero();  // (an Eigen vector's default constructor leaves it unset)
+}
 
 FdiTest ChannelFdi::firing(const FdiChannelState& s, double f) const {
   // f = 1: detection; f = recover_fraction: what a returning channel must stay below.

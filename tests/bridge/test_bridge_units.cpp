@@ -246,7 +246,8 @@ TEST(FieldJson, TheSchemaRequiresEveryFieldWithItsKind) {
   EXPECT_EQ(s["properties"].size(), names.size());
   EXPECT_EQ(s["properties"]["header.seq"]["type"], "integer");
   EXPECT_EQ(s["properties"]["saturated"]["type"], "integer");  // (a bit mask)
-  EXPECT_EQ(s["properties"]["mode"]["enum"], nlohmann::ordered_json::array({"MODE_NOMINAL", "MODE_DEGRADED_RAW", "MODE_HOLD_TRIM"}));
+  EXPECT_EQ(s["properties"]["mode"]["enum"], nlohmann::ordered_json::array({"MODE_NOMINAL", "MODE_DEGRADED_RAW", "MODE_HOLD_TRIM",
+                                                                                "MODE_DEGRADED_SENSOR"}));
   EXPECT_EQ(s["properties"]["t_s"]["type"], nlohmann::ordered_json::array({"number", "null"}));
   EXPECT_EQ(s["title"], "fcs::msg::ControllerStatus");
 }

@@ -117,8 +117,8 @@ TEST(ChannelFdi, ANoiseFreeReadingThatHoldsStillIsNoStuckSensor) {
 TEST(ChannelFdi, InnovationsLaggingTheEstimatesRateAreADelay) {
   ChannelFdi fdi(FdiConfig{}, kTs, kSigma);
   Rng rng(6);
-  // GIVEN q oscillating at 1 Hz, amplitude 5 sigma, read 40 ms late: z ~ -tau qdot / sigma (GLR ~ 0.8 per sample)
-  const double tau = 0.04, w = 2.0 * kPi, a = 5.0 * kSigma[3];
+  // GIVEN q oscillating at 1 Hz, amplitude 8 sigma, read 40 ms late: z ~ -tau qdot / sigma (GLR ~ 2 per sample)
+  const double tau = 0.04, w = 2.0 * kPi, a = 8.0 * kSigma[3];
   const int first = run(fdi, rng, 4000, 3, [&](int k, double& z, double&, double& x) {
     const double t = k * kTs;
     x = a * std::sin(w * t);

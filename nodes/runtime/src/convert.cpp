@@ -218,6 +218,7 @@ const char* controllerModeName(msg::ControllerMode m) {
     case msg::MODE_NOMINAL: return "NOMINAL";
     case msg::MODE_DEGRADED_RAW: return "DEGRADED_RAW";
     case msg::MODE_HOLD_TRIM: return "HOLD_TRIM";
+    case msg::MODE_DEGRADED_SENSOR: return "DEGRADED_SENSOR";
   }
   return "?";
 }

@@ -24,7 +24,7 @@ namespace fcs {
 struct FdiConfig {
   bool enabled = true;
   double cusum_slack = 0.5;        ///< k of the CUSUM, in innovation sigmas per sample
-  double cusum_threshold = 40.0;   ///< h of the CUSUM (sigmas)
+  double cusum_threshold = 50.0;   ///< h of the CUSUM (sigmas)
   double chi2_window_s = 1.0;      ///< time constant of the exponential mean of z^2
   double chi2_threshold = 2.0;     ///< that mean above this: noise increase (1 when consistent)
   double clip_sigma = 4.0;         ///< z^2 enters the chi^2 mean clipped to clip_sigma^2 (a gated spike weighs little)

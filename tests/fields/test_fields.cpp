@@ -133,7 +133,7 @@ TEST(FieldTable, AValueThatDoesNotFitItsFieldIsRefusedWithAReason) {
   EXPECT_EQ(rt::parseValue("1", b), "");
   EXPECT_TRUE(b);
   msg::ControllerMode mode{};
-  EXPECT_EQ(rt::parseValue("3", mode), "not an enumerator (0..2 or its name): '3'");
+  EXPECT_EQ(rt::parseValue("4", mode), "not an enumerator (0..3 or its name): '4'");  // 3: MODE_DEGRADED_SENSOR
   EXPECT_EQ(rt::parseValue("MODE_HOLD_TRIM", mode), "");
   EXPECT_EQ(mode, msg::MODE_HOLD_TRIM);
   EXPECT_EQ(rt::parseValue("1", mode), "");

@@ -111,14 +111,16 @@ TEST(FdiFlight, AlphaDriftOfOneDegreePerSecondIsIsolatedByTheCusum) {
   EXPECT_LT(r.worst_fdi_deg, 0.5 * r.worst_off_deg);
 }
 
-TEST(FdiFlight, BetaDriftIsExplainedByTheModelErrorStatesUntilItEnds) {
-  // A measured limitation (docs/fault-tolerance.md): with a beta drift the controller holds the measured beta,
-  // the true beta walks off, and the filter explains the difference with its model-error and alpha-bias
-  // states; the beta innovation stays consistent. Only the jump back at the end is seen.
+TEST(FdiFlight, BetaDriftMisleadsNoOtherChannelAndCostsNothingOverNoFdi) {
+  // A measured limitation (docs/fault-tolerance.md; target: isolated before the error reaches 2 deg, not
+  // reached): with a beta drift the controller holds the measured beta, the true beta walks off, and the filter
+  // explains the difference with its model-error and alpha-bias states, so the beta innovation stays
+  // consistent (today beta is isolated only by the jump back at the drift's end, 10.06 s). What must hold
+  // whatever the FDI sees: no other channel is blamed, and the FDI makes the attitude no worse than without it.
   const FdiFlight r = fly(fault(FaultKind::kDrift, ch::kBeta, 30.0, 40.0, deg2rad(1.0)), ch::kBeta, 44.0);
-  EXPECT_GE(r.detect_s, 10.0);
-  EXPECT_LT(r.detect_s, 10.5);
   EXPECT_EQ(r.wrong_isolations, 0);
+  EXPECT_LE(r.worst_fdi_deg, r.worst_off_deg);
+  if (r.detect_s >= 0.0) EXPECT_EQ(r.cause, FdiTest::kCusum);
 }
 
 TEST(FdiFlight, EightSamplesMoreDelayOnPitchRateIsNotSeenAndCostsNoAttitude) {

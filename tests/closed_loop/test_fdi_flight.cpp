@@ -120,7 +120,9 @@ TEST(FdiFlight, BetaDriftMisleadsNoOtherChannelAndCostsNothingOverNoFdi) {
   const FdiFlight r = fly(fault(FaultKind::kDrift, ch::kBeta, 30.0, 40.0, deg2rad(1.0)), ch::kBeta, 44.0);
   EXPECT_EQ(r.wrong_isolations, 0);
   EXPECT_LE(r.worst_fdi_deg, r.worst_off_deg);
-  if (r.detect_s >= 0.0) EXPECT_EQ(r.cause, FdiTest::kCusum);
+  if (r.detect_s >= 0.0) {
+    EXPECT_EQ(r.cause, FdiTest::kCusum);
+  }
 }
 
 TEST(FdiFlight, EightSamplesMoreDelayOnPitchRateIsNotSeenAndCostsNoAttitude) {

@@ -83,9 +83,11 @@ stage_build() {
 
 # Closed-loop tests that fly the paper scenario again only to check another of
 # its figures: under ASan they repeat code that PaperScenario.EveryValueIsFinite...,
-# AugmentedEkfFlight.LearnsThe..., Determinism and GoldenTrace already run, at
-# ~7 s each. The normal stage runs them all.
-asan_figure_flights='^(PaperScenario\.(RunsTheWhole|EkfInTracks|RollStep|RemovingTheEkf|EkfCuts)|AugmentedEkfFlight\.(AlphaEstimate|MeetsThe|CutsEvery)|BiasEkfObservability\.)'
+# AugmentedEkfFlight.LearnsThe..., Determinism, GoldenTrace and the FDI's stuck and
+# noise flights (each computes every FDI statistic, isolates and recovers) already
+# run, at ~7 s a flight.
+# FdiCampaign is 50 flights. The normal stage runs them all.
+asan_figure_flights='^(PaperScenario\.(RunsTheWhole|EkfInTracks|RollStep|RemovingTheEkf|EkfCuts)|AugmentedEkfFlight\.(AlphaEstimate|MeetsThe|CutsEvery)|BiasEkfObservability\.|FdiCampaign\.|FdiFlight\.(AlphaBias|AlphaDrift|BetaDrift|EightSamples))'
 
 stage_run() {
   case "$1" in

@@ -401,7 +401,7 @@ class Supervision(LaunchTest):
         self.assertEqual(left, [], "no /dev/shm segment left")
 
     def test_the_example_sensor_publisher_flies_10_s_of_its_file_with_no_plant(self):
-        # The example's 6 s file, held at its last row to 10 s (2000 rows at 200 Hz).
+        # The example's 6 s file, held at its last row to 10 s (2000 rows at 200 Hz): a sensor set that freezes.
         lines = (REPO / "examples" / "sensor_publisher" / "sample_flight.csv").read_text().splitlines()
         rows = [line for line in lines if line and not line.startswith("#")][1:]
         last = rows[-1].split(",")
@@ -417,7 +417,11 @@ class Supervision(LaunchTest):
         self.assertNotIn("fcs_plant_node", (self.tmp / "run" / "commands.txt").read_text())
         cmd = read_csv(self.tmp / "rec" / "actuators_command.csv")
         self.assertGreater(len(cmd), 0.95 * 2000, "the controller flew the 10 s file (2000 rows at 200 Hz)")
-        self.assertIn("0", [c["mode"] for c in cmd[-100:]], "nominal at the end")
+        modes = [c["mode"] for c in cmd]
+        self.assertIn("0", modes[900:1150], "nominal through the file's own rows")
+        # The rows held from 6 s freeze every channel mid-flight (rates without the attitude they drive): the
+        # FDI isolates what the kinematics contradict, and the controller says so (MODE_DEGRADED_SENSOR).
+        self.assertIn("3", modes[1300:], "the frozen rows isolated by the FDI")
 
     def test_respawn_replaces_a_hung_node_found_by_its_missing_health(self):
         p = self.launch(*self.REALTIME, "--duration", "14", "--respawn", "--health-timeout", "1",

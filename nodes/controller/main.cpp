@@ -135,6 +135,9 @@ int main(int argc, char** argv) {
       }
       if (out.mode_changed && ctx.counters().steps > 0)
         ctx.events().changed("controller mode", modeName(before), modeName(out.mode), now_s);
+      // A step on a staleness failsafe (an isolated channel is the FDI's, counted by its code below).
+      if (out.mode == ControllerMode::kDegradedRaw || out.mode == ControllerMode::kHoldTrim || out.reference_stale)
+        ctx.counters().stale_inputs++;
       const std::uint16_t code = isolationCode(out.isolated, out.isolation_cause);
       if (code != isolation_before) {
         // Which channel and why: the event log per channel (static names), fcs/health's detail from the code.

@@ -39,8 +39,10 @@ const EkfOutput& GuardedEkf::step(const SensorSample* m) {
   verdict_ = m ? checkSensor(*m, validation_) : Verdict{};
   const bool measured = m && verdict_.ok();
   out_ = measured ? ekf_.step(*m) : ekf_.predict();
-  // The FDI judges innovations against the prediction: a (re)start has none (its sigma is 0).
-  if (fdi_on_ && measured && (out_.innovation_sd.array() > 0.0).all()) {
+  // The FDI judges the innovations of updates the filter made: a (re)start has none (its sigma is 0),
+  // and a measurement the NIS gate rejected is the filter off the flight (a gap, a spike), not a channel
+  // at fault; isolating on it froze channels on a stale estimate, which then diverged.
+  if (fdi_on_ && measured && out_.updated && (out_.innovation_sd.array() > 0.0).all()) {
     const Vec5 z = out_.innovation.cwiseQuotient(out_.innovation_sd);
     const FdiOutput& f = fdi_.step(z, out_.x_hat, m->xF());
     ekf_.setIsolated(f.isolated);

@@ -2,6 +2,7 @@
 // ramp, and the guarded EKF, on a clock the test owns.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
 
 #include "fcs/core/closed_loop.hpp"
@@ -248,6 +249,28 @@ TEST(GuardedEkf, RejectedMeasurementNeverReachesTheFilter) {
   EXPECT_EQ(ekf.lastVerdict().field, ch::kAlpha);
   EXPECT_FALSE(e.updated);
   EXPECT_LT(e.x_hat[xf::kAlpha], deg2rad(10));
+}
+
+TEST(GuardedEkf, AFilterThatMissedOneAndAHalfSecondsOfFlightPicksItUpAgainWithoutIsolatingAChannel) {
+  // GIVEN the paper flight's measurements (noise on, after 12 s), WHEN 1.5 s of them never reach the EKF
+  // (its process was stopped and continued: realtime, fcs_launch's SixthNode test), THEN the jump is the
+  // filter losing track, not five faulty sensors: the gate rejects it, the filter restarts on the
+  // measurements, the FDI isolates nothing, and the estimate stays finite and follows the flight.
+  ClosedLoopConfig c;
+  ClosedLoop loop(c);
+  GuardedEkf ekf(c.ekf, c.plant.airframe, c.validation, c.failsafe.fdi);
+  const std::int64_t pause_from = 3000, pause_to = 3300, end = 4000;  // 15 s to 16.5 s, then to 20 s
+  for (std::int64_t k = 0; k < end; ++k) {
+    const ClosedLoopSample& s = loop.step();
+    if (k >= pause_from && k < pause_to) continue;
+    const EkfOutput& e = ekf.step(&s.measured);
+    ASSERT_TRUE(e.x_hat.allFinite()) << "step " << k;
+    EXPECT_EQ(e.isolated, 0) << "step " << k;
+    if (k == end - 1) {
+      EXPECT_TRUE(e.valid);
+      EXPECT_LT(std::abs(e.x_hat[xf::kAlpha] - s.truth.alpha_rad), deg2rad(2));
+    }
+  }
 }
 
 }  // namespace

@@ -18,6 +18,7 @@ add_library(fcs_core
   src/scenario.cpp
   src/closed_loop.cpp
   src/failsafe.cpp
+  src/step_order.cpp
   src/metrics.cpp
   src/validation.cpp
   src/writer_arbiter.cpp

@@ -68,13 +68,17 @@ void BiasEkf::propagate() {
   P_ = Phi * P_ * Phi.transpose() + G * Qu_ * G.transpose() + Q_;
 }
 
-const EkfOutput& BiasEkf::step(const SensorSample& meas) {
+const EkfOutput& BiasEkf::step(const SensorSample& meas) { return measure(meas, true); }
+
+const EkfOutput& BiasEkf::correct(const SensorSample& meas) { return measure(meas, false); }
+
+const EkfOutput& BiasEkf::measure(const SensorSample& meas, bool propagate_first) {
   out_.updated = true;
   out_.outlier = false;
   if (!out_.valid || outliers_in_row_ >= config_.nis_reset_after) {
     initialise(meas);
   } else {
-    propagate();
+    if (propagate_first) propagate();
     VecBm nu = measured(meas) - H_ * x_;
     nu[bx::kPsi] = wrapPi(nu[bx::kPsi]);  // heading is an angle: the innovation is the short way round
     out_.innovation = nu.head<5>();
@@ -108,7 +112,8 @@ const EkfOutput& BiasEkf::step(const SensorSample& meas) {
       outliers_in_row_ = 0;
     }
   }
-  out_.since_update_s = out_.updated ? 0.0 : out_.since_update_s + config_.Ts_s;
+  // (correct: predict() counted this period already)
+  out_.since_update_s = out_.updated ? 0.0 : out_.since_update_s + (propagate_first ? config_.Ts_s : 0.0);
   prev_ = meas;
   publish();
   return out_;

@@ -32,6 +32,15 @@ const EkfOutput& Ekf::fromBias(const EkfOutput& out) {
 
 const EkfOutput& Ekf::step(const SensorSample& meas) {
   if (config_.augment == EkfAugment::kBias) return fromBias(bias_.step(meas));
+  return measure(meas, true);
+}
+
+const EkfOutput& Ekf::correct(const SensorSample& meas) {
+  if (config_.augment == EkfAugment::kBias) return fromBias(bias_.correct(meas));
+  return measure(meas, false);
+}
+
+const EkfOutput& Ekf::measure(const SensorSample& meas, bool propagate_first) {
   const Vec5 y = meas.xF();
   out_.updated = true;
   out_.outlier = false;
@@ -43,7 +52,7 @@ const EkfOutput& Ekf::step(const SensorSample& meas) {
     out_.valid = true;
     outliers_in_row_ = 0;
   } else {
-    propagate();
+    if (propagate_first) propagate();
     const KalmanUpdate upd = kalmanUpdate(out_.x_hat, P_, y, R_, config_.joseph_form);
     out_.innovation = upd.innovation;
     out_.nis = upd.nis;
@@ -58,7 +67,8 @@ const EkfOutput& Ekf::step(const SensorSample& meas) {
       outliers_in_row_ = 0;
     }
   }
-  out_.since_update_s = out_.updated ? 0.0 : out_.since_update_s + config_.Ts_s;
+  // (correct: predict() counted this period already)
+  out_.since_update_s = out_.updated ? 0.0 : out_.since_update_s + (propagate_first ? config_.Ts_s : 0.0);
   out_.P_diag = P_.diagonal();
   prev_ = meas;
   return out_;

@@ -33,12 +33,28 @@ GuardedEkf::GuardedEkf(const EkfConfig& ekf, const AirframeConfig& nominal, cons
     : ekf_(ekf, nominal),
       validation_(validation),
       fdi_(fdi, ekf.Ts_s, ekf.sigma_meas),
-      fdi_on_(fdi.enabled && ekf.augment == EkfAugment::kBias) {}
+      fdi_on_(fdi.enabled && ekf.augment == EkfAugment::kBias),
+      restart_steps_(stepsWithin(validation.max_age_s, ekf.Ts_s)),
+      max_gap_steps_(stepsWithin(ekf.max_predict_s, ekf.Ts_s) + 1) {}
 
 const EkfOutput& GuardedEkf::step(const SensorSample* m) {
   verdict_ = m ? checkSensor(*m, validation_) : Verdict{};
+  arrival_ = m ? arrivalOf(m->step, k_, restart_steps_) : StepArrival::kNext;
+  if (arrival_ == StepArrival::kComputed && k_measured_) arrival_ = StepArrival::kPassed;  // its step had one
+  if (arrival_ == StepArrival::kPassed) {
+    if (verdict_.ok()) verdict_ = {Rejection::kStepPassed, -1};
+    return out_;  // the filter is past this step: nothing changes
+  }
   const bool measured = m && verdict_.ok();
-  out_ = measured ? ekf_.step(*m) : ekf_.predict();
+  if (arrival_ == StepArrival::kComputed) {
+    if (measured) out_ = ekf_.correct(*m);  // the update of the step predicted without it; k_ stays
+  } else {
+    if (arrival_ == StepArrival::kGap)  // predict the lost steps (bounded: the filter gives up after max_predict_s)
+      for (std::int64_t j = std::min(m->step - k_ - 1, max_gap_steps_); j > 0; --j) ekf_.predict();
+    out_ = measured ? ekf_.step(*m) : ekf_.predict();
+    k_ = m ? m->step : k_ + 1;
+  }
+  k_measured_ = measured;
   // The FDI judges the innovations of updates the filter made: a (re)start has none (its sigma is 0),
   // and a measurement the NIS gate rejected is the filter off the flight (a gap, a spike), not a channel
   // at fault; isolating on it froze channels on a stale estimate, which then diverged.

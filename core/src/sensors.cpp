@@ -40,6 +40,7 @@ SensorSample NoiseInjector::step(const SensorSample& clean) {
   // Before the line has filled, the oldest sample available stands in.
   const std::int64_t src = count_ >= config_.delay_samples ? count_ - config_.delay_samples : 0;
   SensorSample out = line_[static_cast<std::size_t>(src % n)];
+  out.step = clean.step;  // the period it is delivered in (the consumer's step); t_s says when it was taken
   ++count_;
 
   const bool on = clean.t_s >= config_.switch_on_s;

@@ -29,6 +29,7 @@ const char* describe(Rejection why) {
     case Rejection::kFromFuture: return "stamped in the future";
     case Rejection::kTooOld: return "stamped too long ago";
     case Rejection::kOutlier: return "outlier (NIS above the gate)";
+    case Rejection::kStepPassed: return "came after its step was computed";
   }
   return "unknown";
 }

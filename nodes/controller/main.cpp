@@ -62,6 +62,7 @@ int main(int argc, char** argv) {
     std::int64_t next_step = 0;  // lockstep: the step to compute next
     std::uint64_t seen_m = 0, seen_e = 0, seen_r = 0;
     std::int64_t last_k = -1, last_step_ns = 0;
+    const std::int64_t restart_steps = stepsWithin(ctx.config.validation.max_age_s, Ts);
     std::uint16_t isolation_before = 0;  // isolationCode of the last step
     ctx.waiting_for = [&] {
       return "measurement, estimate and reference of step " + std::to_string(next_step);
@@ -99,13 +100,19 @@ int main(int argc, char** argv) {
         const ControllerMode mode_now = supervisor.output().mode;
         const bool driven_by_estimate =
             ekf_in && (mode_now == ControllerMode::kNominal || mode_now == ControllerMode::kDegradedSensor);
-        const bool driver = driven_by_estimate ? new_e : new_m;
+        // The driver drives a step of its own only (step_order.hpp): one that came after the
+        // watchdog computed its step, or older, waits in its box for the next step; stepping
+        // the incremental law twice for one period would double its increment.
+        const std::int64_t driver_step = driven_by_estimate ? e.value.step : m.value.step;
+        const StepArrival arrival = arrivalOf(driver_step, last_k, restart_steps);
+        const bool driver = (driven_by_estimate ? new_e : new_m) && arrival != StepArrival::kComputed &&
+                            arrival != StepArrival::kPassed;
         // A watchdog step when the driver is overdue: on the executor's watchdog (no input at
         // all for 1.5 periods, then once a period), or on another input once 1.5 periods passed.
         const bool overdue = event == Event::kDeadline || now_ns - last_step_ns >= period_ns + period_ns / 2;
         if (!driver && !overdue) return true;
         last_step_ns = now_ns;
-        k = new_m ? m.value.step : last_k + 1;
+        k = driver ? driver_step : last_k + 1;
         now_s = static_cast<double>(now_ns) * 1e-9;
       }
       last_k = k;

@@ -1,7 +1,9 @@
 // fcs_ekf_node: fcs/sensors/measured -> GuardedEkf -> fcs/estimate. Steps once
 // per measurement, on its arrival; a rejected measurement (NaN, out of range)
 // never reaches the filter, which predicts instead, as it does in realtime
-// when a measurement is overdue by half a period (failsafe.hpp, ekf.hpp).
+// when a measurement is overdue by half a period (failsafe.hpp, ekf.hpp). A
+// measurement that comes after its step was predicted updates that prediction
+// (published again for the same step, updated); an older one is rejected.
 #include "fcs/runtime/node.hpp"
 #include "fcs/runtime/topics.hpp"
 
@@ -33,14 +35,17 @@ int main(int argc, char** argv) {
         measured_box, [&] { return measured.matchedWriters() > 0; },
         [&](const SensorSample& s) {
           const EkfOutput& e = ekf.step(&s);
-          if (!ekf.lastVerdict().ok())
-            ctx.reject(kTopicSensorsMeasured, ekf.lastVerdict(), sensorFieldName(ekf.lastVerdict().field));
+          const Verdict& v = ekf.lastVerdict();
+          if (!v.ok()) ctx.reject(kTopicSensorsMeasured, v, sensorFieldName(v.field));
+          const StepArrival a = ekf.lastArrival();
+          if (a == StepArrival::kPassed || (a == StepArrival::kComputed && !v.ok())) return;  // nothing new
           t_last = s.t_s;
-          publish(e, s.t_s, s.step);
+          publish(e, s.t_s, ekf.estimateStep());
         },
-        [&](std::int64_t step) {  // realtime: the measurement is overdue
+        [&] {  // realtime: the measurement is overdue
           t_last += ctx.config.plant.Ts_s;
-          publish(ekf.step(nullptr), t_last, step);
+          const EkfOutput& e = ekf.step(nullptr);
+          publish(e, t_last, ekf.estimateStep());
         });
   });
 }

@@ -15,6 +15,7 @@ add_executable(fcs_core_tests
   test_scenario.cpp
   test_validation.cpp
   test_failsafe.cpp
+  test_step_order.cpp
   test_sensor_faults.cpp
   test_fdi.cpp
   test_writer_arbiter.cpp

@@ -6,6 +6,13 @@ reported on fcs/health, and tracking is within 20 % of the in-process run of
 the same 20 s. Timings are printed (chain latency, wake-up lateness), never
 asserted. Runs in a private network namespace when root.
 
+A peer stalls mid-run, as a process on a loaded machine does: the noise node is stopped
+(SIGSTOP) for STALL_S six times from 13 s and continued. Its measurements then come after the
+EKF's and the controller's watchdogs computed their steps; a step computed twice (an
+incremental controller stepped twice in one period doubles its increment) kicked the rudder
+and left beta post12 at 0.144-0.157 deg against 0.112 in-process (CI, 2026-12-25). So every
+criterion holds through the stalls, and the controller answers each step once, in order.
+
 These criteria hold the machine to a schedule, and a shared VM does not always
 keep one: its hypervisor takes the CPUs away for milliseconds at a time (steal).
 So a control runs beside each flight (machine.py): a bare 200 Hz sleep loop at
@@ -24,9 +31,11 @@ import argparse
 import json
 import os
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
+import time
 import unittest
 from pathlib import Path
 
@@ -46,6 +55,7 @@ STALE_SHARE = 0.02                   # at most 2 % of the controller's steps on 
 TRACKING_TOL = 0.2                   # tracking RMS within 20 % of the in-process run
 PERIOD_S = 0.005
 HOST_MISS_SHARE = 0.005              # the control may miss 0.5 % of its deadlines by more than a period
+STALL_FROM_S, STALL_EVERY_S, STALLS, STALL_S = 13.0, 0.5, 6, 0.012  # the noise node stopped 2-3 periods
 
 
 def fly_realtime(run_dir, domain):
@@ -55,9 +65,21 @@ def fly_realtime(run_dir, domain):
             ns.start_node(node, "--duration", str(DURATION_S + 4))
         ns.start_node("plant", "--duration", str(DURATION_S), "--expect", *[f"fcs_{n}_node" for n in NODES],
                       "fcs_record")
+        stall(ns.procs["fcs_noise_node"].pid)
         for name in ["fcs_plant_node"] + [f"fcs_{n}_node" for n in NODES] + ["fcs_record"]:
             rc = ns.wait(name, timeout=DURATION_S + 30)
             assert rc == 0, f"{name} exited {rc}:\n{ns.log(name)}"
+
+
+def stall(pid):
+    """Stops and continues the process STALLS times, STALL_S each, from STALL_FROM_S after the plant
+    started (the plant waits for its --expect list first, within a second here)."""
+    time.sleep(STALL_FROM_S)
+    for _ in range(STALLS):
+        os.kill(pid, signal.SIGSTOP)
+        time.sleep(STALL_S)
+        os.kill(pid, signal.SIGCONT)
+        time.sleep(STALL_EVERY_S)
 
 
 def reports(health, node):
@@ -104,6 +126,7 @@ class Flight:
         during = [r for r in ctl if int(r["header.sample_stamp_ns"]) <= self.span[1]][-1]
         self.stale, self.ctl_steps = float(during["stale_inputs"]), float(during["steps"])
         self.stale_at_end = float(ctl[-1]["stale_inputs"])
+        self.command_steps = [int(r["header.step"]) for r in read_csv(self.dir / "rec" / "actuators_command.csv")]
         subprocess.run([ARGS.fcs_sim, "metrics", "--ekf-in", str(self.dir / "rec"), "--json",
                         str(self.dir / "rt.json")], check=True, stdout=subprocess.DEVNULL)
         rt = json.loads((self.dir / "rt.json").read_text())["runs"]["ekf_in"]["tracking_deg"]
@@ -181,6 +204,12 @@ class RealtimeNodeSet(unittest.TestCase):
             self.assertGreater(len(reports(f.health, node)), 20, f"too few health reports from {node}")
         # once the plant stopped, the controller flew on its failsafe (hold trim) and said so
         self.assertGreater(f.stale_at_end, f.stale + 100)
+
+    def test_the_controller_answers_every_step_once_and_in_order(self):
+        steps = self.flight.command_steps
+        self.assertGreater(len(steps), 3900)
+        twice = [(a, b) for a, b in zip(steps, steps[1:]) if b <= a]
+        self.assertEqual(twice, [], "commands whose step was computed before")
 
     def test_tracking_is_within_twenty_percent_of_the_in_process_run(self):
         self.require_a_machine_that_kept_time()

@@ -16,6 +16,8 @@ class BiasEkf {
 
   const EkfOutput& step(const SensorSample& measurement);
   const EkfOutput& predict();
+  /// The late measurement of the period predict() predicted: the update alone (ekf.hpp).
+  const EkfOutput& correct(const SensorSample& measurement);
   /// Channels of x_F (bit i: alpha beta p q r) left out of the updates: their H row and
   /// innovation are zeroed, so the kinematic relations and the model carry those states.
   void setIsolated(std::uint8_t mask) { isolated_ = mask; }
@@ -32,6 +34,7 @@ class BiasEkf {
  private:
   void initialise(const SensorSample& measurement);
   void propagate();
+  const EkfOutput& measure(const SensorSample& measurement, bool propagate_first);
   void publish();
 
   EkfConfig config_;

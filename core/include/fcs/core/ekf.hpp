@@ -19,6 +19,9 @@ class Ekf {
   /// A sample period without a (usable) measurement: predicts with the last
   /// inputs, the covariance grows; after max_predict_s, x is held and invalid.
   const EkfOutput& predict();
+  /// The measurement of the period predict() already predicted (it came late, realtime):
+  /// the update alone, so predict() then correct(m) is step(m) exactly.
+  const EkfOutput& correct(const SensorSample& measurement);
 
   /// Channels of x_F (bit i) the updates leave out (augment = kBias; the 5-state filter ignores it).
   void setIsolated(std::uint8_t mask) { bias_.setIsolated(mask); }
@@ -38,6 +41,7 @@ class Ekf {
   Mat5 P_ = Mat5::Zero();
   /// x, P one sample ahead of the last, with the last measurement's inputs.
   void propagate();
+  const EkfOutput& measure(const SensorSample& measurement, bool propagate_first);
   /// augment = kBias: the augmented filter does the work; out_ and P_ mirror it.
   const EkfOutput& fromBias(const EkfOutput& out);
   BiasEkf bias_;

@@ -10,6 +10,7 @@
 #include "fcs/core/dtibs_controller.hpp"
 #include "fcs/core/ekf.hpp"
 #include "fcs/core/fdi.hpp"
+#include "fcs/core/step_order.hpp"
 #include "fcs/core/validation.hpp"
 
 namespace fcs {
@@ -45,15 +46,23 @@ struct HeldInput {
 /// reaches the filter, which predicts instead. With the augmented filter the
 /// FDI (fdi.hpp) watches every update's innovations; a channel it isolates is
 /// left out of the filter's updates from the next sample until it returns.
+/// The filter's state is that of one step (SensorSample::step), each period
+/// predicted once (step_order.hpp): a measurement of the step predicted without it
+/// (realtime: overdue) updates that prediction; an older one is dropped
+/// (Rejection::kStepPassed); after lost steps the filter predicts through them.
 class GuardedEkf {
  public:
   GuardedEkf(const EkfConfig& ekf, const AirframeConfig& nominal, const ValidationConfig& validation,
              const FdiConfig& fdi = FdiConfig{});
 
-  /// measurement: the sample of this period, or null when none came.
+  /// measurement: the sample of this period, or null when none came (the next step predicted).
   const EkfOutput& step(const SensorSample* measurement);
   /// Why the last measurement was rejected (kNone: used or none came).
   const Verdict& lastVerdict() const { return verdict_; }
+  /// Where the last measurement's step fell (kNext when none came).
+  StepArrival lastArrival() const { return arrival_; }
+  /// The step the estimate is of (-1 before the first).
+  std::int64_t estimateStep() const { return k_; }
   const Ekf& ekf() const { return ekf_; }
   const ChannelFdi& fdi() const { return fdi_; }
 
@@ -64,6 +73,11 @@ class GuardedEkf {
   bool fdi_on_;
   Verdict verdict_;
   EkfOutput out_;
+  std::int64_t restart_steps_;
+  std::int64_t max_gap_steps_;  ///< beyond max_predict_s the filter is invalid and restarts on the measurement
+  std::int64_t k_ = -1;
+  bool k_measured_ = false;     ///< step k_ had its measurement (a second one for it is dropped)
+  StepArrival arrival_ = StepArrival::kNext;
 };
 
 

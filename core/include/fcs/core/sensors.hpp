@@ -25,7 +25,7 @@ using SensorVector = Eigen::Matrix<double, ch::kCount, 1>;
 /// One sample of the sensor suite. `thrust_N` is the known engine thrust
 /// (from the throttle setting); it is not corrupted by the injector.
 struct SensorSample {
-  std::int64_t step = 0;
+  std::int64_t step = 0;         ///< the period it is delivered in: its consumers compute each step once
   double t_s = 0.0;              ///< time the sample was taken
   SensorVector y = SensorVector::Zero();
   double thrust_N = 0.0;

@@ -34,6 +34,7 @@ enum class Rejection : std::uint8_t {
   kFromFuture,   ///< publish stamp ahead of the receiver's clock
   kTooOld,       ///< publish stamp older than max_age_s
   kOutlier,      ///< the EKF's NIS gate: inconsistent with the estimate (ekf.hpp)
+  kStepPassed,   ///< its step was computed without it, and past (realtime: it came late; step_order.hpp)
 };
 const char* describe(Rejection why);
 

@@ -236,8 +236,8 @@ class NodeContext {
   /// on_sample(sample), and ends after the last step of a lockstep run. In
   /// lockstep the steps must come in order 0, 1, 2, ...: a repeated step is
   /// dropped (counted as rejected), a skipped one is an error (a standby's: counted stale).
-  /// In realtime, on_silence(k) is called for step k on each watchdog event of the
-  /// executor: a period and a half without a sample, then once a period (once the first one came).
+  /// In realtime, on_silence() is called on each watchdog event of the executor: a period
+  /// and a half without a sample, then once a period (once the first one came).
   template <class T, class Ready, class OnSample, class OnSilence>
   int relay(LatestBox<T>& box, Ready ready, OnSample on_sample, OnSilence on_silence) {
     std::uint64_t seen = 0;
@@ -247,7 +247,7 @@ class NodeContext {
       if (next == 0) counters().state = ready() ? msg::NODE_READY : msg::NODE_STARTING;
       const Stamped<T>& in = box.read();
       if (in.count == seen) {
-        if (!lockstep() && seen > 0 && event == Event::kDeadline) on_silence(next++);
+        if (!lockstep() && seen > 0 && event == Event::kDeadline) on_silence();
         return true;
       }
       seen = in.count;
@@ -271,7 +271,7 @@ class NodeContext {
   }
   template <class T, class Ready, class OnSample>
   int relay(LatestBox<T>& box, Ready ready, OnSample on_sample) {
-    return relay(box, ready, on_sample, [](std::int64_t) {});
+    return relay(box, ready, on_sample, [] {});
   }
 
  private:

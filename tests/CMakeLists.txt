@@ -1,6 +1,9 @@
 # Test suite: GoogleTest executables registered with ctest.
 find_package(GTest REQUIRED)
 include(GoogleTest)
+# Multi-process DDS tests run under launch_scripts/private_shm.sh: a /dev/shm of their own, so that
+# Fast DDS's shared-memory files (named by domain and port) never meet another test's.
+set(FCS_PRIVATE_SHM ${PROJECT_SOURCE_DIR}/launch_scripts/private_shm.sh)
 foreach(dir core config closed_loop cli runtime fields mcap)
   add_subdirectory(${dir})
 endforeach()

@@ -14,18 +14,29 @@ def shm_files():
         return set()
 
 
-def shm_of(pid):
-    """The /dev/shm file names PID maps or holds open (those seen before it went away)."""
+def shm_device():
+    """The device of this process's /dev/shm (launch_scripts/private_shm.sh gives a test its own)."""
+    return os.stat("/dev/shm").st_dev
+
+
+def shm_of(pid, device=None):
+    """The /dev/shm file names PID maps or holds open (those seen before it went away), of our
+    /dev/shm only (device): another test's private one has files of the same names."""
+    device = shm_device() if device is None else device
     names = set()
     try:
         with open(f"/proc/{pid}/maps") as maps:
             for line in maps:
                 i = line.find("/dev/shm/")
-                if i >= 0:
+                if i < 0:
+                    continue
+                major, minor = (int(x, 16) for x in line.split()[3].split(":"))
+                if os.makedev(major, minor) == device:
                     names.add(line[i + 9:].split()[0])
         for fd in os.listdir(f"/proc/{pid}/fd"):
-            target = os.readlink(f"/proc/{pid}/fd/{fd}")
-            if target.startswith("/dev/shm/"):
+            path = f"/proc/{pid}/fd/{fd}"
+            target = os.readlink(path)
+            if target.startswith("/dev/shm/") and os.stat(path).st_dev == device:
                 names.add(target[9:].split()[0])
     except OSError:
         pass
@@ -34,9 +45,9 @@ def shm_of(pid):
 
 def shm_holders():
     """{/dev/shm file name: [(pid, exe)]} of the files live processes map or hold open (root sees every process)."""
-    held = {}
+    held, device = {}, shm_device()
     for pid in filter(str.isdigit, os.listdir("/proc")):
-        for n in shm_of(pid):
+        for n in shm_of(pid, device):
             held.setdefault(n, []).append((int(pid), exe_name(pid)))
     return held
 

@@ -11,7 +11,7 @@ gtest_discover_tests(fcs_bridge_unit_tests PROPERTIES LABELS unit TIMEOUT 60)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 foreach(_case live long_flight stalled bad_input)
   add_test(NAME bridge_${_case}
-           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_bridge.py
+           COMMAND ${FCS_PRIVATE_SHM} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_bridge.py
                    --bin-dir ${CMAKE_BINARY_DIR}/nodes --work-dir ${CMAKE_CURRENT_BINARY_DIR} Bridge.test_${_case})
   set_tests_properties(bridge_${_case} PROPERTIES LABELS "dds;bridge" TIMEOUT 300 SKIP_RETURN_CODE 77)
 endforeach()

@@ -34,10 +34,11 @@ TEST(NoiseInjector, DelaysEveryChannelByOneSample) {
   for (std::int64_t k = 0; k < 50; ++k) {
     // WHEN the clean sample k goes in
     const SensorSample out = inj.step(cleanSample(k));
-    // THEN the clean sample k-1 comes out (k = 0: clean 0), header included
+    // THEN the clean sample k-1 comes out (k = 0: clean 0) with its time, delivered in step k
+    // (the step its consumers compute it in: step_order.hpp)
     const SensorSample expected = cleanSample(k == 0 ? 0 : k - 1);
     EXPECT_EQ(out.y, expected.y) << "k = " << k;
-    EXPECT_EQ(out.step, expected.step);
+    EXPECT_EQ(out.step, k);
     EXPECT_EQ(out.t_s, expected.t_s);
     EXPECT_EQ(out.thrust_N, expected.thrust_N);
   }

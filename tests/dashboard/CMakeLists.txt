@@ -4,7 +4,7 @@
 # into the build directory.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME dashboard_browser
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_dashboard.py
+         COMMAND ${FCS_PRIVATE_SHM} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_dashboard.py
                  --bin-dir ${CMAKE_BINARY_DIR}/nodes --work-dir ${CMAKE_CURRENT_BINARY_DIR})
 # Chromium and a realtime set fill both cores: never beside the bridge's client flights
 # (tests/bridge), which it starves of CPU (seen: the page's nodes LOST after the reconnect).

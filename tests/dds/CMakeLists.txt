@@ -1,32 +1,34 @@
 # Multi-process tests of the DDS node set (label "dds"; run alone with ctest -L dds).
-# Each run stays in a private network namespace when root, and uses its own domain id.
+# Each run stays in a private network namespace when root, with a /dev/shm of its own
+# (FCS_PRIVATE_SHM), and uses its own domain id. Lockstep tests (no timing) run beside
+# others; a test that judges timing (realtime rates, latencies, take-over times) runs alone.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME dds_lockstep_matches_sim
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_lockstep_matches_sim.py
+         COMMAND ${FCS_PRIVATE_SHM} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_lockstep_matches_sim.py
                  --bin-dir ${CMAKE_BINARY_DIR}/nodes --fcs-sim $<TARGET_FILE:fcs_sim>)
-set_tests_properties(dds_lockstep_matches_sim PROPERTIES LABELS "dds" TIMEOUT 600 RUN_SERIAL TRUE)
+set_tests_properties(dds_lockstep_matches_sim PROPERTIES LABELS "dds" TIMEOUT 600)
 add_test(NAME dds_realtime
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_realtime.py
+         COMMAND ${FCS_PRIVATE_SHM} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_realtime.py
                  --bin-dir ${CMAKE_BINARY_DIR}/nodes --fcs-sim $<TARGET_FILE:fcs_sim>)
 # Exit 77: the machine never kept time in any flight, so the timing criteria were skipped
 # (everything else passed; see test_realtime.py).
 set_tests_properties(dds_realtime PROPERTIES LABELS "dds" TIMEOUT 300 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
 add_test(NAME dds_launch_scripts
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_launch_scripts.py
+         COMMAND ${FCS_PRIVATE_SHM} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_launch_scripts.py
                  --bin-dir ${CMAKE_BINARY_DIR}/nodes --repo ${PROJECT_SOURCE_DIR})
 set_tests_properties(dds_launch_scripts PROPERTIES LABELS "dds" TIMEOUT 600 RUN_SERIAL TRUE)
 add_test(NAME dds_tools
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_tools.py --bin-dir ${CMAKE_BINARY_DIR}/nodes)
-set_tests_properties(dds_tools PROPERTIES LABELS "dds" TIMEOUT 600 RUN_SERIAL TRUE)
+         COMMAND ${FCS_PRIVATE_SHM} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_tools.py --bin-dir ${CMAKE_BINARY_DIR}/nodes)
+set_tests_properties(dds_tools PROPERTIES LABELS "dds" TIMEOUT 600)
 # The field table against the tools (docs/recording.md): fcs_record's files and fcs_echo --csv/--json
 # on every topic of a short lockstep set have exactly the IDL's fields, one name each; fcs_replay
 # publishes every field it reads.
 add_test(NAME dds_field_table
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_field_table.py --bin-dir ${CMAKE_BINARY_DIR}/nodes)
-set_tests_properties(dds_field_table PROPERTIES LABELS "dds" TIMEOUT 600 RUN_SERIAL TRUE)
+         COMMAND ${FCS_PRIVATE_SHM} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_field_table.py --bin-dir ${CMAKE_BINARY_DIR}/nodes)
+set_tests_properties(dds_field_table PROPERTIES LABELS "dds" TIMEOUT 600)
 add_test(NAME dds_lockstep_start
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_lockstep_start.py --bin-dir ${CMAKE_BINARY_DIR}/nodes)
-set_tests_properties(dds_lockstep_start PROPERTIES LABELS "dds" TIMEOUT 900 RUN_SERIAL TRUE)
+         COMMAND ${FCS_PRIVATE_SHM} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_lockstep_start.py --bin-dir ${CMAKE_BINARY_DIR}/nodes)
+set_tests_properties(dds_lockstep_start PROPERTIES LABELS "dds" TIMEOUT 900)
 # Both XML profiles files are well-formed XML (Fast DDS's own parser is lenient about some errors).
 add_test(NAME dds_profiles_are_well_formed_xml
          COMMAND ${Python3_EXECUTABLE} -c "import sys, xml.etree.ElementTree as E; [E.parse(f) for f in sys.argv[1:]]"
@@ -34,7 +36,7 @@ add_test(NAME dds_profiles_are_well_formed_xml
 set_tests_properties(dds_profiles_are_well_formed_xml PROPERTIES LABELS "unit")
 # The real-sensor publisher example (examples/sensor_publisher) feeding the node set without a plant, realtime.
 add_test(NAME dds_sensor_publisher
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_sensor_publisher.py --bin-dir ${CMAKE_BINARY_DIR}/nodes
+         COMMAND ${FCS_PRIVATE_SHM} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_sensor_publisher.py --bin-dir ${CMAKE_BINARY_DIR}/nodes
                  --publisher ${CMAKE_BINARY_DIR}/examples/sensor_publisher/fcs_example_sensor_publisher
                  --csv ${PROJECT_SOURCE_DIR}/examples/sensor_publisher/sample_flight.csv)
 set_tests_properties(dds_sensor_publisher PROPERTIES LABELS "dds" TIMEOUT 300 RUN_SERIAL TRUE)
@@ -45,64 +47,66 @@ set_tests_properties(dds_sensor_publisher PROPERTIES LABELS "dds" TIMEOUT 300 RU
 add_executable(fcs_test_intruder intruder.cpp)
 target_link_libraries(fcs_test_intruder PRIVATE fcs::runtime)
 add_test(NAME dds_security
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_security.py
+         COMMAND ${FCS_PRIVATE_SHM} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_security.py
                  --bin-dir ${CMAKE_BINARY_DIR}/nodes --fcs-sim $<TARGET_FILE:fcs_sim>
                  --intruder $<TARGET_FILE:fcs_test_intruder> --repo ${PROJECT_SOURCE_DIR}
                  --publisher ${CMAKE_BINARY_DIR}/examples/sensor_publisher/fcs_example_sensor_publisher
                  --publisher-csv ${PROJECT_SOURCE_DIR}/examples/sensor_publisher/sample_flight.csv)
-set_tests_properties(dds_security PROPERTIES LABELS "dds" TIMEOUT 300 RUN_SERIAL TRUE)
+set_tests_properties(dds_security PROPERTIES LABELS "dds" TIMEOUT 300)
 # The grants come from the node-set files (fcs_launch security): the sim set's equal what it declares
 # (no DDS); a node writing a topic its set does not declare is refused its writer (a namespace).
 add_test(NAME dds_security_grants
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_security_grants.py
+         COMMAND ${FCS_PRIVATE_SHM} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_security_grants.py
                  --bin-dir ${CMAKE_BINARY_DIR}/nodes --repo ${PROJECT_SOURCE_DIR} Grants)
 set_tests_properties(dds_security_grants PROPERTIES LABELS "dds" TIMEOUT 120)
 add_test(NAME dds_security_undeclared_write
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_security_grants.py
+         COMMAND ${FCS_PRIVATE_SHM} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_security_grants.py
                  --bin-dir ${CMAKE_BINARY_DIR}/nodes --repo ${PROJECT_SOURCE_DIR} UndeclaredWrite)
-set_tests_properties(dds_security_undeclared_write PROPERTIES LABELS "dds" TIMEOUT 300 RUN_SERIAL TRUE)
+set_tests_properties(dds_security_undeclared_write PROPERTIES LABELS "dds" TIMEOUT 300)
 # The node set over two network namespaces joined by a veth pair (UDP only, unicast discovery): bit-identical to fcs_sim.
 add_test(NAME dds_multihost
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_multihost.py
+         COMMAND ${FCS_PRIVATE_SHM} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_multihost.py
                  --bin-dir ${CMAKE_BINARY_DIR}/nodes --fcs-sim $<TARGET_FILE:fcs_sim>)
-set_tests_properties(dds_multihost PROPERTIES LABELS "dds" TIMEOUT 600 RUN_SERIAL TRUE)
+set_tests_properties(dds_multihost PROPERTIES LABELS "dds" TIMEOUT 600)
 # A fleet over a Fast DDS Discovery Server (issue 17): four vehicles on two hosts and a ground, kept
 # apart by --vehicle partitions, bit-identical to fcs_sim through a server stopped mid-run; a late
 # vehicle joins through the restarted server; the discovery traffic against unicast initial peers.
 foreach(_case FleetFlies OneHostFleet DiscoveryTraffic)
   add_test(NAME dds_fleet_${_case}
-           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_fleet.py
+           COMMAND ${FCS_PRIVATE_SHM} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_fleet.py
                    --bin-dir ${CMAKE_BINARY_DIR}/nodes --fcs-sim $<TARGET_FILE:fcs_sim> ${_case})
-  set_tests_properties(dds_fleet_${_case} PROPERTIES LABELS "dds" TIMEOUT 600 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+  set_tests_properties(dds_fleet_${_case} PROPERTIES LABELS "dds" TIMEOUT 600 SKIP_RETURN_CODE 77)
 endforeach()
 # fcs_launch (issue 12): bad set files refused naming file:line; the sim set in lockstep bit-identical
 # to fcs_sim; supervision by fcs/health and exit codes (a flight node's death stops the set, a
 # monitor's never; SIGINT; no orphan after a SIGKILL of the launcher; the example sensor publisher
 # as the source; --respawn replaces a hung node).
 add_test(NAME dds_launch_check
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_launch.py
+         COMMAND ${FCS_PRIVATE_SHM} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_launch.py
                  --bin-dir ${CMAKE_BINARY_DIR}/nodes --fcs-sim $<TARGET_FILE:fcs_sim> CheckRefusesBadSets)
 set_tests_properties(dds_launch_check PROPERTIES LABELS "dds" TIMEOUT 120)
 foreach(_case LockstepMatchesSim Supervision SixthNode)
   add_test(NAME dds_launch_${_case}
-           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_launch.py
+           COMMAND ${FCS_PRIVATE_SHM} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_launch.py
                    --bin-dir ${CMAKE_BINARY_DIR}/nodes --fcs-sim $<TARGET_FILE:fcs_sim> ${_case})
   set_tests_properties(dds_launch_${_case} PROPERTIES LABELS "dds" TIMEOUT 600 RUN_SERIAL TRUE)
 endforeach()
+set_tests_properties(dds_launch_LockstepMatchesSim PROPERTIES RUN_SERIAL FALSE)  # (lockstep: no timing)
 # start_nodeset.sh --respawn: a killed node is restarted; one that keeps dying is given up.
 add_test(NAME dds_respawn
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_respawn.py
+         COMMAND ${FCS_PRIVATE_SHM} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_respawn.py
                  --bin-dir ${CMAKE_BINARY_DIR}/nodes --repo ${PROJECT_SOURCE_DIR})
 set_tests_properties(dds_respawn PROPERTIES LABELS "dds" TIMEOUT 400 RUN_SERIAL TRUE)
 # Bad configuration (YAML, faults, XML profiles): every node exits 2 naming file and key, before any DDS entity.
 add_test(NAME dds_bad_config
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_bad_config.py --bin-dir ${CMAKE_BINARY_DIR}/nodes)
-# Serial: it asserts that /dev/shm gains no Fast DDS file while a bad node runs, which a DDS test
-# beside it would add (seen in CI: files of a domain-231 participant taken for the noise node's).
-set_tests_properties(dds_bad_config PROPERTIES LABELS "dds" TIMEOUT 300 RUN_SERIAL TRUE)
+         COMMAND ${FCS_PRIVATE_SHM} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_bad_config.py --bin-dir ${CMAKE_BINARY_DIR}/nodes)
+# It asserts that /dev/shm gains no Fast DDS file while a bad node runs: private_shm.sh gives it a
+# /dev/shm of its own, so a DDS test beside it adds none (seen in CI before: files of a domain-231
+# participant taken for the noise node's).
+set_tests_properties(dds_bad_config PROPERTIES LABELS "dds" TIMEOUT 300)
 # Process faults (kill -9 of EKF, controller, noise under --respawn) and a runtime sensor fault (fcs_fault), realtime.
 add_test(NAME dds_process_faults
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_process_faults.py
+         COMMAND ${FCS_PRIVATE_SHM} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_process_faults.py
                  --bin-dir ${CMAKE_BINARY_DIR}/nodes --repo ${PROJECT_SOURCE_DIR})
 set_tests_properties(dds_process_faults PROPERTIES LABELS "dds" TIMEOUT 300 RUN_SERIAL TRUE)
 # Another vendor's DDS sees the set (docs/discovery.md): a Cyclone DDS subscriber (types from our IDL
@@ -114,7 +118,7 @@ find_program(FCS_IDLC idlc)
 if(CycloneDDS_FOUND AND FCS_IDLC)
   add_subdirectory(cyclone)
   add_test(NAME dds_cyclone_interop
-           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_cyclone_interop.py
+           COMMAND ${FCS_PRIVATE_SHM} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_cyclone_interop.py
                    --bin-dir ${CMAKE_BINARY_DIR}/nodes --subscriber $<TARGET_FILE:fcs_cyclone_subscriber>)
   set_tests_properties(dds_cyclone_interop PROPERTIES LABELS "dds" TIMEOUT 180 RUN_SERIAL TRUE)
 else()
@@ -125,7 +129,7 @@ endif()
 # stops a node that receives nothing at once. Exit 77: the machine never kept time for the gap criterion.
 foreach(_case CommandsGoOnWhenEveryInputStops EveryNodeEndsWithItsRun SigtermStopsAnIdleNodeAtOnce)
   add_test(NAME dds_watchdog_${_case}
-           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_watchdog.py
+           COMMAND ${FCS_PRIVATE_SHM} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_watchdog.py
                    --bin-dir ${CMAKE_BINARY_DIR}/nodes --repo ${PROJECT_SOURCE_DIR} ${_case})
   set_tests_properties(dds_watchdog_${_case} PROPERTIES LABELS "dds" TIMEOUT 900 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
 endforeach()
@@ -134,7 +138,7 @@ endforeach()
 # 3 periods (10 runs each), command goes back after SIGCONT.
 foreach(_case SecondControllerJoins StandbyController StandbyEkf LauncherStartsStandbys)
   add_test(NAME dds_standby_${_case}
-           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_standby.py
+           COMMAND ${FCS_PRIVATE_SHM} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_standby.py
                    --bin-dir ${CMAKE_BINARY_DIR}/nodes --repo ${PROJECT_SOURCE_DIR} ${_case})
   set_tests_properties(dds_standby_${_case} PROPERTIES LABELS "dds" TIMEOUT 900 RUN_SERIAL TRUE)
 endforeach()
@@ -143,7 +147,7 @@ endforeach()
 # and its plain lines off a terminal (--once, periodic); bad options exit 2.
 foreach(_case Screen Plain Usage)
   add_test(NAME dds_top_${_case}
-           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_top.py --bin-dir ${CMAKE_BINARY_DIR}/nodes ${_case})
+           COMMAND ${FCS_PRIVATE_SHM} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_top.py --bin-dir ${CMAKE_BINARY_DIR}/nodes ${_case})
   set_tests_properties(dds_top_${_case} PROPERTIES LABELS "dds" TIMEOUT 300 RUN_SERIAL TRUE)
 endforeach()
 # Participant::topic refuses a request that does not fit the topic's first type (one

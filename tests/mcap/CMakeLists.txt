@@ -13,7 +13,7 @@ if(FCS_BUILD_DDS)
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
   foreach(_case flight killed bad_input)
     add_test(NAME mcap_recording_${_case}
-             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_mcap_recording.py
+             COMMAND ${FCS_PRIVATE_SHM} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_mcap_recording.py
                      --bin-dir ${CMAKE_BINARY_DIR}/nodes --fcs-sim $<TARGET_FILE:fcs_sim> --work-dir ${CMAKE_CURRENT_BINARY_DIR}
                      McapRecording.test_${_case})
     set_tests_properties(mcap_recording_${_case} PROPERTIES LABELS "dds;mcap" TIMEOUT 900)

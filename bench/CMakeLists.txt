@@ -51,11 +51,13 @@ if(FCS_BUILD_DDS)
             fcs_ekf_node fcs_controller_node fcs_reference_node
     USES_TERMINAL
     COMMENT "performance harness (about 10 minutes)")
-  # Smoke test: the harness runs in --quick mode and every figure comes out (nothing timed is asserted).
+  # Smoke test: the harness runs in --quick mode and every figure comes out (nothing timed is
+  # asserted, so it runs beside other tests, with a /dev/shm of its own: launch_scripts/private_shm.sh).
   if(FCS_BUILD_TESTS)
     add_test(NAME bench_harness_quick
-             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/bench/test_perf_harness.py
+             COMMAND ${PROJECT_SOURCE_DIR}/launch_scripts/private_shm.sh
+                     ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/bench/test_perf_harness.py
                      --build ${CMAKE_BINARY_DIR})
-    set_tests_properties(bench_harness_quick PROPERTIES LABELS "bench;dds" TIMEOUT 600 RUN_SERIAL TRUE)
+    set_tests_properties(bench_harness_quick PROPERTIES LABELS "bench;dds" TIMEOUT 600)
   endif()
 endif()

@@ -64,7 +64,7 @@ void Pump::drain() {
       } else if (c.topic == runtime::kTopicTruth) {
         time_ns_ = s.stamp_ns;
       }
-      if (!limits_[i].pass(s.arrival_ns)) continue;
+      if (!limits_[i].pass(static_cast<std::int64_t>(s.stamp_ns))) continue;
       hub_.dispatch(Outgoing(c, s));
     }
   }

@@ -95,6 +95,15 @@ TEST(RateLimit, AfterAPauseTheNextSamplePassesAndTheGridRestarts) {
   EXPECT_TRUE(limit.pass(5'100'000'000));
 }
 
+TEST(RateLimit, APublisherClockSteppedBackStartsANewGridAtOnce) {
+  RateLimit limit(50.0);
+  EXPECT_TRUE(limit.pass(10'000'000'000));
+  EXPECT_FALSE(limit.pass(10'005'000'000));
+  EXPECT_TRUE(limit.pass(9'000'000'000));  // a second back: not held off for a second
+  EXPECT_FALSE(limit.pass(9'005'000'000));
+  EXPECT_TRUE(limit.pass(9'020'000'000));
+}
+
 TEST(TopicRing, TakesInOrderAndOverwritesTheOldestWhenTheReaderIsBehind) {
   TopicRing ring(3, 16);
   for (std::uint8_t i = 0; i < 5; ++i) ring.push(&i, 1, 100 + i, i);

@@ -77,18 +77,20 @@ class LockstepMatchesSim(unittest.TestCase):
         cls.tmp = Path(tempfile.mkdtemp(prefix="fcs_lockstep_"))
         subprocess.run([ARGS.fcs_sim, "run", "--ekf", "both", "--out", str(cls.tmp / "sim")], check=True,
                        stdout=subprocess.DEVNULL)
-        cls.faults = cls.tmp / "config_faults"
-        shutil.copytree(Path(__file__).resolve().parents[2] / "config", cls.faults)
-        noise = cls.faults / "noise.yaml"
-        noise.write_text(noise.read_text().replace("faults: []\n", FAULTS))
-        subprocess.run([ARGS.fcs_sim, "run", "--ekf", "in", "--config", str(cls.faults), "--out",
-                        str(cls.tmp / "sim_faults")], check=True, stdout=subprocess.DEVNULL)
-        cls.fdi_faults = cls.tmp / "config_fdi_faults"
-        shutil.copytree(Path(__file__).resolve().parents[2] / "config", cls.fdi_faults)
-        noise = cls.fdi_faults / "noise.yaml"
-        noise.write_text(noise.read_text().replace("faults: []\n", FDI_FAULTS))
-        subprocess.run([ARGS.fcs_sim, "run", "--ekf", "in", "--config", str(cls.fdi_faults), "--out",
-                        str(cls.tmp / "sim_fdi_faults")], check=True, stdout=subprocess.DEVNULL)
+        cls.faults = cls.config_with(FAULTS, "faults")
+        cls.fdi_faults = cls.config_with(FDI_FAULTS, "fdi_faults")
+
+    @classmethod
+    def config_with(cls, faults, name):
+        """A copy of config/ whose noise.yaml has these faults, and fcs_sim's EKF-in run of it
+        (in sim_NAME); returns the copy's directory."""
+        config = cls.tmp / f"config_{name}"
+        shutil.copytree(Path(__file__).resolve().parents[2] / "config", config)
+        noise = config / "noise.yaml"
+        noise.write_text(noise.read_text().replace("faults: []\n", faults))
+        subprocess.run([ARGS.fcs_sim, "run", "--ekf", "in", "--config", str(config), "--out",
+                        str(cls.tmp / f"sim_{name}")], check=True, stdout=subprocess.DEVNULL)
+        return config
 
     @classmethod
     def tearDownClass(cls):

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -206,6 +207,10 @@ int recordMcap(NodeContext& ctx, const fs::path& part_dir, int restart, const fs
   // writer (fcs/plant/truth, index 0, left out: a replay set has no plant); fcs/health is not
   // counted for --count (its rate is not the step rate).
   bool was_ready = false;
+  // When each topic got its first writer and its first sample, logged once each from this loop
+  // (not the listeners): a recorder that records nothing of a topic says so, and from when.
+  const auto started = std::chrono::steady_clock::now();
+  std::vector<int> seen(readers.size(), 0);  // 0 nothing, 1 a writer, 2 a sample
   LoopOptions loop;
   loop.lockstep_wait_s = 0.05;
   loop.stall_watchdog = false;
@@ -218,9 +223,16 @@ int recordMcap(NodeContext& ctx, const fs::path& part_dir, int restart, const fs
         long long most = 0, fewest = -1;
         for (std::size_t i = 0; i < readers.size(); ++i) {
           const bool has_writer = readers[i]->matchedWriters() > 0;
+          const long long n = rec.topics()[i]->samples.load(std::memory_order_relaxed);
+          const int now_seen = n > 0 ? 2 : has_writer ? 1 : 0;
+          if (now_seen > seen[i]) {
+            const double after_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+            ctx.log->info("{}: {} {:.3f} s after the start", rec.topics()[i]->name,
+                          now_seen == 2 ? "first sample" : "first writer matched", after_s);
+            seen[i] = now_seen;
+          }
           if (i > 0 && i != health && !has_writer) ready = false;
           if (i == health) continue;
-          const long long n = rec.topics()[i]->samples.load(std::memory_order_relaxed);
           most = std::max(most, n);
           if (has_writer || n > 0) fewest = fewest < 0 ? n : std::min(fewest, n);
         }

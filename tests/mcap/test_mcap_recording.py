@@ -9,7 +9,8 @@ committed package-lock.json into the build directory). Each case is its own ctes
               plant) gives bit-equal estimates and commands
   Killed      the recorder is SIGKILLed mid-run: a stream reader reads the cut file up to its
               last complete chunk, and `fcs_record recover` gives an indexed file with exactly
-              the messages of those chunks
+              the messages of those chunks; restarted as fcs_launch --respawn restarts it (the
+              set on fcs_local_udp), it records the rest
   BadInput    a cut or corrupted MCAP given to fcs_replay / fcs_sim metrics exits 2 naming the
               file, the byte offset and what is wrong; a bad --out leaves nothing written
 Each set runs in a network namespace of its own (fcs_harness.netns), on its own domain."""
@@ -89,12 +90,15 @@ def inner_flight(run_dir, domain, recorder_args, kill_at_bytes=0):
     """Inside the namespace: a lockstep paper run (EKF in) with fcs_record writing run_dir/rec.
     kill_at_bytes > 0: SIGKILL the recorder once run.mcap has grown that big, then let the set end."""
     before = shm_files()
+    # A set that restarts a node flies as fcs_launch --respawn flies it: on fcs_local_udp, where the
+    # restarted node rejoins at once (over shared memory it waits for the dead port's health check).
+    profile = ("--profile", "fcs_local_udp") if kill_at_bytes else ()
     with NodeProcesses(ARGS.bin_dir, run_dir, domain) as ns:
         ns.start("fcs_record", "--mode", "lockstep", "--out", str(run_dir / "rec"),  # (MCAP: the default)
-                 "--count", str(STEPS), *recorder_args)
+                 "--count", str(STEPS), *recorder_args, *profile)
         for node in NODES:
-            ns.start_node(node, *(["--ekf", "in"] if node == "controller" else []))
-        ns.start_node("plant", "--expect", *NODE_NAMES, "fcs_record")
+            ns.start_node(node, *(["--ekf", "in"] if node == "controller" else []), *profile)
+        ns.start_node("plant", "--expect", *NODE_NAMES, "fcs_record", *profile)
         wait_for_log(ns, "fcs_plant_node", "node set ready", timeout=60)
         if kill_at_bytes:
             mcap = run_dir / "rec" / "run.mcap"
@@ -107,7 +111,7 @@ def inner_flight(run_dir, domain, recorder_args, kill_at_bytes=0):
             (run_dir / "killed_at").write_text(f"{mcap.stat().st_size}\n")
             # Restarted as fcs_launch --respawn restarts it: it records the rest to rec/restart-1/.
             os.environ["FCS_RESTART"] = "1"
-            ns.start("fcs_record", "--mode", "lockstep", "--out", str(run_dir / "rec"), "--format", "mcap")
+            ns.start("fcs_record", "--mode", "lockstep", "--out", str(run_dir / "rec"), "--format", "mcap", *profile)
             del os.environ["FCS_RESTART"]
         for name in ["fcs_plant_node", *NODE_NAMES] + ([] if kill_at_bytes else ["fcs_record"]):
             rc = ns.wait(name, timeout=300)
@@ -191,7 +195,8 @@ class McapRecording(unittest.TestCase):
         # The restarted recorder: a complete file of the rest, and gap.txt naming where the first part ends.
         rc, rest, err = node_check("indexed", run_dir / "rec" / "restart-1" / "run.mcap")
         self.assertEqual(rc, 0, err)
-        self.assertGreater(rest["messages"].get("fcs/plant/truth", 0), 0)
+        self.assertGreater(rest["messages"].get("fcs/plant/truth", 0), 0,
+                           f"the restarted recorder recorded no truth:\n{(run_dir / 'fcs_record.log').read_text()[-3000:]}")
         gap = dict(line.split() for line in (run_dir / "rec" / "restart-1" / "gap.txt").read_text().splitlines()
                    if line.startswith("  fcs/"))
         self.assertGreaterEqual(int(gap["fcs/plant/truth"]), 0, gap)

@@ -68,6 +68,8 @@ int main(int argc, char** argv) {
       return "measurement, estimate and reference of step " + std::to_string(next_step);
     };
     ctx.log->info("EKF {}", ekf_in ? "in" : "out");
+    LoopOptions loop;
+    loop.step_on_listener = true;
     return ctx.run(Drive::kInput, [&](Event event) {
       if (ctx.counters().steps == 0) {
         const bool ready =
@@ -169,6 +171,6 @@ int main(int argc, char** argv) {
       ctx.counters().state = out.mode == ControllerMode::kNominal ? msg::NODE_RUNNING : msg::NODE_DEGRADED;
       ctx.counters().steps++;
       return !(lockstep && k >= ctx.lastStep());
-    });
+    }, loop);
   });
 }

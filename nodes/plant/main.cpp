@@ -99,6 +99,8 @@ int main(int argc, char** argv) {
     };
 
     ctx.log->info("{} steps", n_steps);
+    LoopOptions loop;
+    loop.step_on_listener = true;
     const int rc = ctx.run(lockstep ? Drive::kInput : Drive::kTimer, [&](Event event) {
       if (!started) {
         if (!setReady()) return true;  // lockstep: --start-timeout bounds the wait
@@ -128,7 +130,7 @@ int main(int argc, char** argv) {
       if (lockstep && plant.truth().step >= n_steps) return false;
       publishSample(plant.truth());
       return true;
-    });
+    }, loop);
     if (!lockstep) {
       ctx.log->info("chain latency sensor sample -> command at the plant: {}", chain_latency.summary());
       ctx.writeLatency("chain", chain_latency);

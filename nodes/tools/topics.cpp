@@ -1,7 +1,8 @@
 // fcs_topics [--duration S] [--json] [--vehicle NAME|'*']: like `ros2 topic list` + `ros2 topic hz`.
 // Subscribes to every fcs topic for S seconds (default 2), then prints one row
 // per topic: name, type, publishers (most writers matched at once), samples received and
-// the measured rate. With --vehicle '*' it watches every vehicle of the domain (a ground
+// the measured rate (--json: also first_s / last_s, when the first and the last sample came,
+// in seconds after the window began; null when none came). With --vehicle '*' it watches every vehicle of the domain (a ground
 // station, docs/fleets.md): one row per vehicle and topic, the vehicle told from each
 // writer's participant (discovery), publishers the writers seen.
 //
@@ -13,8 +14,10 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -43,6 +46,12 @@ class Arrivals {
   int writers() {
     std::lock_guard<std::mutex> lock(mutex_);
     return static_cast<int>(writers_.size());
+  }
+  /// When the first and the last sample came, in seconds after start_ns (nullopt: none came).
+  std::optional<std::pair<double, double>> spanAfter(std::int64_t start_ns) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (samples_ == 0) return std::nullopt;
+    return std::pair{static_cast<double>(first_ns_ - start_ns) * 1e-9, static_cast<double>(last_ns_ - start_ns) * 1e-9};
   }
   /// Mean rate over the intervals between the samples seen (0 with fewer than two).
   double rateHz() {
@@ -114,6 +123,7 @@ struct Row {
   int publishers;
   std::uint64_t samples;
   double rate_hz;
+  std::optional<std::pair<double, double>> span_s;  ///< first and last sample, s after the window began
 };
 
 }  // namespace
@@ -138,6 +148,7 @@ int main(int argc, char** argv) {
 
     // Listen for the window; a signal ends it early (the handler wakes ctx.wakeup).
     const auto start = std::chrono::steady_clock::now();
+    const std::int64_t start_ns = monotonicNs();
     const auto end = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                  std::chrono::duration<double>(window_s));
     while (!stopFlag().load() && std::chrono::steady_clock::now() < end) {
@@ -150,17 +161,22 @@ int main(int argc, char** argv) {
     std::vector<Row> rows;
     for (const auto& pr : probes) {
       if (!every_vehicle) {
-        rows.push_back({ctx.options.vehicle, pr->topic, pr->type, pr->publishers, pr->all.samples(), pr->all.rateHz()});
+        rows.push_back({ctx.options.vehicle, pr->topic, pr->type, pr->publishers, pr->all.samples(), pr->all.rateHz(),
+                        pr->all.spanAfter(start_ns)});
         continue;
       }
       for (const auto& [vehicle, a] : pr->vehicles())
-        rows.push_back({vehicle, pr->topic, pr->type, a->writers(), a->samples(), a->rateHz()});
+        rows.push_back({vehicle, pr->topic, pr->type, a->writers(), a->samples(), a->rateHz(), a->spanAfter(start_ns)});
     }
     if (json) {
       nlohmann::json doc{{"duration_s", listened_s}, {"topics", nlohmann::json::array()}};
       for (const Row& r : rows) {
         nlohmann::json t{{"topic", r.topic}, {"type", r.type}, {"publishers", r.publishers},
-                         {"samples", r.samples}, {"rate_hz", r.rate_hz}};
+                         {"samples", r.samples}, {"rate_hz", r.rate_hz}, {"first_s", nullptr}, {"last_s", nullptr}};
+        if (r.span_s) {
+          t["first_s"] = r.span_s->first;
+          t["last_s"] = r.span_s->second;
+        }
         if (every_vehicle) t["vehicle"] = r.vehicle;
         doc["topics"].push_back(std::move(t));
       }

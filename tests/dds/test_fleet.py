@@ -17,7 +17,8 @@ Every participant is a Discovery Server client (multihost_profile.py
   killed mid-run, THEN every vehicle's recording is bit-identical to fcs_sim (all
   12000 steps), each vehicle's plant flew its own controller's commands only (one
   command writer in each recording, four different ones, no second writer logged,
-  no foreign sample on fcs/health) and the ground saw all four vehicles' commands;
+  no foreign sample on fcs/health) and the ground saw all four vehicles' commands,
+  still after the server was gone;
   WHEN the server is started again, THEN a late vehicle v5 joins and flies
   bit-identical too (the time it took to match is printed).
 - OneHostFleet: two start_nodeset.sh sets, --vehicle v1 and v2, on one host and one domain (the
@@ -228,6 +229,7 @@ class FleetFlies(FleetTest):
             for v in vehicles.values():
                 v.start_all_but_plant()
             with open(ground_out, "w") as out:
+                t_ground = time.monotonic()  # (its window begins after this: its first_s / last_s are later still)
                 ground = subprocess.Popen([*self.lan.prefix("ground"), str(Path(ARGS.bin_dir) / "fcs_topics"),
                                            "--vehicle", "*", "--json", "--duration", "40", "--domain",
                                            str(self.domain), "--profiles-file", str(profile["ground"]),
@@ -239,6 +241,7 @@ class FleetFlies(FleetTest):
                 wait_for_line(v.run_dir / "fcs_plant_node.log", "node set ready: step 0", 60)
             time.sleep(1.0)
             self.stop(server)  # mid-run: every vehicle is matched already
+            t_server_stopped = time.monotonic()
             self.assertTrue(all(v.procs["fcs_plant_node"].poll() is None for v in vehicles.values()),
                             "a vehicle had finished before the server was stopped: not mid-run")
             for v in vehicles.values():
@@ -262,7 +265,11 @@ class FleetFlies(FleetTest):
             self.assertEqual(sorted(commands), sorted(VEHICLES), f"the ground saw commands of {sorted(commands)}")
             for name, t in commands.items():
                 self.assertEqual(t["publishers"], 1, name)
-                self.assertGreater(t["samples"], 1000, name)
+                # It kept watching every vehicle without the server: commands came after it stopped. (How many
+                # of the 12000 a ground sees depends on its CPU share against four lockstep sets: 944 of v1's in one run.)
+                self.assertIsNotNone(t["last_s"], name)
+                self.assertGreater(t_ground + t["last_s"], t_server_stopped,
+                                   f"{name}: the ground's last command came before the server stopped ({t['samples']} seen)")
 
             # The server again; a late vehicle joins through it.
             self.start_server("server2.log")
@@ -276,7 +283,7 @@ class FleetFlies(FleetTest):
             late.wait_all(timeout=240)
             self.assertEqual(len(self.assertMatchesSim(late.run_dir / "rec", name)), 1)
             print(f"\nfleet: {len(VEHICLES)} vehicles bit-identical to fcs_sim after the discovery server was "
-                  f"stopped mid-run (all {STEPS} steps of all of them in {fleet_wall:.1f} s); the ground saw {sorted(commands)}; late vehicle {name} matched (every "
+                  f"stopped mid-run (all {STEPS} steps of all of them in {fleet_wall:.1f} s); the ground saw {sorted(commands)} ({', '.join(str(t['samples']) for t in commands.values())} commands); late vehicle {name} matched (every "
                   f"node READY at its plant) {matched:.2f} s after its start, through the restarted server",
                   flush=True)
         finally:

@@ -2,7 +2,7 @@
 // input-driven and timer-driven runs end cleanly, with at most one poll after
 // the stop is set; the listener -> box -> executor hand-off stays consistent.
 // The realtime watchdog in simulated time: it never drifts, however many inputs
-// come per period.
+// come per period. Lockstep on the listener thread (issue 16): one step at a time, none lost.
 #include "fcs/runtime/executor.hpp"
 
 #include <gtest/gtest.h>
@@ -11,6 +11,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <stdexcept>
 #include <thread>
 #include <vector>
 
@@ -285,6 +286,130 @@ TEST(Executor, RealtimeWatchdogOverrunSkipsAheadAndCounts) {
   EXPECT_EQ(watchdog_ns[1], watchdog_ns[0] + 4 * kPeriod);  // periods 1-3 after it were missed
   EXPECT_EQ(watchdog_ns[2], watchdog_ns[1] + kPeriod);
   EXPECT_EQ(executor.stats().overruns.load(), 3u);
+}
+
+ExecutorConfig onListener() {
+  ExecutorConfig c = config(RunMode::kLockstep, Drive::kInput);
+  c.step_on_listener = true;
+  c.lockstep_wait_s = 10.0;  // no bounded-wait poll within a test, unless it waits for one
+  return c;
+}
+
+// GIVEN a lockstep executor that steps on the listener (issue 16)
+// WHEN a listener thread stores samples 1..N and notifies after each
+// THEN every input poll runs on that listener's thread, none on the executor's; they see the
+// samples in order, and the poll's false return at N ends the run, without a bounded-wait poll.
+TEST(ExecutorOnListener, StepsOnTheNotifyingThreadAndEndsWithThePoll) {
+  constexpr std::uint64_t kSamples = 2000;
+  std::atomic<bool> stop{false};
+  Wakeup wakeup;
+  LatestBox<Sample> box;
+  Executor executor(onListener(), wakeup, stop);
+  std::atomic<bool> go{false};
+  std::thread::id listener_id;
+  std::thread listener([&] {
+    while (!go.load()) std::this_thread::yield();
+    for (std::uint64_t i = 1; i <= kSamples; ++i) {
+      Sample s;
+      s.v.fill(static_cast<std::int64_t>(i));
+      box.write(s, fcs::runtime::monotonicNs());
+      wakeup.notify();
+    }
+  });
+  listener_id = listener.get_id();
+  std::uint64_t seen = 0, on_listener = 0, elsewhere = 0, out_of_order = 0;
+  executor.run([&](Event e) {
+    if (e == Event::kInput) (std::this_thread::get_id() == listener_id ? on_listener : elsewhere)++;
+    go.store(true);  // (the first poll, from the executor thread, lets the listener start)
+    const Stamped<Sample>& in = box.read();
+    if (in.count < seen) out_of_order++;
+    seen = in.count;
+    return seen < kSamples;
+  });
+  listener.join();
+  EXPECT_EQ(seen, kSamples);
+  EXPECT_EQ(out_of_order, 0u);
+  EXPECT_EQ(on_listener, kSamples) << "every notify stepped once, on the listener";
+  EXPECT_LE(elsewhere, 1u) << "only the first offer, before the listener began, may step on the executor thread";
+  EXPECT_EQ(executor.stats().deadlines.load(), 0u);
+}
+
+// GIVEN two listener threads (the controller's measurement and estimate) notifying at once
+// THEN no two polls ever run at the same time, and an input that came while the other thread
+// stepped is not lost: the run ends on input polls (no bounded wait) once both reached N.
+TEST(ExecutorOnListener, TwoListenersNeverStepAtOnceAndLoseNoInput) {
+  constexpr std::uint64_t kSamples = 5000;
+  for (int round = 0; round < 5; ++round) {
+    std::atomic<bool> stop{false};
+    Wakeup wakeup;
+    LatestBox<Sample> a, b;
+    Executor executor(onListener(), wakeup, stop);
+    std::atomic<int> inside{0}, overlaps{0};
+    auto feed = [&](LatestBox<Sample>& box) {
+      return std::thread([&] {
+        for (std::uint64_t i = 1; i <= kSamples; ++i) {
+          box.write(Sample{}, fcs::runtime::monotonicNs());
+          wakeup.notify();
+        }
+      });
+    };
+    std::thread ta = feed(a), tb = feed(b);
+    executor.run([&](Event) {
+      if (inside.fetch_add(1) != 0) overlaps++;
+      const bool done = a.read().count == kSamples && b.read().count == kSamples;
+      inside.fetch_sub(1);
+      return !done;
+    });
+    ta.join();
+    tb.join();
+    EXPECT_EQ(overlaps.load(), 0) << "round " << round;
+    EXPECT_EQ(executor.stats().deadlines.load(), 0u) << "round " << round << ": the last input was lost";
+  }
+}
+
+// GIVEN a step on the listener that throws (a lockstep order error)
+// THEN run() rethrows it on the executor thread, and later notifies step no more.
+TEST(ExecutorOnListener, AStepsExceptionEndsTheRunAndIsRethrown) {
+  std::atomic<bool> stop{false};
+  Wakeup wakeup;
+  Executor executor(onListener(), wakeup, stop);
+  std::atomic<int> polls{0};
+  std::atomic<bool> go{false};
+  std::thread listener([&] {
+    while (!go.load()) std::this_thread::yield();
+    for (int i = 0; i < 100; ++i) wakeup.notify();
+  });
+  EXPECT_THROW(executor.run([&](Event) {
+                 go.store(true);
+                 if (++polls == 5) throw std::runtime_error("lockstep: step 7 came before step 5");
+                 return true;
+               }),
+               std::runtime_error);
+  listener.join();
+  EXPECT_EQ(polls.load(), 5);
+}
+
+// GIVEN no input at all
+// THEN the bounded wait polls on the executor thread (kDeadline), and a stop ends the run.
+TEST(ExecutorOnListener, WithoutInputTheBoundedWaitPollsAndAStopEnds) {
+  ExecutorConfig c = onListener();
+  c.lockstep_wait_s = 0.01;
+  std::atomic<bool> stop{false};
+  Wakeup wakeup;
+  Executor executor(c, wakeup, stop);
+  PollCounter polls{stop};
+  const std::thread::id self = std::this_thread::get_id();
+  std::atomic<int> elsewhere{0};
+  std::thread stopper = stopWhen(stop, [&] { return polls.deadlines.load() >= 3; });
+  executor.run([&](Event e) {
+    if (std::this_thread::get_id() != self) elsewhere++;
+    return polls.poll(e);
+  });
+  stopper.join();
+  EXPECT_GE(polls.deadlines.load(), 3u);
+  EXPECT_LE(polls.inputs.load(), 1u);  // (the first offer)
+  EXPECT_LE(polls.after_stop.load(), 1u);
+  EXPECT_EQ(elsewhere.load(), 0);
 }
 
 }  // namespace

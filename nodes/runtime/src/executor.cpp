@@ -75,6 +75,7 @@ void Executor::runTimer(const std::function<bool(Event)>& poll) {
 
 void Executor::runInput(const std::function<bool(Event)>& poll) {
   const bool realtime = config_.mode == RunMode::kRealtime;
+  if (!realtime && config_.step_on_listener && wakeup_wait_.wakeup) return runOnListener(poll);
   const auto period = static_cast<std::int64_t>(config_.period_s * 1e9);
   // Realtime: the watchdog fires watchdog_periods after the last input (the first
   // overdue one), then once a period. Lockstep: a bounded wait after every wake-up.
@@ -104,6 +105,69 @@ void Executor::runInput(const std::function<bool(Event)>& poll) {
       deadline += missed * period;
     }
   }
+}
+
+}  // namespace fcs::runtime
+
+namespace fcs::runtime {
+
+void Executor::runOnListener(const std::function<bool(Event)>& poll) {
+  Wakeup& wakeup = *wakeup_wait_.wakeup;
+  const auto after_input = static_cast<std::int64_t>(config_.lockstep_wait_s * 1e9);
+  poll_ = &poll;
+  last_step_ns_.store(monotonicNs());
+  wakeup.setDirect(&Executor::offerOn, this);
+  {
+    // However the loop ends (a step's exception included), no step runs once this is left.
+    struct Unhook {
+      Wakeup& w;
+      ~Unhook() { w.setDirect(nullptr, nullptr); }
+    } unhook{wakeup};
+    offer();  // inputs notified before the hook: the poll reads the boxes, so one step sees them
+    while (!stop_.load(std::memory_order_relaxed) && !done_.load()) {
+      // Woken by the end of the run (a step's wakeWaiter), a stop request or the bounded wait.
+      wakeup.waitUntilNs(last_step_ns_.load() + after_input, nullptr);
+      if (stop_.load(std::memory_order_relaxed) || done_.load()) break;
+      if (monotonicNs() < last_step_ns_.load() + after_input) continue;  // inputs were stepped meanwhile
+      bool idle = false;
+      if (!busy_.compare_exchange_strong(idle, true)) continue;  // a thread steps: not a silence
+      stepOnce(Event::kDeadline);
+      busy_.store(false);
+      stepPending();  // an input that came during this step
+    }
+  }
+  if (error_) std::rethrow_exception(error_);
+}
+
+void Executor::offer() {
+  pending_.store(true);
+  stepPending();
+}
+
+bool Executor::stepPending() {
+  while (pending_.load()) {
+    bool idle = false;
+    if (!busy_.compare_exchange_strong(idle, true)) return false;  // the stepping thread sees pending_
+    while (pending_.exchange(false)) stepOnce(Event::kInput);
+    busy_.store(false);  // then pending_ is looked at again: an input may have come just before
+  }
+  return true;
+}
+
+void Executor::stepOnce(Event e) {
+  if (done_.load() || stop_.load(std::memory_order_relaxed)) return;
+  stats_.wakeups.fetch_add(1, std::memory_order_relaxed);
+  if (e == Event::kDeadline) stats_.deadlines.fetch_add(1, std::memory_order_relaxed);
+  bool go_on = false;
+  try {
+    go_on = counted(*poll_, e);
+  } catch (...) {
+    error_ = std::current_exception();
+  }
+  last_step_ns_.store(monotonicNs());
+  if (go_on) return;
+  done_.store(true);
+  wakeup_wait_.wakeup->wakeWaiter();
 }
 
 }  // namespace fcs::runtime

@@ -268,6 +268,7 @@ int NodeContext::run(Drive drive, const std::function<bool(Event)>& poll, const 
   ec.drive = drive;
   ec.period_s = config.plant.Ts_s;
   ec.lockstep_wait_s = loop.lockstep_wait_s;
+  ec.step_on_listener = loop.step_on_listener;
   // Realtime: the executor thread asks for SCHED_FIFO + mlockall (DDS threads stay SCHED_OTHER).
   if (mode == RunMode::kRealtime)
     log->info("{}", options.sched == "fifo" ? tryRealtimeScheduling(80) : "SCHED_OTHER as asked (--sched other)");

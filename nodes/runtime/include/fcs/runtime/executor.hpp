@@ -10,10 +10,16 @@
 //    drift however many inputs come per period (issue 11: it did, by a period
 //    per extra input, and the controller fell silent for seconds).
 //  - lockstep: steps on input only; the deadline is a bounded wait that is reported.
+//    With step_on_listener the step runs on the thread that notifies the Wakeup (the
+//    DDS listener that stored the input), not on the executor thread: a hop then costs
+//    one thread wake-up (the transport's), not two (issue 16). One thread steps at a
+//    time; an input that comes while another thread steps is stepped by that thread
+//    before it lets go. The executor thread keeps the bounded wait and the stop.
 // A stop request (the stop flag, with the Wakeup interrupted: stop_relay.hpp)
 // ends an input-driven wait at once; a timer-driven one sleeps at most a period.
 #include <atomic>
 #include <cstdint>
+#include <exception>
 #include <functional>
 
 #include "fcs/runtime/clock.hpp"
@@ -32,6 +38,8 @@ struct ExecutorConfig {
   double lockstep_wait_s = 0.5;  ///< poll(kDeadline) after this long without input in lockstep
   /// Realtime, input-driven: the first watchdog event comes this many periods after the last input.
   double watchdog_periods = 1.5;
+  /// Lockstep with a Wakeup: poll(kInput) on the notifying thread (see above).
+  bool step_on_listener = false;
   /// Loop iterations before heap allocations inside poll() are counted.
   std::uint64_t warmup_iterations = 200;
 };
@@ -85,6 +93,15 @@ class Executor {
  private:
   void runTimer(const std::function<bool(Event)>& poll);
   void runInput(const std::function<bool(Event)>& poll);
+  void runOnListener(const std::function<bool(Event)>& poll);
+  /// A notification while runOnListener runs (Wakeup::setDirect): steps on this thread
+  /// unless another thread steps, which then steps this input too.
+  void offer();
+  static void offerOn(void* executor) { static_cast<Executor*>(executor)->offer(); }
+  /// Steps while inputs are pending, if no other thread steps; false when one does.
+  bool stepPending();
+  /// One poll by the thread that holds busy_; a false return or an exception ends the run.
+  void stepOnce(Event e);
   /// poll(e), counting its heap allocations once warmed up.
   bool counted(const std::function<bool(Event)>& poll, Event e);
 
@@ -100,6 +117,13 @@ class Executor {
 
   ExecutorConfig config_;
   WakeupWait wakeup_wait_;
+  // runOnListener's state, shared by the notifying threads and the executor thread.
+  const std::function<bool(Event)>* poll_ = nullptr;
+  std::atomic<bool> busy_{false};     ///< a thread is stepping
+  std::atomic<bool> pending_{false};  ///< an input came that no step has seen yet
+  std::atomic<bool> done_{false};     ///< poll returned false or threw
+  std::atomic<std::int64_t> last_step_ns_{0};
+  std::exception_ptr error_;          ///< what a step threw, rethrown by run()
   InputWait& wait_;
   const std::atomic<bool>& stop_;
   ExecutorStats stats_;

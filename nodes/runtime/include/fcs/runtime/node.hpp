@@ -92,6 +92,10 @@ struct LoopOptions {
   bool stall_watchdog = true;
   /// A signal is this node's normal end (exit 0) even in lockstep.
   bool signal_ends_run = false;
+  /// Lockstep: poll on the DDS listener thread that stored the input (ExecutorConfig::
+  /// step_on_listener), for a flight node whose poll is one short step; not for a tool
+  /// whose poll writes files (it would hold up that participant's reception).
+  bool step_on_listener = false;
 };
 
 /// Publishes fcs/health at 10 Hz from a thread of its own.
@@ -240,6 +244,8 @@ class NodeContext {
   /// and a half without a sample, then once a period (once the first one came).
   template <class T, class Ready, class OnSample, class OnSilence>
   int relay(LatestBox<T>& box, Ready ready, OnSample on_sample, OnSilence on_silence) {
+    LoopOptions loop;
+    loop.step_on_listener = true;
     std::uint64_t seen = 0;
     std::int64_t next = 0;
     waiting_for = [&] { return "the input of step " + std::to_string(next); };
@@ -267,7 +273,7 @@ class NodeContext {
       on_sample(in.value);
       counters().steps++;
       return !(lockstep() && k >= lastStep());
-    });
+    }, loop);
   }
   template <class T, class Ready, class OnSample>
   int relay(LatestBox<T>& box, Ready ready, OnSample on_sample) {

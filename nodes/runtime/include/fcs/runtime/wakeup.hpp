@@ -3,10 +3,14 @@
 // notify(); the executor waits with an absolute deadline, and learns when the
 // first notification of the batch came (its input wake-up latency). A stop
 // request interrupts the wait at once (stop_relay.hpp), whatever the deadline.
+// In lockstep the executor may take the notifications itself (setDirect): then
+// notify() runs the executor's step on the notifying thread, and no thread is woken.
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <mutex>
+#include <thread>
 
 #include "fcs/runtime/clock.hpp"
 
@@ -14,12 +18,33 @@ namespace fcs::runtime {
 
 class Wakeup {
  public:
+  using Direct = void (*)(void*);
+
   void notify() {
+    in_flight_.fetch_add(1);
+    if (const Direct f = direct_.load()) {
+      f(direct_arg_.load());
+      in_flight_.fetch_sub(1);
+      return;
+    }
+    in_flight_.fetch_sub(1);
+    wakeWaiter();
+  }
+  /// Wakes the waiter, whether or not a direct handler is set (the handler's own thread uses it).
+  void wakeWaiter() {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (pending_++ == 0) first_ns_ = monotonicNs();
     }
     cv_.notify_one();
+  }
+  /// From now on notify() calls f(arg) on the notifying thread instead of waking the waiter;
+  /// setDirect(nullptr, nullptr) returns once no call of the old handler is in flight.
+  void setDirect(Direct f, void* arg) {
+    direct_arg_.store(arg);
+    direct_.store(f);
+    if (f) return;
+    while (in_flight_.load() != 0) std::this_thread::yield();
   }
   /// Ends the current wait and every later one at once (the process is stopping).
   void interrupt() {
@@ -50,6 +75,9 @@ class Wakeup {
   std::uint64_t pending_ = 0;
   std::int64_t first_ns_ = 0;
   bool interrupted_ = false;
+  std::atomic<Direct> direct_{nullptr};
+  std::atomic<void*> direct_arg_{nullptr};
+  std::atomic<int> in_flight_{0};  ///< notify() calls inside the direct handler, or about to be
 };
 
 }  // namespace fcs::runtime

@@ -417,7 +417,8 @@ def write_markdown(r, rows, path):
         "  code path. Monitoring topics could be BEST_EFFORT without harm; they are not, for the recorder's sake.",
         f"- **Listener + latest-value box, not a WaitSet.** Listener: {q(rel)}; WaitSet: {q(ws)}. The listener",
         "  hands each sample to a wait-free box and wakes the executor; a WaitSet would put the DDS wait on the",
-        "  executor thread itself, which must never block on DDS.",
+        "  executor thread itself, which must never block on DDS. In lockstep the flight nodes step on the",
+        "  listener thread that stored the step's last input (no executor wake-up per hop: docs/perf/profile.md).",
         f"- **Shared memory (plus UDP on 127.0.0.1 for tools).** SHM: {q(rel)}; UDPv4 only: {q(udp)}. Data-sharing",
         "  stays off (a late joiner stalled unrelated data-sharing readers, see config/dds/profiles.xml).",
         f"- **History KEEP_LAST 1000.** Depth 1000: {q(rel)}; depth 1: {q(d1)}. The depth is memory, allocated",
@@ -425,7 +426,7 @@ def write_markdown(r, rows, path):
         "  as TRANSIENT_LOCAL history so a late subscriber still gets step 0. Once full (after 1000 samples) it",
         "  made Fast DDS 2.9 send a heartbeat with every sample, and every reader an ACKNACK back: the writers",
         "  turn the piggyback off (`disable_heartbeat_piggyback`; docs/perf/profile.md).",
-        f"- **Publishing inline on the executor thread (the default).** Lockstep costs {per_hop:.0f} us per hop against a bare",
+        f"- **Publishing inline on the stepping thread (the default).** Lockstep costs {per_hop:.0f} us per hop against a bare",
         f"  hop of {rel['p50']:.0f} us; a publisher thread would add one more thread wake-up per hop. The price:",
         "  Fast DDS 2.9's `DataWriter::write` allocates inside: "
         f"{ekf_alloc[1] / max(ekf_alloc[2], 1):.0f} per sample in the EKF node (one RELIABLE writer),",

@@ -135,6 +135,9 @@ int main(int argc, char** argv) {
     // --duration is the common node option (realtime run length); here it is the listening window.
     const double window_s = ctx.options.duration_s > 0.0 ? ctx.options.duration_s : 2.0;
     Participant& p = ctx.participant;
+    // The window begins before the first reader exists, so no sample comes before it.
+    const auto start = std::chrono::steady_clock::now();
+    const std::int64_t start_ns = monotonicNs();
     std::vector<std::unique_ptr<Probe>> probes;
     probes.push_back(probe<msg::SimTick, msg::SimTickPubSubType>(p, kTopicClock));
     probes.push_back(probe<msg::PlantTruth, msg::PlantTruthPubSubType>(p, kTopicTruth));
@@ -147,8 +150,6 @@ int main(int argc, char** argv) {
     probes.push_back(probe<msg::NodeHealth, msg::NodeHealthPubSubType>(p, kTopicHealth));
 
     // Listen for the window; a signal ends it early (the handler wakes ctx.wakeup).
-    const auto start = std::chrono::steady_clock::now();
-    const std::int64_t start_ns = monotonicNs();
     const auto end = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                  std::chrono::duration<double>(window_s));
     while (!stopFlag().load() && std::chrono::steady_clock::now() < end) {

@@ -297,40 +297,47 @@ ExecutorConfig onListener() {
 
 // GIVEN a lockstep executor that steps on the listener (issue 16)
 // WHEN a listener thread stores samples 1..N and notifies after each
-// THEN every input poll runs on that listener's thread, none on the executor's; they see the
-// samples in order, and the poll's false return at N ends the run, without a bounded-wait poll.
+// THEN each of samples 2..N is polled once, on that listener's thread (sample 1 is repeated
+// until a poll ran there: until then the executor thread's first offer may hold the step), in
+// order, and the poll's false return at N ends the run, without a bounded-wait poll.
 TEST(ExecutorOnListener, StepsOnTheNotifyingThreadAndEndsWithThePoll) {
   constexpr std::uint64_t kSamples = 2000;
   std::atomic<bool> stop{false};
   Wakeup wakeup;
   LatestBox<Sample> box;
   Executor executor(onListener(), wakeup, stop);
-  std::atomic<bool> go{false};
-  std::thread::id listener_id;
+  std::atomic<bool> go{false}, polled_on_listener{false};
+  std::atomic<std::thread::id> listener_id{};
   std::thread listener([&] {
+    listener_id.store(std::this_thread::get_id());
     while (!go.load()) std::this_thread::yield();
-    for (std::uint64_t i = 1; i <= kSamples; ++i) {
-      Sample s;
-      s.v.fill(static_cast<std::int64_t>(i));
-      box.write(s, fcs::runtime::monotonicNs());
+    box.write(Sample{}, fcs::runtime::monotonicNs());
+    while (!polled_on_listener.load()) {
+      wakeup.notify();
+      std::this_thread::yield();
+    }
+    for (std::uint64_t i = 2; i <= kSamples; ++i) {
+      box.write(Sample{}, fcs::runtime::monotonicNs());
       wakeup.notify();
     }
   });
-  listener_id = listener.get_id();
-  std::uint64_t seen = 0, on_listener = 0, elsewhere = 0, out_of_order = 0;
-  executor.run([&](Event e) {
-    if (e == Event::kInput) (std::this_thread::get_id() == listener_id ? on_listener : elsewhere)++;
-    go.store(true);  // (the first poll, from the executor thread, lets the listener start)
+  while (listener_id.load() == std::thread::id{}) std::this_thread::yield();
+  std::uint64_t seen = 0, later_on_listener = 0, later_elsewhere = 0, out_of_order = 0;
+  executor.run([&](Event) {
+    go.store(true);  // (the first poll, on the executor thread, lets the listener start)
+    const bool here = std::this_thread::get_id() == listener_id.load();
     const Stamped<Sample>& in = box.read();
     if (in.count < seen) out_of_order++;
     seen = in.count;
+    if (seen >= 2) (here ? later_on_listener : later_elsewhere)++;
+    if (here) polled_on_listener.store(true);
     return seen < kSamples;
   });
   listener.join();
   EXPECT_EQ(seen, kSamples);
   EXPECT_EQ(out_of_order, 0u);
-  EXPECT_EQ(on_listener, kSamples) << "every notify stepped once, on the listener";
-  EXPECT_LE(elsewhere, 1u) << "only the first offer, before the listener began, may step on the executor thread";
+  EXPECT_EQ(later_on_listener, kSamples - 1) << "each notify of samples 2..N stepped once, on the listener";
+  EXPECT_EQ(later_elsewhere, 0u);
   EXPECT_EQ(executor.stats().deadlines.load(), 0u);
 }
 
@@ -365,6 +372,27 @@ TEST(ExecutorOnListener, TwoListenersNeverStepAtOnceAndLoseNoInput) {
     EXPECT_EQ(overlaps.load(), 0) << "round " << round;
     EXPECT_EQ(executor.stats().deadlines.load(), 0u) << "round " << round << ": the last input was lost";
   }
+}
+
+// GIVEN a listener that notifies without pause
+// WHEN runs end (the poll returns false) again and again
+// THEN no notify ever reaches a stepping handler without its executor: the unhook clears the
+// handler before its argument (a notify that saw the handler calls it with a null executor).
+TEST(ExecutorOnListener, ANotifyRacingTheEndOfTheRunNeverStepsAGoneExecutor) {
+  Wakeup wakeup;
+  std::atomic<bool> quit{false};
+  std::thread listener([&] {
+    while (!quit.load()) wakeup.notify();
+  });
+  for (int round = 0; round < 2000; ++round) {  // (the old order crashed in 1 of 5 runs of 300 rounds)
+    std::atomic<bool> stop{false};
+    Executor executor(onListener(), wakeup, stop);
+    int polls = 0;
+    executor.run([&](Event) { return ++polls < 20; });
+    EXPECT_EQ(polls, 20) << "round " << round;
+  }
+  quit.store(true);
+  listener.join();
 }
 
 // GIVEN a step on the listener that throws (a lockstep order error)

@@ -107,10 +107,6 @@ void Executor::runInput(const std::function<bool(Event)>& poll) {
   }
 }
 
-}  // namespace fcs::runtime
-
-namespace fcs::runtime {
-
 void Executor::runOnListener(const std::function<bool(Event)>& poll) {
   Wakeup& wakeup = *wakeup_wait_.wakeup;
   const auto after_input = static_cast<std::int64_t>(config_.lockstep_wait_s * 1e9);
@@ -126,14 +122,22 @@ void Executor::runOnListener(const std::function<bool(Event)>& poll) {
     offer();  // inputs notified before the hook: the poll reads the boxes, so one step sees them
     while (!stop_.load(std::memory_order_relaxed) && !done_.load()) {
       // Woken by the end of the run (a step's wakeWaiter), a stop request or the bounded wait.
-      wakeup.waitUntilNs(last_step_ns_.load() + after_input, nullptr);
-      if (stop_.load(std::memory_order_relaxed) || done_.load()) break;
-      if (monotonicNs() < last_step_ns_.load() + after_input) continue;  // inputs were stepped meanwhile
+      const std::int64_t due = last_step_ns_.load() + after_input;
+      if (monotonicNs() < due) {
+        wakeup.waitUntilNs(due, nullptr);
+        continue;  // (inputs stepped meanwhile move the bound)
+      }
       bool idle = false;
-      if (!busy_.compare_exchange_strong(idle, true)) continue;  // a thread steps: not a silence
-      stepOnce(Event::kDeadline);
+      if (!busy_.compare_exchange_strong(idle, true)) {
+        // A thread steps across the bound: not a silence. Look again a bound later (not at
+        // once: spinning would take the CPU from the stepping thread).
+        wakeup.waitUntilNs(monotonicNs() + after_input, nullptr);
+        continue;
+      }
+      // A step that ended between the look at the clock and the CAS is no silence either.
+      if (monotonicNs() >= last_step_ns_.load() + after_input) stepOnce(Event::kDeadline);
       busy_.store(false);
-      stepPending();  // an input that came during this step
+      stepPending();  // an input that came while this thread held busy_
     }
   }
   if (error_) std::rethrow_exception(error_);
@@ -144,14 +148,13 @@ void Executor::offer() {
   stepPending();
 }
 
-bool Executor::stepPending() {
+void Executor::stepPending() {
   while (pending_.load()) {
     bool idle = false;
-    if (!busy_.compare_exchange_strong(idle, true)) return false;  // the stepping thread sees pending_
+    if (!busy_.compare_exchange_strong(idle, true)) return;  // the stepping thread sees pending_
     while (pending_.exchange(false)) stepOnce(Event::kInput);
     busy_.store(false);  // then pending_ is looked at again: an input may have come just before
   }
-  return true;
 }
 
 void Executor::stepOnce(Event e) {

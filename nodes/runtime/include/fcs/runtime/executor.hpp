@@ -48,7 +48,7 @@ enum class Event { kInput, kDeadline };
 
 struct ExecutorStats {
   std::atomic<std::uint64_t> wakeups{0}, overruns{0}, deadlines{0};
-  /// Heap allocations inside poll() after warm-up (operator new on the executor thread).
+  /// Heap allocations inside poll() after warm-up (operator new on the thread that polls).
   std::atomic<std::uint64_t> loop_allocations{0};
   /// Of loop_allocations, those inside Fast DDS calls (DataWriter::write).
   std::atomic<std::uint64_t> loop_dds_allocations{0};
@@ -98,8 +98,8 @@ class Executor {
   /// unless another thread steps, which then steps this input too.
   void offer();
   static void offerOn(void* executor) { static_cast<Executor*>(executor)->offer(); }
-  /// Steps while inputs are pending, if no other thread steps; false when one does.
-  bool stepPending();
+  /// Steps while inputs are pending, unless another thread steps (which then steps them).
+  void stepPending();
   /// One poll by the thread that holds busy_; a false return or an exception ends the run.
   void stepOnce(Event e);
   /// poll(e), counting its heap allocations once warmed up.

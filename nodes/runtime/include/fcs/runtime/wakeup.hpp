@@ -40,11 +40,17 @@ class Wakeup {
   }
   /// From now on notify() calls f(arg) on the notifying thread instead of waking the waiter;
   /// setDirect(nullptr, nullptr) returns once no call of the old handler is in flight.
+  /// The argument is set before the handler and cleared after the last call in flight, so a
+  /// notify() that saw the handler also sees its argument.
   void setDirect(Direct f, void* arg) {
-    direct_arg_.store(arg);
-    direct_.store(f);
-    if (f) return;
+    if (f) {
+      direct_arg_.store(arg);
+      direct_.store(f);
+      return;
+    }
+    direct_.store(nullptr);
     while (in_flight_.load() != 0) std::this_thread::yield();
+    direct_arg_.store(nullptr);
   }
   /// Ends the current wait and every later one at once (the process is stopping).
   void interrupt() {

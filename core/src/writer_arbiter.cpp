@@ -48,13 +48,15 @@ void WriterArbiter::left(const WriterId& w) {
   if (i == owner_) owner_ = -1;  // the next sample's writer takes over
 }
 
-WriterArbiter::Verdict WriterArbiter::admit(const WriterId& w, std::uint16_t strength, double now_s) {
+WriterArbiter::Verdict WriterArbiter::admit(const WriterId& w, std::uint16_t strength, std::int64_t step,
+                                            double now_s) {
   const int i = entry(w);
   Entry& e = writers_[static_cast<std::size_t>(i)];
   e.strength = strength;
   const double owner_silence_s =
       owner_ >= 0 && owner_ != i ? now_s - writers_[static_cast<std::size_t>(owner_)].last_s : 0.0;
   e.last_s = now_s;
+  e.last_step = step;
   if (owner_ == i) return Verdict::kOwner;
   const auto takeOver = [&](bool owner_silent) {
     if (owner_ >= 0) {
@@ -76,10 +78,14 @@ WriterArbiter::Verdict WriterArbiter::admit(const WriterId& w, std::uint16_t str
   const std::uint16_t owner_strength = writers_[static_cast<std::size_t>(owner_)].strength;
   if (strength > owner_strength && !e.displaced) return takeOver(false);
   if (!config_.lockstep) {
-    // A declared standby (weaker) takes over fast; a displaced writer or an equal only once the owner is lost.
-    const double lease =
-        strength < owner_strength && !e.displaced ? config_.standby_lease_s : config_.owner_lost_s;
-    if (owner_silence_s > lease) return takeOver(true);
+    // A declared standby (weaker) takes over fast, with a step the owner missed; a displaced
+    // writer or an equal only once the owner is lost.
+    if (strength < owner_strength && !e.displaced) {
+      const std::int64_t owner_next = writers_[static_cast<std::size_t>(owner_)].last_step + 1;
+      if (owner_silence_s > config_.standby_lease_s && step > owner_next) return takeOver(true);
+    } else if (owner_silence_s > config_.owner_lost_s) {
+      return takeOver(true);
+    }
   }
   ++foreign_;
   return Verdict::kForeign;

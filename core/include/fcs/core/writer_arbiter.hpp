@@ -13,7 +13,10 @@
 //    commands from its backlog of stale inputs; taking it back after 0.5 s of steady
 //    samples made the plant switch back and forth 5 times in 3 s: test_standby.py);
 //  - realtime: a weaker writer (a declared standby) takes over once the owner has been
-//    silent for standby_lease_s (1.5 periods: a killed or stopped primary); a displaced
+//    silent for standby_lease_s (1.5 periods: a killed or stopped primary) and the standby's
+//    sample is of a step past the owner's next one (the owner missed a step the standby sent:
+//    when an input came late to both, the owner's silence passed the lease too, and the standby's
+//    sample of that step, come first, took the surfaces for the rest of the flight); a displaced
 //    one (a primary resumed with stale state; CI saw it retake command when the busy
 //    machine delayed the standby by 7.5 ms) and an
 //    equally strong one once it has been silent for owner_lost_s (a restarted
@@ -46,9 +49,9 @@ class WriterArbiter {
 
   explicit WriterArbiter(const ArbiterConfig& config) : config_(config) {}
 
-  /// A sample of writer w (its strength from the sample) arrived at now_s (any monotonic
-  /// clock; not read in lockstep).
-  Verdict admit(const WriterId& w, std::uint16_t strength, double now_s);
+  /// A sample of writer w (its strength and step from the sample's header) arrived at now_s
+  /// (any monotonic clock; not read in lockstep).
+  Verdict admit(const WriterId& w, std::uint16_t strength, std::int64_t step, double now_s);
   /// DDS discovery: w (of that strength) matched this consumer, or left it.
   void matched(const WriterId& w, std::uint16_t strength);
   void left(const WriterId& w);
@@ -68,6 +71,7 @@ class WriterArbiter {
     bool used = false, is_matched = false;
     bool displaced = false;   // lost command by falling silent (realtime)
     double last_s = 0.0;
+    std::int64_t last_step = 0;  // of its last sample
     std::uint64_t order = 0;  // when it was first seen
   };
   int find(const WriterId& w) const;

@@ -191,7 +191,8 @@ class NodeContext {
         const bool had_owner = writers->arbiter.hasOwner();
         const WriterId before = had_owner ? writers->arbiter.owner() : WriterId{};
         const std::uint16_t before_strength = had_owner ? writers->arbiter.ownerStrength() : 0;
-        const WriterArbiter::Verdict verdict = writers->arbiter.admit(w, m.header().strength(), monotonicS());
+        const WriterArbiter::Verdict verdict = writers->arbiter.admit(w, m.header().strength(), m.header().step(),
+                                                                          monotonicS());
         if (verdict == WriterArbiter::Verdict::kForeign) {
           counters().foreign_samples++;
           if (writers->arbiter.hasOwner() && writers->firstForeign(w))  // (lockstep: maybe no owner yet)

@@ -6,7 +6,10 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME dds_lockstep_matches_sim
          COMMAND ${FCS_PRIVATE_SHM} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_lockstep_matches_sim.py
                  --bin-dir ${CMAKE_BINARY_DIR}/nodes --fcs-sim $<TARGET_FILE:fcs_sim>)
-set_tests_properties(dds_lockstep_matches_sim PROPERTIES LABELS "dds" TIMEOUT 600)
+# Alone: its recorder must keep every step, and a lockstep recorder keeps only what it takes
+# within the writers' KEEP_LAST 1000. Beside another lockstep test, on a CI machine, the standby
+# case's CSV recorder lost 3255 of 12000 truth samples once the set flew 1.43x faster (issue 16).
+set_tests_properties(dds_lockstep_matches_sim PROPERTIES LABELS "dds" TIMEOUT 600 RUN_SERIAL TRUE)
 add_test(NAME dds_realtime
          COMMAND ${FCS_PRIVATE_SHM} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_realtime.py
                  --bin-dir ${CMAKE_BINARY_DIR}/nodes --fcs-sim $<TARGET_FILE:fcs_sim>)
